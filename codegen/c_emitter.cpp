@@ -1,0 +1,179 @@
+#include "codegen/c_emitter.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "codegen/tape.hpp"
+
+namespace stride::codegen {
+
+std::string c_literal(double value) {
+  if (std::isnan(value)) return "NAN";
+  if (std::isinf(value)) return value > 0 ? "INFINITY" : "(-INFINITY)";
+  char buffer[64];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  if (ec != std::errc()) throw std::logic_error("codegen: cannot format a constant");
+  std::string s(buffer, end);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return std::signbit(value) ? "(" + s + ")" : s;
+}
+
+namespace {
+
+class FunctionWriter {
+ public:
+  FunctionWriter(const Function& f, std::string symbol) : f_(f), tape_(f), symbol_(std::move(symbol)) {}
+
+  int work_size() const { return tape_.work_size() - tape_.temporary_offset(); }
+
+  std::string operand(std::int32_t r) const {
+    if (r >= tape_.temporary_offset()) return "w[" + std::to_string(r - tape_.temporary_offset()) + "]";
+    if (r >= tape_.constant_offset())
+      return c_literal(tape_.constants()[static_cast<std::size_t>(r - tape_.constant_offset())]);
+    const auto& offsets = tape_.input_offsets();
+    for (std::size_t i = offsets.size(); i-- > 0;)
+      if (r >= offsets[i]) return "arg[" + std::to_string(i) + "][" + std::to_string(r - offsets[i]) + "]";
+    throw std::logic_error("codegen: register outside the tape");
+  }
+
+  void write_sparsity(std::ostream& os) const {
+    for (int i = 0; i < f_.n_in(); ++i)
+      write_int_array(os, symbol_ + "_sp_in" + std::to_string(i),
+                      Sparsity::dense(f_.input(i).size, 1).compressed());
+    for (int j = 0; j < f_.n_out(); ++j)
+      write_int_array(os, symbol_ + "_sp_out" + std::to_string(j), f_.output(j).sparsity.compressed());
+  }
+
+  void write_metadata(std::ostream& os) const {
+    os << "int " << symbol_ << "_n_in(void) { return " << f_.n_in() << "; }\n";
+    os << "int " << symbol_ << "_n_out(void) { return " << f_.n_out() << "; }\n";
+    os << "int " << symbol_ << "_work_size(void) { return " << work_size() << "; }\n";
+    write_selector(os, "in", f_.n_in());
+    write_selector(os, "out", f_.n_out());
+  }
+
+  void write_body(std::ostream& os) const {
+    os << "/* " << f_.name() << ": inputs";
+    for (const auto& in : f_.inputs()) os << " " << in.name << "[" << in.size << "]";
+    os << "; outputs";
+    for (const auto& out : f_.outputs())
+      os << " " << out.name << "[" << out.sparsity.rows << "x" << out.sparsity.cols << ", nnz "
+         << out.sparsity.nnz() << "]";
+    os << "; " << tape_.instructions().size() << " operations */\n";
+    os << "void " << symbol_ << "(const double* const* arg, double* const* res, double* w) {\n";
+    os << "  (void)arg;\n  (void)res;\n  (void)w;\n";
+    for (const Instruction& in : tape_.instructions()) {
+      const std::string d = operand(in.dst), a = operand(in.a);
+      const std::string b = arity(in.op) >= 2 ? operand(in.b) : "";
+      os << "  " << d << " = ";
+      switch (in.op) {
+        case Op::Add: os << a << " + " << b; break;
+        case Op::Sub: os << a << " - " << b; break;
+        case Op::Mul: os << a << " * " << b; break;
+        case Op::Div: os << a << " / " << b; break;
+        case Op::Neg: os << "-" << a; break;
+        case Op::Sign: os << "(" << a << " > 0) ? 1.0 : ((" << a << " < 0) ? -1.0 : 0.0)"; break;
+        case Op::Lt: os << "(" << a << " < " << b << ") ? 1.0 : 0.0"; break;
+        case Op::Le: os << "(" << a << " <= " << b << ") ? 1.0 : 0.0"; break;
+        case Op::Eq: os << "(" << a << " == " << b << ") ? 1.0 : 0.0"; break;
+        case Op::Ne: os << "(" << a << " != " << b << ") ? 1.0 : 0.0"; break;
+        case Op::IfElse: os << "(" << a << " != 0.0) ? " << b << " : " << operand(in.c); break;
+        default:
+          os << op_name(in.op) << "(" << a;
+          if (arity(in.op) == 2) os << ", " << b;
+          os << ")";
+      }
+      os << ";\n";
+    }
+    for (int j = 0; j < f_.n_out(); ++j) {
+      const auto& regs = tape_.output_registers()[static_cast<std::size_t>(j)];
+      if (regs.empty()) continue;
+      os << "  if (res[" << j << "]) {\n";
+      for (std::size_t k = 0; k < regs.size(); ++k)
+        os << "    res[" << j << "][" << k << "] = " << operand(regs[k]) << ";\n";
+      os << "  }\n";
+    }
+    os << "}\n\n";
+  }
+
+  void write_declarations(std::ostream& os) const {
+    os << "void " << symbol_ << "(const double* const* arg, double* const* res, double* w);\n";
+    for (const char* what : {"_n_in", "_n_out", "_work_size"}) os << "int " << symbol_ << what << "(void);\n";
+    os << "const int* " << symbol_ << "_sparsity_in(int i);\n";
+    os << "const int* " << symbol_ << "_sparsity_out(int i);\n";
+  }
+
+ private:
+  static void write_int_array(std::ostream& os, const std::string& name, const std::vector<int>& v) {
+    os << "static const int " << name << "[" << v.size() << "] = {";
+    for (std::size_t k = 0; k < v.size(); ++k) os << (k ? ", " : "") << v[k];
+    os << "};\n";
+  }
+  void write_selector(std::ostream& os, const std::string& which, int count) const {
+    os << "const int* " << symbol_ << "_sparsity_" << which << "(int i) {\n  switch (i) {\n";
+    for (int k = 0; k < count; ++k)
+      os << "    case " << k << ": return " << symbol_ << "_sp_" << which << k << ";\n";
+    os << "    default: return 0;\n  }\n}\n";
+  }
+
+  const Function& f_;
+  Tape tape_;
+  std::string symbol_;
+};
+
+}  // namespace
+
+CSource emit_c(const std::vector<Function>& functions, const std::string& symbol_prefix,
+               const std::string& file_stem) {
+  std::vector<FunctionWriter> writers;
+  writers.reserve(functions.size());
+  for (const Function& f : functions) writers.emplace_back(f, symbol_prefix + f.name());
+
+  std::ostringstream decl;
+  for (const auto& w : writers) w.write_declarations(decl);
+
+  std::ostringstream c;
+  c << "/* " << file_stem << ".c: generated by stride codegen. Do not edit. */\n"
+    << "/* Calling convention: see stride codegen/c_abi.h. */\n"
+    << "#include <math.h>\n\n" << decl.str() << "\n";
+  for (const auto& w : writers) w.write_sparsity(c);
+  c << "\n";
+  for (const auto& w : writers) {
+    w.write_metadata(c);
+    c << "\n";
+    w.write_body(c);
+  }
+
+  std::string guard = "STRIDE_GENERATED_" + file_stem + "_H";
+  for (char& ch : guard) ch = (std::isalnum(static_cast<unsigned char>(ch)) ? static_cast<char>(std::toupper(ch)) : '_');
+  std::ostringstream h;
+  h << "/* " << file_stem << ".h: generated by stride codegen. Do not edit. */\n"
+    << "#ifndef " << guard << "\n#define " << guard << "\n#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n"
+    << decl.str() << "\n#ifdef __cplusplus\n}\n#endif\n#endif\n";
+  return {c.str(), h.str()};
+}
+
+}  // namespace stride::codegen
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+namespace stride::codegen {
+
+void write_c_files(const CSource& code, const std::filesystem::path& dir, const std::string& file_stem) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create output folder " + dir.string() + ": " + ec.message());
+  for (const auto& [extension, text] : {std::pair{".c", &code.source}, std::pair{".h", &code.header}}) {
+    const std::filesystem::path path = dir / (file_stem + extension);
+    std::ofstream out(path);
+    if (out) out << *text;
+    if (!out) throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+  }
+}
+
+}  // namespace stride::codegen

@@ -1,0 +1,35 @@
+#pragma once
+// The C99 emitter: a self-contained source file (it includes only <math.h>) with, for each
+// function NAME, `void NAME(const double* const* arg, double* const* res, double* w)` and
+// NAME_n_in, NAME_n_out, NAME_work_size, NAME_sparsity_in, NAME_sparsity_out (see c_abi.h).
+#include <string>
+#include <vector>
+
+#include "codegen/function.hpp"
+
+namespace stride::codegen {
+
+struct CSource {
+  std::string source;  // the .c file
+  std::string header;  // declarations, C and C++ (extern "C")
+};
+
+/// `symbol_prefix` is prepended to each function's name (e.g. "stride_cart_pole_").
+/// `file_stem` names the header guard and the comment at the top.
+CSource emit_c(const std::vector<Function>& functions, const std::string& symbol_prefix,
+               const std::string& file_stem);
+
+/// A C literal that reads back to exactly `value` (INFINITY/NAN from math.h where needed).
+std::string c_literal(double value);
+
+}  // namespace stride::codegen
+
+#include <filesystem>
+
+namespace stride::codegen {
+
+/// Writes DIR/STEM.c and DIR/STEM.h (creating DIR). Throws std::runtime_error naming the
+/// path if it cannot be written.
+void write_c_files(const CSource& code, const std::filesystem::path& dir, const std::string& file_stem);
+
+}  // namespace stride::codegen

@@ -1,0 +1,27 @@
+#include "codegen/compiled_function.hpp"
+
+#include <stdexcept>
+
+namespace stride::codegen {
+
+CompiledFunction::CompiledFunction(const stride_function_symbols& s, std::shared_ptr<void> library)
+    : name_(s.name ? s.name : "?"), eval_(s.eval), work_size_(s.work_size()), library_(std::move(library)) {
+  if (!eval_) throw std::invalid_argument("codegen::CompiledFunction " + name_ + ": no entry point");
+  for (int i = 0; i < s.n_in(); ++i) {
+    const int* sp = s.sparsity_in(i);
+    if (!sp) throw std::invalid_argument("codegen::CompiledFunction " + name_ + ": no sparsity of input " + std::to_string(i));
+    input_sizes_.push_back(sp[0] * sp[1]);
+  }
+  for (int j = 0; j < s.n_out(); ++j) {
+    const int* sp = s.sparsity_out(j);
+    if (!sp) throw std::invalid_argument("codegen::CompiledFunction " + name_ + ": no sparsity of output " + std::to_string(j));
+    output_sparsity_.push_back(Sparsity::from_compressed(sp));
+  }
+}
+
+std::vector<std::vector<double>> CompiledFunction::operator()(
+    const std::vector<std::vector<double>>& args) const {
+  return evaluate_dense(name_, input_sizes_, output_sparsity_, work_size_, eval_, args);
+}
+
+}  // namespace stride::codegen

@@ -1,0 +1,53 @@
+#pragma once
+// Generated C behind its function pointers: a build-time generated function (from a
+// registry table) or a JIT-compiled one (from a loaded shared object). Same calling
+// convention and sparsity description as the interpreter (Tape).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "codegen/c_abi.h"
+#include "codegen/sparsity.hpp"
+
+namespace stride::codegen {
+
+class CompiledFunction {
+ public:
+  /// `library` keeps a loaded shared object alive as long as the function (null when linked).
+  explicit CompiledFunction(const stride_function_symbols& symbols,
+                            std::shared_ptr<void> library = nullptr);
+
+  void eval(const double* const* arg, double* const* res, double* w) const {
+    eval_(arg, res, w);
+  }
+  const std::string& name() const { return name_; }
+  int work_size() const { return work_size_; }
+  int n_in() const { return static_cast<int>(input_sizes_.size()); }
+  int n_out() const { return static_cast<int>(output_sparsity_.size()); }
+  const std::vector<int>& input_sizes() const { return input_sizes_; }
+  const std::vector<Sparsity>& output_sparsity() const { return output_sparsity_; }
+
+  /// Convenience evaluation on dense inputs, returning output nonzeros (allocates).
+  std::vector<std::vector<double>> operator()(const std::vector<std::vector<double>>& args) const;
+
+ private:
+  std::string name_;
+  stride_eval_fn eval_;
+  int work_size_;
+  std::vector<int> input_sizes_;
+  std::vector<Sparsity> output_sparsity_;
+  std::shared_ptr<void> library_;
+};
+
+/// Shared by every evaluator's convenience call: checks the arguments, allocates outputs and
+/// work, and calls `eval(arg, res, w)`.
+template <class Eval>
+std::vector<std::vector<double>> evaluate_dense(const std::string& name,
+                                                const std::vector<int>& input_sizes,
+                                                const std::vector<Sparsity>& outputs,
+                                                int work_size, const Eval& eval,
+                                                const std::vector<std::vector<double>>& args);
+
+}  // namespace stride::codegen
+
+#include "codegen/evaluate_dense.inl"

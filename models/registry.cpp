@@ -1,0 +1,59 @@
+#include "models/registry.hpp"
+
+#include <stdexcept>
+
+#include "codegen/c_emitter.hpp"
+#include "ocp/model_functions.hpp"
+
+namespace stride::models {
+
+namespace {
+
+template <class M>
+ShippedModel entry(std::string description) {
+  return {std::string(M::name), std::move(description), M::nx, M::nu, M::np, M::nr,
+          M::nr_terminal, M::nh, [] { return ocp::model_functions(M{}); }};
+}
+
+template <int... NMF>
+void add_chains(std::vector<ShippedModel>& list, std::integer_sequence<int, NMF...>) {
+  (list.push_back(entry<HangingChain<NMF + 1>>(
+       "hanging chain of masses (acados/ACADO NMPC benchmark), " + std::to_string(NMF + 1) +
+       " point(s) with states, the last one actuated")),
+   ...);
+}
+
+}  // namespace
+
+const std::vector<ShippedModel>& shipped_models() {
+  static const std::vector<ShippedModel> list = [] {
+    std::vector<ShippedModel> l;
+    l.push_back(entry<JerkPointMass>("jerk-controlled point mass, LIPM at fixed height (2.36)-(2.39)"));
+    l.push_back(entry<PointMass3d>("3D point mass with vertical contact forces (4.30)-(4.32)"));
+    l.push_back(entry<CartPole>("cart-pole swing-up benchmark"));
+    add_chains(l, std::make_integer_sequence<int, 8>{});
+    return l;
+  }();
+  return list;
+}
+
+const ShippedModel& find_shipped_model(std::string_view name) {
+  std::string known;
+  for (const ShippedModel& m : shipped_models()) {
+    if (m.name == name) return m;
+    known += (known.empty() ? "" : ", ") + m.name;
+  }
+  throw std::invalid_argument("unknown model '" + std::string(name) + "'; shipped models: " + known);
+}
+
+std::string generated_symbol(std::string_view model, std::string_view function) {
+  return "stride_" + std::string(model) + "_" + std::string(function);
+}
+
+void write_generated_code(const ShippedModel& model, const std::string& dir) {
+  const codegen::CSource code =
+      codegen::emit_c(model.functions(), generated_symbol(model.name, ""), model.name);
+  codegen::write_c_files(code, dir, model.name);
+}
+
+}  // namespace stride::models

@@ -1,0 +1,554 @@
+// The shipped models in double (their physics), with codegen::Dual (derivatives against
+// central finite differences) and with codegen::Sym (every output assigned, the trace
+// evaluates to the double result).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string_view>
+#include <vector>
+
+#include "codegen/dual.hpp"
+#include "codegen/graph.hpp"
+#include "codegen/sym.hpp"
+#include "models/cart_pole.hpp"
+#include "models/hanging_chain.hpp"
+#include "models/jerk_point_mass.hpp"
+#include "models/point_mass_3d.hpp"
+
+namespace stride::models {
+namespace {
+
+template <class M>
+struct Point {
+  std::array<double, M::nx> x{};
+  std::array<double, M::nu> u{};
+  std::array<double, M::np> p{};
+};
+
+double uniform(std::mt19937& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Random evaluation points, away from each model's singularities.
+
+Point<JerkPointMass> random_point(const JerkPointMass&, std::mt19937& rng) {
+  Point<JerkPointMass> pt;
+  for (double& v : pt.x) v = uniform(rng, -1, 1);
+  for (double& v : pt.u) v = uniform(rng, -10, 10);
+  for (double& v : pt.p) v = uniform(rng, -1, 1);
+  return pt;
+}
+
+Point<PointMass3d> random_point(const PointMass3d&, std::mt19937& rng) {
+  Point<PointMass3d> pt;
+  pt.x = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, 0.8, 1.1),
+          uniform(rng, -1, 1),     uniform(rng, -1, 1),     uniform(rng, -1, 1)};
+  for (double& f : pt.u) f = uniform(rng, 0, 600);
+  pt.p = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.05, 0.1)};
+  for (int k = 0; k < 4; ++k) pt.p[3 + k] = uniform(rng, 0, 600);
+  return pt;
+}
+
+Point<CartPole> random_point(const CartPole&, std::mt19937& rng) {
+  Point<CartPole> pt;
+  pt.x = {uniform(rng, -2, 2), uniform(rng, -std::numbers::pi, std::numbers::pi),
+          uniform(rng, -3, 3), uniform(rng, -5, 5)};
+  pt.u = {uniform(rng, -80, 80)};
+  return pt;
+}
+
+// Chain points 0.05–0.15 m apart, so no spring has length near zero.
+template <int NMF>
+Point<HangingChain<NMF>> random_point(const HangingChain<NMF>&, std::mt19937& rng) {
+  Point<HangingChain<NMF>> pt;
+  double pos[3] = {0, 0, 0};
+  for (int i = 0; i < NMF; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      pos[j] += (rng() % 2 ? 1 : -1) * uniform(rng, 0.05, 0.15) / std::sqrt(3.0);
+      pt.x[6 * i + j] = pos[j];
+      pt.x[6 * i + 3 + j] = uniform(rng, -1, 1);
+    }
+  }
+  for (double& v : pt.u) v = uniform(rng, -10, 10);
+  for (double& v : pt.p) v = uniform(rng, -1, 1);
+  return pt;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The four model functions as one shape, f(x, u, p, out), for the generic checks below.
+
+struct Dynamics {
+  template <class M>
+  static constexpr int size = M::nx;
+  template <class M, class T>
+  static void eval(const M& m, const T* x, const T* u, const T* p, T* out) {
+    m.dynamics(x, u, p, out);
+  }
+};
+struct StageResidual {
+  template <class M>
+  static constexpr int size = M::nr;
+  template <class M, class T>
+  static void eval(const M& m, const T* x, const T* u, const T* p, T* out) {
+    m.stage_residual(x, u, p, out);
+  }
+};
+struct TerminalResidual {
+  template <class M>
+  static constexpr int size = M::nr_terminal;
+  template <class M, class T>
+  static void eval(const M& m, const T* x, const T*, const T* p, T* out) {
+    m.terminal_residual(x, p, out);
+  }
+};
+struct PathConstraints {
+  template <class M>
+  static constexpr int size = M::nh;
+  template <class M, class T>
+  static void eval(const M& m, const T* x, const T* u, const T* p, T* out) {
+    m.path_constraints(x, u, p, out);
+  }
+};
+
+// The inputs of a point as one vector z = (x, u, p).
+template <class M>
+std::vector<double> stacked(const Point<M>& pt) {
+  std::vector<double> z(pt.x.begin(), pt.x.end());
+  z.insert(z.end(), pt.u.begin(), pt.u.end());
+  z.insert(z.end(), pt.p.begin(), pt.p.end());
+  return z;
+}
+
+template <class F, class M, class T>
+std::vector<T> evaluate(const M& model, const std::vector<T>& z, std::vector<T> out) {
+  F::eval(model, z.data(), z.data() + M::nx, z.data() + M::nx + M::nu, out.data());
+  return out;
+}
+
+template <class F, class M>
+std::vector<double> evaluate_double(const M& model, const std::vector<double>& z) {
+  return evaluate<F>(model, z, std::vector<double>(static_cast<std::size_t>(F::template size<M>)));
+}
+
+// Dual<n> derivative of every output w.r.t. every input against a central difference of the
+// double evaluation; returns the largest error relative to max(1, |derivative|).
+template <class F, class M>
+double dual_vs_finite_difference(const M& model, const Point<M>& pt) {
+  constexpr int n = M::nx + M::nu + M::np;
+  constexpr int nout = F::template size<M>;
+  using D = codegen::Dual<n>;
+  const std::vector<double> z = stacked(pt);
+  std::vector<D> zd;
+  for (int j = 0; j < n; ++j) zd.push_back(D::variable(z[static_cast<std::size_t>(j)], j));
+  const std::vector<D> yd = evaluate<F>(model, zd, std::vector<D>(nout));
+  const std::vector<double> y = evaluate_double<F>(model, z);
+
+  constexpr double h = 1e-6;
+  double worst = 0.0;
+  for (int j = 0; j < n; ++j) {
+    std::vector<double> plus = z, minus = z;
+    plus[static_cast<std::size_t>(j)] += h;
+    minus[static_cast<std::size_t>(j)] -= h;
+    const std::vector<double> yp = evaluate_double<F>(model, plus);
+    const std::vector<double> ym = evaluate_double<F>(model, minus);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(nout); ++i) {
+      EXPECT_EQ(yd[i].v, y[i]) << M::name << " output " << i;
+      const double fd = (yp[i] - ym[i]) / (2 * h);
+      const double d = yd[i].d[static_cast<std::size_t>(j)];
+      worst = std::max(worst, std::fabs(d - fd) / std::max(1.0, std::fabs(d)));
+    }
+  }
+  return worst;
+}
+
+// Traces with Sym: every output must be assigned, and the graph, evaluated node by node,
+// must reproduce the double evaluation; returns the largest relative difference.
+template <class F, class M>
+double trace_vs_double(const M& model, const Point<M>& pt) {
+  using codegen::Sym;
+  constexpr int n = M::nx + M::nu + M::np;
+  constexpr int nout = F::template size<M>;
+  const std::vector<double> z = stacked(pt);
+  codegen::Graph graph;
+  std::vector<Sym> outputs;
+  {
+    codegen::TraceScope scope(graph);
+    std::vector<Sym> inputs;
+    for (int j = 0; j < n; ++j) inputs.push_back(Sym::node(graph.input(0, j)));
+    outputs = evaluate<F>(model, inputs, std::vector<Sym>(nout, Sym::unassigned()));
+  }
+  std::vector<double> value(graph.size());
+  for (std::size_t id = 0; id < graph.size(); ++id) {
+    const codegen::Node& node = graph.node(static_cast<codegen::NodeId>(id));
+    auto arg = [&](codegen::NodeId a) { return a >= 0 ? value[static_cast<std::size_t>(a)] : 0.0; };
+    if (node.op == codegen::Op::Constant)
+      value[id] = node.value;
+    else if (node.op == codegen::Op::Input)
+      value[id] = z[static_cast<std::size_t>(node.b)];
+    else
+      value[id] = codegen::evaluate_op(node.op, arg(node.a), arg(node.b), arg(node.c));
+  }
+  const std::vector<double> y = evaluate_double<F>(model, z);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(nout); ++i) {
+    EXPECT_FALSE(outputs[i].is_unassigned()) << M::name << ": output " << i << " never assigned";
+    if (outputs[i].is_unassigned()) continue;
+    const double traced = value[static_cast<std::size_t>(outputs[i].id())];
+    worst = std::max(worst, std::fabs(traced - y[i]) / std::max(1.0, std::fabs(y[i])));
+  }
+  return worst;
+}
+
+template <class M>
+void check_all_functions(const M& model) {
+  std::mt19937 rng(12345);
+  double dual_error = 0.0, trace_error = 0.0;
+  for (int trial = 0; trial < 5; ++trial) {
+    const Point<M> pt = random_point(model, rng);
+    dual_error = std::max({dual_error, dual_vs_finite_difference<Dynamics>(model, pt),
+                           dual_vs_finite_difference<StageResidual>(model, pt),
+                           dual_vs_finite_difference<TerminalResidual>(model, pt),
+                           dual_vs_finite_difference<PathConstraints>(model, pt)});
+    trace_error = std::max({trace_error, trace_vs_double<Dynamics>(model, pt),
+                            trace_vs_double<StageResidual>(model, pt),
+                            trace_vs_double<TerminalResidual>(model, pt),
+                            trace_vs_double<PathConstraints>(model, pt)});
+  }
+  EXPECT_LT(dual_error, 1e-6) << M::name << ": Dual derivative vs central difference";
+  EXPECT_LT(trace_error, 1e-13) << M::name << ": Sym trace vs double";
+}
+
+TEST(Models, DualMatchesFiniteDifferencesAndTraceMatchesDouble) {
+  check_all_functions(JerkPointMass{});
+  check_all_functions(PointMass3d{});
+  check_all_functions(CartPole{});
+  check_all_functions(HangingChain<1>{});
+  check_all_functions(HangingChain<3>{});
+  check_all_functions(HangingChain<8>{});
+}
+
+// ---------------------------------------------------------------------------------------------
+// JerkPointMass
+
+TEST(JerkPointMass, IsATripleIntegratorPerAxis) {
+  const JerkPointMass model;
+  std::mt19937 rng(1);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Point<JerkPointMass> pt = random_point(model, rng);
+    double xdot[6];
+    model.dynamics(pt.x.data(), pt.u.data(), pt.p.data(), xdot);
+    for (int axis = 0; axis < 2; ++axis) {
+      const int i = 3 * axis;
+      EXPECT_EQ(xdot[i], pt.x[i + 1]);
+      EXPECT_EQ(xdot[i + 1], pt.x[i + 2]);
+      EXPECT_EQ(xdot[i + 2], pt.u[axis]);
+    }
+  }
+}
+
+// One RK4 step with constant jerk is exact on a triple integrator, so it must give Ā, B̄ (2.38).
+TEST(JerkPointMass, Rk4StepReproducesDiscreteDynamics238) {
+  const JerkPointMass model;
+  std::mt19937 rng(2);
+  const Point<JerkPointMass> pt = random_point(model, rng);
+  const double T = 0.1;
+  auto f = [&](const std::array<double, 6>& x) {
+    std::array<double, 6> xdot;
+    model.dynamics(x.data(), pt.u.data(), pt.p.data(), xdot.data());
+    return xdot;
+  };
+  auto axpy = [](const std::array<double, 6>& x, double a, const std::array<double, 6>& k) {
+    std::array<double, 6> y;
+    for (int i = 0; i < 6; ++i) y[i] = x[i] + a * k[i];
+    return y;
+  };
+  const auto k1 = f(pt.x), k2 = f(axpy(pt.x, T / 2, k1)), k3 = f(axpy(pt.x, T / 2, k2)),
+             k4 = f(axpy(pt.x, T, k3));
+  for (int axis = 0; axis < 2; ++axis) {
+    const int i = 3 * axis;
+    const double c = pt.x[i], v = pt.x[i + 1], a = pt.x[i + 2], jerk = pt.u[axis];
+    const double expected[3] = {c + T * v + T * T / 2 * a + T * T * T / 6 * jerk,
+                                v + T * a + T * T / 2 * jerk, a + T * jerk};
+    for (int r = 0; r < 3; ++r) {
+      const double rk4 =
+          pt.x[i + r] + T / 6 * (k1[i + r] + 2 * k2[i + r] + 2 * k3[i + r] + k4[i + r]);
+      EXPECT_NEAR(rk4, expected[r], 1e-14);
+    }
+  }
+}
+
+TEST(JerkPointMass, ResidualsConstraintsAndBounds) {
+  const JerkPointMass model;
+  const double x[6] = {0.1, 0.3, 2.0, -0.2, -0.1, -1.0};
+  const double u[2] = {5.0, -7.0};
+  const double p[4] = {0.25, 0.05, 0.12, -0.1};
+  const double hg = 0.814 / 9.81;
+  const double zx = 0.1 - hg * 2.0, zy = -0.2 + hg * 1.0;  // z = c − (h/g) c̈
+  double r[6], h[2], rt[2];
+  model.stage_residual(x, u, p, r);
+  model.path_constraints(x, u, p, h);
+  model.terminal_residual(x, p, rt);
+  EXPECT_DOUBLE_EQ(r[0], 0.3 - 0.25);
+  EXPECT_DOUBLE_EQ(r[1], -0.1 - 0.05);
+  EXPECT_EQ(r[2], 5.0);
+  EXPECT_EQ(r[3], -7.0);
+  EXPECT_DOUBLE_EQ(r[4], zx - 0.12);
+  EXPECT_DOUBLE_EQ(r[5], zy + 0.1);
+  EXPECT_EQ(h[0], r[4]);
+  EXPECT_EQ(h[1], r[5]);
+  EXPECT_EQ(rt[0], r[0]);
+  EXPECT_EQ(rt[1], r[1]);
+
+  const auto b = model.bounds();
+  EXPECT_DOUBLE_EQ(b.h_upper[0], 0.1086 - 0.03);
+  EXPECT_DOUBLE_EQ(b.h_upper[1], 0.069 - 0.03);
+  EXPECT_EQ(b.h_lower[0], -b.h_upper[0]);
+  EXPECT_EQ(b.h_lower[1], -b.h_upper[1]);
+  for (double v : b.x_lower) EXPECT_EQ(v, -ocp::kInfinity);
+  for (double v : b.u_upper) EXPECT_EQ(v, ocp::kInfinity);
+  EXPECT_EQ(model.stage_weights(), (std::array<double, 6>{1, 1, 1e-6, 1e-6, 1e-6, 1e-6}));
+  EXPECT_EQ(model.terminal_weights(), (std::array<double, 2>{1, 1}));
+}
+
+// ---------------------------------------------------------------------------------------------
+// PointMass3d
+
+// Forces bilinear in the corners put the CoP at any point of the sole; with Σf = m g and the CoP
+// under the CoM, the CoM does not accelerate.
+TEST(PointMass3d, WeightOverTheCopGivesZeroAcceleration) {
+  const PointMass3d model;
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 10; ++trial) {
+    const double a = uniform(rng, -1, 1), b = uniform(rng, -1, 1);  // CoP in half-sole units
+    const double foot[3] = {uniform(rng, -0.5, 0.5), uniform(rng, -0.5, 0.5),
+                            uniform(rng, 0.0, 0.1)};
+    double x[6] = {foot[0] + a * 0.10,  foot[1] + b * 0.05,  foot[2] + uniform(rng, 0.8, 1.0),
+                   uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
+    const double p[7] = {foot[0], foot[1], foot[2], 0, 0, 0, 0};
+    double u[4];
+    for (int k = 0; k < 4; ++k) {
+      const auto& s = PointMass3d::kCornerSigns[static_cast<std::size_t>(k)];
+      u[k] = model.mass * model.gravity * (1 + s[0] * a) * (1 + s[1] * b) / 4;
+      EXPECT_GE(u[k], 0.0);
+    }
+    double xdot[6];
+    model.dynamics(x, u, p, xdot);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(xdot[i], x[3 + i]);
+    for (int i = 3; i < 6; ++i) EXPECT_NEAR(xdot[i], 0.0, 1e-12) << "axis " << i - 3;
+  }
+}
+
+// m (c̈^z + g) = Σf and m c̈^x (c^z − p_c^z) = Σf (c^x − z^x), z the CoP (4.26).
+TEST(PointMass3d, CopRelationOnRandomInputs) {
+  const PointMass3d model;
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Point<PointMass3d> pt = random_point(model, rng);
+    double xdot[6];
+    model.dynamics(pt.x.data(), pt.u.data(), pt.p.data(), xdot);
+    double sum = 0, moment[2] = {0, 0};
+    for (int k = 0; k < 4; ++k) {
+      sum += pt.u[k];
+      for (int axis = 0; axis < 2; ++axis)
+        moment[axis] += model.corner(pt.p.data(), k, axis) * pt.u[k];
+    }
+    const double m = model.mass, g = model.gravity, height = pt.x[2] - pt.p[2];
+    EXPECT_NEAR(m * (xdot[5] + g), sum, 1e-10 * sum);
+    for (int axis = 0; axis < 2; ++axis) {
+      const double cop = moment[axis] / sum;
+      EXPECT_NEAR(m * xdot[3 + axis] * height, sum * (pt.x[axis] - cop), 1e-10 * sum);
+    }
+  }
+}
+
+TEST(PointMass3d, CornersResidualsAndBounds) {
+  const PointMass3d model;
+  const double p[7] = {0.3, -0.1, 0.04, 10, 20, 30, 40};
+  EXPECT_DOUBLE_EQ(model.corner(p, 0, 0), 0.4);  // front-left
+  EXPECT_DOUBLE_EQ(model.corner(p, 0, 1), -0.05);
+  EXPECT_DOUBLE_EQ(model.corner(p, 2, 0), 0.2);  // rear-right
+  EXPECT_DOUBLE_EQ(model.corner(p, 2, 1), -0.15);
+
+  // Standing straight above the foot: leg length and terminal residual vanish.
+  const double x[6] = {0.3, -0.1, 1.04, 0.5, 0, 0};
+  const double u[4] = {11, 22, 33, 44};
+  double r[5], rt[3];
+  model.stage_residual(x, u, p, r);
+  model.terminal_residual(x, p, rt);
+  EXPECT_NEAR(r[0], 0.0, 1e-15);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(r[1 + k], u[k] - p[3 + k]);
+  for (double v : rt) EXPECT_NEAR(v, 0.0, 1e-15);
+  const double x_leaning[6] = {0.9, 0.7, 0.04, 0, 0, 0};  // ‖c − p‖ = 1 horizontally
+  model.stage_residual(x_leaning, u, p, r);
+  EXPECT_NEAR(r[0], 0.0, 1e-15);
+
+  const auto b = model.bounds();
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(b.u_lower[static_cast<std::size_t>(k)], 0.0);
+    EXPECT_DOUBLE_EQ(b.u_upper[static_cast<std::size_t>(k)], 2 * 50 * 9.81);
+  }
+  EXPECT_EQ(model.stage_weights(), (std::array<double, 5>{1, 1e-8, 1e-8, 1e-8, 1e-8}));
+  EXPECT_EQ(model.terminal_weights(), (std::array<double, 3>{1e3, 1e3, 1e3}));
+}
+
+// ---------------------------------------------------------------------------------------------
+// CartPole
+
+const double* const kNoParameters = nullptr;  // np = 0
+
+TEST(CartPole, HangingAndUprightAreEquilibria) {
+  const CartPole model;
+  for (double theta : {std::numbers::pi, 0.0}) {
+    const double x[4] = {0.7, theta, 0, 0}, u[1] = {0};
+    double xdot[4];
+    model.dynamics(x, u, kNoParameters, xdot);
+    for (double v : xdot) EXPECT_NEAR(v, 0.0, 1e-14) << "theta = " << theta;  // sin(π) ≈ 1e-16
+  }
+  // Upright is unstable: a small tilt accelerates the pole further away.
+  const double x[4] = {0, 1e-3, 0, 0}, u[1] = {0};
+  double xdot[4];
+  model.dynamics(x, u, kNoParameters, xdot);
+  EXPECT_GT(xdot[3], 0.0);
+}
+
+// The force is the only external power: dE/dt = ∇E · f(x, u) = F v for every state.
+TEST(CartPole, EnergyRateIsForceTimesVelocity) {
+  const CartPole model;
+  const double M = model.cart_mass, m = model.pole_mass, l = model.pole_length, g = model.gravity;
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Point<CartPole> pt = random_point(model, rng);
+    const double s = std::sin(pt.x[1]), c = std::cos(pt.x[1]), v = pt.x[2], w = pt.x[3];
+    const double grad[4] = {0, m * l * s * v * w - m * g * l * s, (M + m) * v - m * l * c * w,
+                            -m * l * c * v + m * l * l * w};
+    double xdot[4];
+    model.dynamics(pt.x.data(), pt.u.data(), kNoParameters, xdot);
+    double rate = 0;
+    for (int i = 0; i < 4; ++i) rate += grad[i] * xdot[i];
+    EXPECT_NEAR(rate, pt.u[0] * v, 1e-12 * (1 + std::fabs(pt.u[0] * v)));
+    // and the energy() helper has that gradient
+    const double h = 1e-6;
+    for (int i = 0; i < 4; ++i) {
+      std::array<double, 4> plus = pt.x, minus = pt.x;
+      plus[static_cast<std::size_t>(i)] += h;
+      minus[static_cast<std::size_t>(i)] -= h;
+      EXPECT_NEAR((model.energy(plus.data()) - model.energy(minus.data())) / (2 * h), grad[i],
+                  1e-7);
+    }
+  }
+}
+
+TEST(CartPole, ResidualsWeightsAndBounds) {
+  const CartPole model;
+  const double x[4] = {1, 2, 3, 4}, u[1] = {5};
+  double r[5], rt[4];
+  model.stage_residual(x, u, kNoParameters, r);
+  model.terminal_residual(x, kNoParameters, rt);
+  EXPECT_EQ((std::array<double, 5>{r[0], r[1], r[2], r[3], r[4]}),
+            (std::array<double, 5>{1, 2, 3, 4, 5}));
+  EXPECT_EQ((std::array<double, 4>{rt[0], rt[1], rt[2], rt[3]}),
+            (std::array<double, 4>{1, 2, 3, 4}));
+  EXPECT_EQ(model.stage_weights(), (std::array<double, 5>{2e3, 2e3, 2e-2, 2e-2, 2e-2}));
+  EXPECT_EQ(model.terminal_weights(), (std::array<double, 4>{2e3, 2e3, 2e-2, 2e-2}));
+  const auto b = model.bounds();
+  EXPECT_EQ(b.u_lower[0], -80.0);
+  EXPECT_EQ(b.u_upper[0], 80.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// HangingChain
+
+static_assert(HangingChain<1>::name == "hanging_chain_1");
+static_assert(HangingChain<3>::name == "hanging_chain_3");
+static_assert(HangingChain<8>::name == "hanging_chain_8");
+static_assert(HangingChain<3>::nx == 18 && HangingChain<3>::np == 18 && HangingChain<3>::nr == 21 &&
+              HangingChain<3>::nr_terminal == 18);
+
+// x_ref is the chain's rest shape, so at x_ref with zero velocity and u = 0 nothing moves.
+// Positions of points 1..3 copied from /work/shared/data/chain_acados.json, points."3".x_ref
+// (7 significant digits; the residual acceleration measured there is 5.3e-6 m/s²).
+TEST(HangingChain, RestShapeOfThreeMassesIsAnEquilibrium) {
+  const HangingChain<3> model;
+  const double positions[3][3] = {{0.3322328, -1.221933e-19, -0.2503833},
+                                  {0.6704168, -2.465754e-19, -0.1798694},
+                                  {0.9977296, -3.669591e-19, 0.2033002}};
+  std::array<double, 18> x{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) x[static_cast<std::size_t>(6 * i + j)] = positions[i][j];
+  const double u[3] = {0, 0, 0};
+  double xdot[18];
+  model.dynamics(x.data(), u, x.data(), xdot);
+  for (int i = 0; i < 18; ++i) EXPECT_NEAR(xdot[i], 0.0, 1e-5) << "xdot[" << i << "]";
+}
+
+TEST(HangingChain, SingleMassIsTheActuatedPoint) {
+  const HangingChain<1> model;
+  std::mt19937 rng(6);
+  const Point<HangingChain<1>> pt = random_point(model, rng);
+  double xdot[6];
+  model.dynamics(pt.x.data(), pt.u.data(), pt.p.data(), xdot);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_EQ(xdot[j], pt.x[3 + j]);
+    EXPECT_EQ(xdot[3 + j], pt.u[j]);
+  }
+}
+
+// Newton's third law: the springs' internal forces cancel, so the free masses' momentum
+// changes by the pull of the first spring (at the fixed point), the last spring and gravity.
+TEST(HangingChain, SpringForcesAreInternal) {
+  const HangingChain<4> model;
+  std::mt19937 rng(7);
+  const Point<HangingChain<4>> pt = random_point(model, rng);
+  double xdot[24];
+  model.dynamics(pt.x.data(), pt.u.data(), pt.p.data(), xdot);
+  auto spring = [&](int i, int j) {  // F_i, component j; p_0 = origin
+    double d[3], len = 0;
+    for (int k = 0; k < 3; ++k) {
+      d[k] = pt.x[6 * (i - 1) + k] - (i == 1 ? 0.0 : pt.x[6 * (i - 2) + k]);
+      len += d[k] * d[k];
+    }
+    return model.spring_stiffness * (1 - model.rest_length / std::sqrt(len)) * d[j];
+  };
+  for (int j = 0; j < 3; ++j) {
+    double momentum_rate = 0;
+    for (int i = 0; i < 3; ++i) momentum_rate += model.mass * xdot[6 * i + 3 + j];
+    const double expected = spring(4, j) - spring(1, j) - (j == 2 ? 3 * model.mass * 9.81 : 0);
+    EXPECT_NEAR(momentum_rate, expected, 1e-12);
+  }
+}
+
+TEST(HangingChain, ResidualsWeightsAndBounds) {
+  const HangingChain<2> model;
+  std::mt19937 rng(8);
+  const Point<HangingChain<2>> pt = random_point(model, rng);
+  double r[15], rt[12];
+  model.stage_residual(pt.x.data(), pt.u.data(), pt.p.data(), r);
+  model.terminal_residual(pt.x.data(), pt.p.data(), rt);
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_EQ(r[i], pt.x[i] - pt.p[i]);
+    EXPECT_EQ(rt[i], r[i]);
+  }
+  for (int j = 0; j < 3; ++j) EXPECT_EQ(r[12 + j], pt.u[j]);
+  const auto w = model.stage_weights();
+  for (int i = 0; i < 15; ++i) EXPECT_EQ(w[i], i < 12 ? 0.01 : 1.0);
+  for (double v : model.terminal_weights()) EXPECT_EQ(v, 0.01);
+
+  const auto b = model.bounds();
+  for (int i = 0; i < 12; ++i) {
+    const bool wall = i % 6 == 1;  // y position of a point
+    EXPECT_EQ(b.x_lower[i], wall ? -0.01 : -ocp::kInfinity) << i;
+    EXPECT_EQ(b.x_upper[i], ocp::kInfinity) << i;
+  }
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_EQ(b.u_lower[j], -10.0);
+    EXPECT_EQ(b.u_upper[j], 10.0);
+  }
+}
+
+}  // namespace
+}  // namespace stride::models

@@ -18,66 +18,10 @@
 #include "models/hanging_chain.hpp"
 #include "models/jerk_point_mass.hpp"
 #include "models/point_mass_3d.hpp"
+#include "model_samples.hpp"
 
 namespace stride::models {
 namespace {
-
-template <class M>
-struct Point {
-  std::array<double, M::nx> x{};
-  std::array<double, M::nu> u{};
-  std::array<double, M::np> p{};
-};
-
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
-// ---------------------------------------------------------------------------------------------
-// Random evaluation points, away from each model's singularities.
-
-Point<JerkPointMass> random_point(const JerkPointMass&, std::mt19937& rng) {
-  Point<JerkPointMass> pt;
-  for (double& v : pt.x) v = uniform(rng, -1, 1);
-  for (double& v : pt.u) v = uniform(rng, -10, 10);
-  for (double& v : pt.p) v = uniform(rng, -1, 1);
-  return pt;
-}
-
-Point<PointMass3d> random_point(const PointMass3d&, std::mt19937& rng) {
-  Point<PointMass3d> pt;
-  pt.x = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, 0.8, 1.1),
-          uniform(rng, -1, 1),     uniform(rng, -1, 1),     uniform(rng, -1, 1)};
-  for (double& f : pt.u) f = uniform(rng, 0, 600);
-  pt.p = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.05, 0.1)};
-  for (int k = 0; k < 4; ++k) pt.p[3 + k] = uniform(rng, 0, 600);
-  return pt;
-}
-
-Point<CartPole> random_point(const CartPole&, std::mt19937& rng) {
-  Point<CartPole> pt;
-  pt.x = {uniform(rng, -2, 2), uniform(rng, -std::numbers::pi, std::numbers::pi),
-          uniform(rng, -3, 3), uniform(rng, -5, 5)};
-  pt.u = {uniform(rng, -80, 80)};
-  return pt;
-}
-
-// Chain points 0.05–0.15 m apart, so no spring has length near zero.
-template <int NMF>
-Point<HangingChain<NMF>> random_point(const HangingChain<NMF>&, std::mt19937& rng) {
-  Point<HangingChain<NMF>> pt;
-  double pos[3] = {0, 0, 0};
-  for (int i = 0; i < NMF; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      pos[j] += (rng() % 2 ? 1 : -1) * uniform(rng, 0.05, 0.15) / std::sqrt(3.0);
-      pt.x[6 * i + j] = pos[j];
-      pt.x[6 * i + 3 + j] = uniform(rng, -1, 1);
-    }
-  }
-  for (double& v : pt.u) v = uniform(rng, -10, 10);
-  for (double& v : pt.p) v = uniform(rng, -1, 1);
-  return pt;
-}
 
 // ---------------------------------------------------------------------------------------------
 // The four model functions as one shape, f(x, u, p, out), for the generic checks below.

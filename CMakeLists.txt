@@ -33,3 +33,6 @@ add_subdirectory(apps)
 
 enable_testing()
 add_subdirectory(tests)
+if(STRIDE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

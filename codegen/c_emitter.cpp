@@ -62,10 +62,11 @@ class FunctionWriter {
     for (const auto& out : f_.outputs())
       os << " " << out.name << "[" << out.sparsity.rows << "x" << out.sparsity.cols << ", nnz "
          << out.sparsity.nnz() << "]";
-    os << "; " << tape_.instructions().size() << " operations */\n";
+    os << "; " << tape_.instructions().size() - 1 << " operations */\n";
     os << "void " << symbol_ << "(const double* const* arg, double* const* res, double* w) {\n";
     os << "  (void)arg;\n  (void)res;\n  (void)w;\n";
     for (const Instruction& in : tape_.instructions()) {
+      if (in.op == Op::Return) break;
       const std::string d = operand(in.dst), a = operand(in.a);
       const std::string b = arity(in.op) >= 2 ? operand(in.b) : "";
       os << "  " << d << " = ";
@@ -81,6 +82,9 @@ class FunctionWriter {
         case Op::Eq: os << "(" << a << " == " << b << ") ? 1.0 : 0.0"; break;
         case Op::Ne: os << "(" << a << " != " << b << ") ? 1.0 : 0.0"; break;
         case Op::IfElse: os << "(" << a << " != 0.0) ? " << b << " : " << operand(in.c); break;
+        case Op::MulAdd: os << a << " * " << b << " + " << operand(in.c); break;
+        case Op::MulSub: os << a << " * " << b << " - " << operand(in.c); break;
+        case Op::MulRsub: os << operand(in.c) << " - " << a << " * " << b; break;
         default:
           os << op_name(in.op) << "(" << a;
           if (arity(in.op) == 2) os << ", " << b;

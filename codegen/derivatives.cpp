@@ -100,6 +100,9 @@ std::vector<NodeId> forward_tangents(Graph& g, const std::vector<NodeId>& output
       const Selection s = selection(g, n);
       const NodeId t1 = t(s.first), t2 = t(s.second);
       if (t1 >= 0 || t2 >= 0) result = g.if_else(s.condition, or_zero(g, t1), or_zero(g, t2));
+    } else if (n.op == Op::Mul && n.a == n.b) {  // d(a²) = (2a) da: one product, not two
+      const NodeId ta = t(n.a);
+      if (ta >= 0) result = g.binary(Op::Mul, g.binary(Op::Mul, g.constant(2.0), n.a), ta);
     } else {
       const NodeId operands[2] = {n.a, n.b};
       for (int k = 0; k < arity(n.op); ++k) {
@@ -139,6 +142,10 @@ std::vector<NodeId> reverse_adjoints(Graph& g,
       const Selection s = selection(g, n);
       accumulate(s.first, g.if_else(s.condition, bar, g.zero()));
       accumulate(s.second, g.if_else(s.condition, g.zero(), bar));
+      continue;
+    }
+    if (n.op == Op::Mul && n.a == n.b) {  // d(a²) = (2a) da
+      accumulate(n.a, g.binary(Op::Mul, g.binary(Op::Mul, g.constant(2.0), n.a), bar));
       continue;
     }
     const NodeId operands[2] = {n.a, n.b};

@@ -10,10 +10,14 @@ namespace stride::codegen {
 int arity(Op op) {
   switch (op) {
     case Op::Constant:
-    case Op::Input: return 0;
+    case Op::Input:
+    case Op::Return: return 0;
     case Op::Neg: case Op::Sin: case Op::Cos: case Op::Tan: case Op::Exp: case Op::Log:
     case Op::Sqrt: case Op::Tanh: case Op::Fabs: case Op::Sign: return 1;
-    case Op::IfElse: return 3;
+    case Op::IfElse:
+    case Op::MulAdd:
+    case Op::MulSub:
+    case Op::MulRsub: return 3;
     default: return 2;
   }
 }
@@ -45,6 +49,10 @@ const char* op_name(Op op) {
     case Op::Eq: return "eq";
     case Op::Ne: return "ne";
     case Op::IfElse: return "if_else";
+    case Op::MulAdd: return "mul_add";
+    case Op::MulSub: return "mul_sub";
+    case Op::MulRsub: return "mul_rsub";
+    case Op::Return: return "return";
   }
   return "?";
 }
@@ -79,8 +87,12 @@ double evaluate_op(Op op, double a, double b, double c) {
     case Op::Eq: return a == b ? 1.0 : 0.0;
     case Op::Ne: return a != b ? 1.0 : 0.0;
     case Op::IfElse: return a != 0.0 ? b : c;
+    case Op::MulAdd: return a * b + c;
+    case Op::MulSub: return a * b - c;
+    case Op::MulRsub: return c - a * b;
     case Op::Constant:
-    case Op::Input: break;
+    case Op::Input:
+    case Op::Return: break;
   }
   throw std::logic_error("codegen::evaluate_op: not an operation");
 }
@@ -201,6 +213,8 @@ NodeId Graph::if_else(NodeId condition, NodeId if_true, NodeId if_false) {
 }
 
 NodeId Graph::apply(Op op, NodeId a, NodeId b, NodeId c) {
+  if (op == Op::MulAdd || op == Op::MulSub || op == Op::MulRsub || op == Op::Return)
+    throw std::logic_error("codegen::Graph: fused operations are not graph nodes");
   switch (arity(op)) {
     case 1: return unary(op, a);
     case 2: return binary(op, a, b);

@@ -22,6 +22,11 @@ enum class Op : std::uint8_t {
   Add, Sub, Mul, Div, Pow, Atan2, Fmin, Fmax, Lt, Le, Eq, Ne,
   // ternary
   IfElse,  // a != 0 ? b : c
+  // Fused operations of the interpreter tape and the C emitter only, never graph nodes.
+  MulAdd,   // a * b + c
+  MulSub,   // a * b - c
+  MulRsub,  // c - a * b
+  Return,   // end of a tape
 };
 
 int arity(Op op);

@@ -103,7 +103,8 @@ TEST(Tape, RegistersAreReused) {
   for (int k = 0; k < 200; ++k) s = sin(s) + 0.5 * s;  // a long chain: few live values
   const Function f = t.function("chain", {{"y", {s}}});
   const Tape tape(f);
-  EXPECT_EQ(tape.instructions().size(), 600u);
+  // Per step: sin, and 0.5 * s fused into the sum (mul_add); then the final Return.
+  EXPECT_EQ(tape.instructions().size(), 401u);
   EXPECT_LE(tape.work_size() - tape.temporary_offset(), 3);
   double y = 0.1;
   for (int k = 0; k < 200; ++k) y = std::sin(y) + 0.5 * y;

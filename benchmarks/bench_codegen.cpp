@@ -1,0 +1,172 @@
+// Cost of "dynamics + Jacobian" for the 3D point mass and the hanging chain, four ways:
+// generated C (build time), the interpreter (Tape), dual numbers (Dual<nx+nu>) over the same
+// templated function, and forward finite differences (nx+nu+1 double evaluations).
+// Each is reported as a median over repetitions; the table at the end gives, per model, the
+// ratios against generated code, all measured in this process.
+//   build/benchmarks/bench_codegen [--benchmark_repetitions=N]
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "codegen/dual.hpp"
+#include "codegen/tape.hpp"
+#include "models/generated.hpp"
+#include "models/registry.hpp"
+#include "ocp/model_functions.hpp"
+
+namespace {
+
+using namespace stride;
+
+// A physically sensible evaluation point: CoM 1 m above the foot, chain spread along x.
+template <class M>
+struct Point {
+  std::vector<double> x, u, p;
+  Point() : x(M::nx), u(M::nu), p(M::np) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> uni(-0.1, 0.1);
+    for (double& v : x) v = uni(rng);
+    for (double& v : u) v = 100 + 100 * uni(rng);
+    for (double& v : p) v = uni(rng);
+    if constexpr (M::nx == 6 && M::nu == 4) x[2] = 1.0;  // point_mass_3d: CoM height
+    if constexpr (M::nx % 6 == 0 && M::nu == 3)
+      for (int i = 0; i < M::nx / 6; ++i) x[static_cast<std::size_t>(6 * i)] += 0.1 * (i + 1);
+  }
+};
+
+template <class M>
+codegen::Function dynamics_jacobian() {
+  for (auto& f : ocp::model_functions(M{}))
+    if (f.name() == "dynamics_jacobian") return f;
+  throw std::logic_error("no dynamics_jacobian");
+}
+
+template <class M>
+void Generated(benchmark::State& state) {
+  const Point<M> pt;
+  const auto f = models::generated_function(M::name, "dynamics_jacobian");
+  std::vector<double> xdot(M::nx), jac(static_cast<std::size_t>(f.output_sparsity()[1].nnz()));
+  std::vector<double> work(static_cast<std::size_t>(f.work_size()));
+  const double* arg[] = {pt.x.data(), pt.u.data(), pt.p.data()};
+  double* res[] = {xdot.data(), jac.data()};
+  for (auto _ : state) {
+    f.eval(arg, res, work.data());
+    benchmark::DoNotOptimize(jac.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+template <class M>
+void Interpreter(benchmark::State& state) {
+  const Point<M> pt;
+  const codegen::Tape tape(dynamics_jacobian<M>());
+  std::vector<double> xdot(M::nx), jac(static_cast<std::size_t>(tape.output_sparsity()[1].nnz()));
+  std::vector<double> work(static_cast<std::size_t>(tape.work_size()));
+  const double* arg[] = {pt.x.data(), pt.u.data(), pt.p.data()};
+  double* res[] = {xdot.data(), jac.data()};
+  for (auto _ : state) {
+    tape.eval(arg, res, work.data());
+    benchmark::DoNotOptimize(jac.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+template <class M>
+void DualNumbers(benchmark::State& state) {
+  constexpr int n = M::nx + M::nu;
+  using D = codegen::Dual<n>;
+  const Point<M> pt;
+  const M model;
+  std::vector<D> x(M::nx), u(M::nu), p(pt.p.begin(), pt.p.end()), xdot(M::nx);
+  std::vector<double> jac(static_cast<std::size_t>(M::nx * n));
+  for (auto _ : state) {
+    for (int i = 0; i < M::nx; ++i) x[static_cast<std::size_t>(i)] = D::variable(pt.x[static_cast<std::size_t>(i)], i);
+    for (int i = 0; i < M::nu; ++i) u[static_cast<std::size_t>(i)] = D::variable(pt.u[static_cast<std::size_t>(i)], M::nx + i);
+    model.dynamics(x.data(), u.data(), p.data(), xdot.data());
+    for (int i = 0; i < M::nx; ++i)
+      for (int j = 0; j < n; ++j) jac[static_cast<std::size_t>(i * n + j)] = xdot[static_cast<std::size_t>(i)].d[static_cast<std::size_t>(j)];
+    benchmark::DoNotOptimize(jac.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+template <class M>
+void FiniteDifferences(benchmark::State& state) {
+  constexpr int n = M::nx + M::nu;
+  const Point<M> pt;
+  const M model;
+  std::vector<double> z(pt.x), xdot(M::nx), shifted(M::nx), jac(static_cast<std::size_t>(M::nx * n));
+  z.insert(z.end(), pt.u.begin(), pt.u.end());
+  const double h = 1e-7;
+  for (auto _ : state) {
+    model.dynamics(z.data(), z.data() + M::nx, pt.p.data(), xdot.data());
+    for (int j = 0; j < n; ++j) {
+      const double saved = z[static_cast<std::size_t>(j)];
+      z[static_cast<std::size_t>(j)] += h;
+      model.dynamics(z.data(), z.data() + M::nx, pt.p.data(), shifted.data());
+      z[static_cast<std::size_t>(j)] = saved;
+      for (int i = 0; i < M::nx; ++i) jac[static_cast<std::size_t>(i * n + j)] = (shifted[static_cast<std::size_t>(i)] - xdot[static_cast<std::size_t>(i)]) / h;
+    }
+    benchmark::DoNotOptimize(jac.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+#define STRIDE_CODEGEN_BENCHMARKS(M, label)                              \
+  BENCHMARK(Generated<M>)->Name(label "/generated");                     \
+  BENCHMARK(Interpreter<M>)->Name(label "/interpreter");                 \
+  BENCHMARK(DualNumbers<M>)->Name(label "/dual");                        \
+  BENCHMARK(FiniteDifferences<M>)->Name(label "/finite_differences");
+
+STRIDE_CODEGEN_BENCHMARKS(models::PointMass3d, "point_mass_3d")
+STRIDE_CODEGEN_BENCHMARKS(models::HangingChain<3>, "hanging_chain_3")
+STRIDE_CODEGEN_BENCHMARKS(models::HangingChain<8>, "hanging_chain_8")
+
+// Collects the median (or, without repetitions, the single) time of every benchmark.
+class MedianCollector : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+      if (median || (run.run_type == Run::RT_Iteration && !medians_.count(run.run_name.str())))
+        medians_[run.run_name.str()] = run.GetAdjustedRealTime();
+    }
+  }
+  const std::map<std::string, double>& medians() const { return medians_; }
+
+ private:
+  std::map<std::string, double> medians_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<char*> args(argv, argv + argc);
+  std::string repetitions = "--benchmark_repetitions=5";
+  bool has_repetitions = false;
+  for (char* a : args) has_repetitions |= std::string(a).starts_with("--benchmark_repetitions");
+  if (!has_repetitions) args.push_back(repetitions.data());
+  int count = static_cast<int>(args.size());
+  benchmark::Initialize(&count, args.data());
+  MedianCollector reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  std::printf("\n%-18s %14s %14s %14s %14s   %s\n", "model (ns)", "generated", "interpreter", "dual",
+              "finite diff", "dual/generated  interpreter/generated");
+  for (const char* model : {"point_mass_3d", "hanging_chain_3", "hanging_chain_8"}) {
+    auto t = [&](const char* how) {
+      const auto it = reporter.medians().find(std::string(model) + "/" + how);
+      return it == reporter.medians().end() ? 0.0 : it->second;
+    };
+    const double g = t("generated");
+    if (g <= 0) continue;
+    std::printf("%-18s %14.1f %14.1f %14.1f %14.1f   %8.1fx %16.1fx\n", model, g, t("interpreter"),
+                t("dual"), t("finite_differences"), t("dual") / g, t("interpreter") / g);
+  }
+  benchmark::Shutdown();
+  return 0;
+}

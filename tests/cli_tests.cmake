@@ -30,3 +30,11 @@ foreach(case missing_dynamics:dynamics double_only_residual:stage_residual)
             ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${file}.cpp)
 endforeach()
+
+# `stride codegen --model NAME --out DIR` writes C that compiles alone.
+set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli-codegen)
+add_test(NAME cli.codegen_writes_model
+  COMMAND ${expect} 0 "wrote .*/point_mass_3d.c" $<TARGET_FILE:stride> codegen --model point_mass_3d --out ${cli_out})
+add_test(NAME cli.codegen_output_compiles
+  COMMAND ${CMAKE_C_COMPILER} -std=c99 -Wall -Wextra -Werror -c ${cli_out}/point_mass_3d.c -o ${cli_out}/point_mass_3d.o)
+set_tests_properties(cli.codegen_output_compiles PROPERTIES DEPENDS cli.codegen_writes_model)

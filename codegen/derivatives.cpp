@@ -224,7 +224,6 @@ std::vector<Entry> jacobian_entries(Graph& g, const Function::Output& out,
 Function jacobian(const Function& f, int output, const std::vector<int>& wrt,
                   const std::string& name, AdMode mode) {
   const Function::Output& out = column_output(f, output);
-  TraceScope scope(f.graph());
   const std::vector<NodeId> vars = input_nodes(f, wrt);
   const std::vector<Entry> entries = jacobian_entries(f.graph(), out, vars, mode);
   return Function(name, f.shared_graph(), f.inputs(),

@@ -28,8 +28,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_subdirectory(codegen)
 add_subdirectory(ocp)
-add_subdirectory(models)
 add_subdirectory(integrators)
+add_subdirectory(models)
 add_subdirectory(apps)
 
 enable_testing()

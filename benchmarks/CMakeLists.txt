@@ -9,3 +9,12 @@ set_target_properties(bench_codegen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJEC
 # A smoke run in the test suite: the binary works (no timing is asserted in tests).
 add_test(NAME benchmarks.codegen_smoke
   COMMAND bench_codegen --benchmark_min_time=0.001 --benchmark_repetitions=1)
+
+# bench_integrators: one stage with sensitivities, ERK4 vs CVODES vs exact LTI.
+add_executable(bench_integrators bench_integrators.cpp)
+target_link_libraries(bench_integrators PRIVATE stride_integrators stride_models benchmark::benchmark)
+set_target_properties(bench_integrators PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+add_test(NAME benchmarks.integrators_smoke
+  COMMAND bench_integrators --benchmark_min_time=0.001 --benchmark_repetitions=1)
+set_tests_properties(benchmarks.integrators_smoke PROPERTIES
+  ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache")

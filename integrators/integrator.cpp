@@ -22,9 +22,10 @@ std::string value_text(double v) { return std::isnan(v) ? "NaN" : (v > 0 ? "inf"
 
 void Integrator::integrate(int stage, double h, const double* x, const double* u, const double* p,
                            double* x_next, const Sensitivities* sensitivities) {
-  const std::string who = std::string(name()) + " on " + model_name_;
+  // Built only on an error path: the checks themselves allocate nothing.
+  auto who = [this] { return std::string(name()) + " on " + model_name_; };
   if (!std::isfinite(h) || h <= 0)
-    throw IntegrationError(stage, who + ": step h = " + std::to_string(h) + " must be positive and finite");
+    throw IntegrationError(stage, who() + ": step h = " + std::to_string(h) + " must be positive and finite");
   const struct {
     const char* label;
     const double* v;
@@ -32,10 +33,10 @@ void Integrator::integrate(int stage, double h, const double* x, const double* u
   } inputs[] = {{"x", x, nx_}, {"u", u, nu_}, {"p", p, np_}};
   for (const auto& in : inputs)
     if (const int i = first_non_finite(in.v, in.n); i >= 0)
-      throw IntegrationError(stage, who + ": input " + in.label + "[" + std::to_string(i) + "] is " + value_text(in.v[i]));
+      throw IntegrationError(stage, who() + ": input " + in.label + "[" + std::to_string(i) + "] is " + value_text(in.v[i]));
   step(stage, h, x, u, p, x_next, sensitivities);
   if (const int i = first_non_finite(x_next, nx_); i >= 0)
-    throw IntegrationError(stage, who + ": the state became non-finite (x_next[" + std::to_string(i) + "] = " +
+    throw IntegrationError(stage, who() + ": the state became non-finite (x_next[" + std::to_string(i) + "] = " +
                                       value_text(x_next[i]) + "); the model's dynamics returned NaN or inf");
   if (sensitivities) {
     const struct {
@@ -46,7 +47,7 @@ void Integrator::integrate(int stage, double h, const double* x, const double* u
     for (const auto& o : outs)
       if (o.m)
         if (const int i = first_non_finite(o.m, o.n); i >= 0)
-          throw IntegrationError(stage, who + ": sensitivity " + o.label + " entry " + std::to_string(i) + " is " + value_text(o.m[i]));
+          throw IntegrationError(stage, who() + ": sensitivity " + o.label + " entry " + std::to_string(i) + " is " + value_text(o.m[i]));
   }
 }
 

@@ -1,7 +1,7 @@
 # stride_models: the shipped models and their registry.
 add_library(stride_models STATIC registry.cpp)
 target_include_directories(stride_models PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(stride_models PUBLIC stride_ocp)
+target_link_libraries(stride_models PUBLIC stride_ocp stride_integrators)
 
 # Build-time code generation: stride-modelgen writes every shipped model's C into the build
 # tree, compiled into stride_generated. Keep this list equal to models/registry.cpp (the

@@ -22,6 +22,8 @@ struct JerkPointMass {
   // r = (ċ − v_ref [2], jerk [2], z − foot [2]); terminal r = ċ − v_ref [2].
   static constexpr int nr = 6, nr_terminal = 2;
   static constexpr int nh = 2;  // CoP relative to the foot centre, z − foot [2]
+  // ẋ = A x + B u: integrators/exact_lti.hpp discretises it exactly, (2.35)/(2.38).
+  static constexpr bool linear_time_invariant = true;
 
   double com_height = 0.814;  // h [m]
   double gravity = 9.81;      // g [m/s²], positive magnitude

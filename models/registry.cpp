@@ -3,16 +3,28 @@
 #include <stdexcept>
 
 #include "codegen/c_emitter.hpp"
+#include "integrators/erk.hpp"
 #include "ocp/model_functions.hpp"
 
 namespace stride::models {
 
 namespace {
 
+// The model's functions (ocp/model_functions.hpp) and one RK4 step F(x, u, p; h) with its
+// Jacobian w.r.t. (x, u, p) (integrators/erk.hpp).
+template <class M>
+std::vector<codegen::Function> shipped_functions() {
+  std::vector<codegen::Function> fs = ocp::model_functions(M{});
+  const codegen::Function step = integrators::erk_map(M{}, integrators::ButcherTable::rk4(), 1, "rk4_step");
+  fs.push_back(step);
+  fs.push_back(codegen::jacobian(step, 0, {0, 1, 2}, "rk4_step_jacobian"));
+  return fs;
+}
+
 template <class M>
 ShippedModel entry(std::string description) {
   return {std::string(M::name), std::move(description), M::nx, M::nu, M::np, M::nr,
-          M::nr_terminal, M::nh, [] { return ocp::model_functions(M{}); }};
+          M::nr_terminal, M::nh, shipped_functions<M>};
 }
 
 template <int... NMF>

@@ -25,7 +25,8 @@ struct ShippedModel {
   std::string name;
   std::string description;
   int nx, nu, np, nr, nr_terminal, nh;
-  std::function<std::vector<codegen::Function>()> functions;  // traced with default constants
+  /// ocp::model_functions plus rk4_step and rk4_step_jacobian, traced with default constants.
+  std::function<std::vector<codegen::Function>()> functions;
 };
 
 const std::vector<ShippedModel>& shipped_models();

@@ -68,6 +68,7 @@ struct Arguments {
       else if (in.name == "weights") args.push_back(terminal ? terminal_weights : stage_weights);
       else if (in.name == "sigma") args.push_back({sigma});
       else if (in.name == "lambda") args.push_back(dynamics ? lambda_dynamics : lambda_path);
+      else if (in.name == "h") args.push_back({0.05});
       else ADD_FAILURE() << "unexpected input " << in.name << " of " << f.name();
     }
     return args;
@@ -77,7 +78,7 @@ struct Arguments {
 // Model functions, traced once per model type, and their JIT build.
 template <class M>
 struct Traced {
-  std::vector<Function> functions = ocp::model_functions(M{});
+  std::vector<Function> functions = find_shipped_model(M::name).functions();
   codegen::JitResult jit = codegen::jit_compile(functions);
   const Function& get(const std::string& name) const {
     for (const Function& f : functions)

@@ -1,0 +1,115 @@
+// Cost of one stage x⁺ = F(x, u, p; h) *with* sensitivities A, B, P, per integrator:
+// ERK4 with 2 substeps (traced map, JIT-compiled), CVODES (BDF, rtol = atol = 1e-8, generated
+// Jacobians) and, for the LTI jerk model, the exact discretisation. Medians over repetitions,
+// and ratios against ERK4 measured in the same process.
+//   build/benchmarks/bench_integrators [--benchmark_repetitions=N]
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "integrators/factory.hpp"
+#include "models/cart_pole.hpp"
+#include "models/hanging_chain.hpp"
+#include "models/jerk_point_mass.hpp"
+#include "models/point_mass_3d.hpp"
+
+namespace {
+
+using namespace stride;
+
+constexpr double kStage = 0.1;  // h [s]
+
+// A physically sensible point: CoM 1 m above the foot, forces near the weight, chain spread.
+template <class M>
+struct Point {
+  std::vector<double> x, u, p;
+  Point() : x(M::nx), u(M::nu), p(M::np) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> uni(-0.1, 0.1);
+    for (double& v : x) v = uni(rng);
+    for (double& v : u) v = uni(rng);
+    for (double& v : p) v = uni(rng);
+    if constexpr (std::is_same_v<M, models::PointMass3d>) {
+      x[2] = 1.0;
+      for (double& f : u) f = 120.0 + 100 * uni(rng);
+    }
+    if constexpr (M::nu == 3)  // the chain
+      for (int i = 0; i < M::nx / 6; ++i) x[static_cast<std::size_t>(6 * i)] += 0.1 * (i + 1);
+  }
+};
+
+template <class M>
+void Stage(benchmark::State& state, const char* method) {
+  const M model;
+  const Point<M> pt;
+  integrators::IntegratorOptions options;
+  options.erk.substeps = 2;
+  options.cvodes.relative_tolerance = options.cvodes.absolute_tolerance = 1e-8;
+  auto integrator = integrators::make_integrator(method, model, options);
+  std::vector<double> next(M::nx), A(M::nx * M::nx), B(M::nx * M::nu), P(M::nx * M::np);
+  const integrators::Sensitivities s{A.data(), B.data(), P.data()};
+  for (auto _ : state) {
+    integrator->integrate(0, kStage, pt.x.data(), pt.u.data(), pt.p.data(), next.data(), &s);
+    benchmark::DoNotOptimize(A.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void register_stages() {
+  auto add = [](const std::string& model, void (*fn)(benchmark::State&, const char*), const char* method) {
+    benchmark::RegisterBenchmark((model + "/" + method).c_str(), fn, method)->Unit(benchmark::kMicrosecond);
+  };
+  for (const char* method : {"erk", "cvodes"}) {
+    add("point_mass_3d", Stage<models::PointMass3d>, method);
+    add("hanging_chain_3", Stage<models::HangingChain<3>>, method);
+    add("hanging_chain_5", Stage<models::HangingChain<5>>, method);
+  }
+  for (const char* method : {"erk", "cvodes", "exact-lti"}) add("jerk_point_mass", Stage<models::JerkPointMass>, method);
+}
+
+class MedianCollector : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+      if (median || (run.run_type == Run::RT_Iteration && !medians_.count(run.run_name.str())))
+        medians_[run.run_name.str()] = run.GetAdjustedRealTime();
+    }
+  }
+  std::map<std::string, double> medians_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<char*> args(argv, argv + argc);
+  std::string repetitions = "--benchmark_repetitions=5";
+  bool has_repetitions = false;
+  for (char* a : args) has_repetitions |= std::string(a).starts_with("--benchmark_repetitions");
+  if (!has_repetitions) args.push_back(repetitions.data());
+  int count = static_cast<int>(args.size());
+  register_stages();
+  benchmark::Initialize(&count, args.data());
+  MedianCollector reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  std::printf("\none stage with sensitivities, median µs (ratio to erk4 x2)\n%-18s %16s %16s %16s\n",
+              "model", "erk4 x2", "cvodes", "exact-lti");
+  for (const char* model : {"point_mass_3d", "hanging_chain_3", "hanging_chain_5", "jerk_point_mass"}) {
+    auto t = [&](const char* method) {
+      const auto it = reporter.medians_.find(std::string(model) + "/" + method);
+      return it == reporter.medians_.end() ? 0.0 : it->second;
+    };
+    const double erk = t("erk");
+    if (erk <= 0) continue;
+    std::printf("%-18s %16.3f %9.3f (%4.0fx)", model, erk, t("cvodes"), t("cvodes") / erk);
+    if (t("exact-lti") > 0) std::printf(" %9.3f (%4.2fx)", t("exact-lti"), t("exact-lti") / erk);
+    std::printf("\n");
+  }
+  benchmark::Shutdown();
+  return 0;
+}

@@ -6,6 +6,8 @@
 //   build/benchmarks/bench_codegen [--benchmark_repetitions=N]
 #include <benchmark/benchmark.h>
 
+#include "median_reporter.hpp"
+
 #include <cstdio>
 #include <map>
 #include <random>
@@ -126,41 +128,16 @@ STRIDE_CODEGEN_BENCHMARKS(models::PointMass3d, "point_mass_3d")
 STRIDE_CODEGEN_BENCHMARKS(models::HangingChain<3>, "hanging_chain_3")
 STRIDE_CODEGEN_BENCHMARKS(models::HangingChain<8>, "hanging_chain_8")
 
-// Collects the median (or, without repetitions, the single) time of every benchmark.
-class MedianCollector : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
-      if (median || (run.run_type == Run::RT_Iteration && !medians_.count(run.run_name.str())))
-        medians_[run.run_name.str()] = run.GetAdjustedRealTime();
-    }
-  }
-  const std::map<std::string, double>& medians() const { return medians_; }
-
- private:
-  std::map<std::string, double> medians_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> args(argv, argv + argc);
-  std::string repetitions = "--benchmark_repetitions=5";
-  bool has_repetitions = false;
-  for (char* a : args) has_repetitions |= std::string(a).starts_with("--benchmark_repetitions");
-  if (!has_repetitions) args.push_back(repetitions.data());
-  int count = static_cast<int>(args.size());
-  benchmark::Initialize(&count, args.data());
-  MedianCollector reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
+  bench::MedianCollector reporter;
+  bench::run_benchmarks(argc, argv, reporter);
   std::printf("\n%-18s %14s %14s %14s %14s   %s\n", "model (ns)", "generated", "interpreter", "dual",
               "finite diff", "dual/generated  interpreter/generated");
   for (const char* model : {"point_mass_3d", "hanging_chain_3", "hanging_chain_8"}) {
     auto t = [&](const char* how) {
-      const auto it = reporter.medians().find(std::string(model) + "/" + how);
-      return it == reporter.medians().end() ? 0.0 : it->second;
+      return reporter.median(std::string(model) + "/" + how);
     };
     const double g = t("generated");
     if (g <= 0) continue;

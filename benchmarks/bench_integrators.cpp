@@ -5,6 +5,8 @@
 //   build/benchmarks/bench_integrators [--benchmark_repetitions=N]
 #include <benchmark/benchmark.h>
 
+#include "median_reporter.hpp"
+
 #include <cstdio>
 #include <map>
 #include <random>
@@ -71,38 +73,17 @@ void register_stages() {
   for (const char* method : {"erk", "cvodes", "exact-lti"}) add("jerk_point_mass", Stage<models::JerkPointMass>, method);
 }
 
-class MedianCollector : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
-      if (median || (run.run_type == Run::RT_Iteration && !medians_.count(run.run_name.str())))
-        medians_[run.run_name.str()] = run.GetAdjustedRealTime();
-    }
-  }
-  std::map<std::string, double> medians_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> args(argv, argv + argc);
-  std::string repetitions = "--benchmark_repetitions=5";
-  bool has_repetitions = false;
-  for (char* a : args) has_repetitions |= std::string(a).starts_with("--benchmark_repetitions");
-  if (!has_repetitions) args.push_back(repetitions.data());
-  int count = static_cast<int>(args.size());
   register_stages();
-  benchmark::Initialize(&count, args.data());
-  MedianCollector reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
+  bench::MedianCollector reporter;
+  bench::run_benchmarks(argc, argv, reporter);
   std::printf("\none stage with sensitivities, median µs (ratio to erk4 x2)\n%-18s %16s %16s %16s\n",
               "model", "erk4 x2", "cvodes", "exact-lti");
   for (const char* model : {"point_mass_3d", "hanging_chain_3", "hanging_chain_5", "jerk_point_mass"}) {
     auto t = [&](const char* method) {
-      const auto it = reporter.medians_.find(std::string(model) + "/" + method);
-      return it == reporter.medians_.end() ? 0.0 : it->second;
+      return reporter.median(std::string(model) + "/" + method);
     };
     const double erk = t("erk");
     if (erk <= 0) continue;

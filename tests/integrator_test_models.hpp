@@ -9,9 +9,9 @@
 namespace stride::models {
 
 /// Shared boilerplate: no residual rows beyond the state, no constraints, no bounds.
-template <int NX, int NU>
+template <int NX, int NU, int NP = 0>
 struct TestModelBase {
-  static constexpr int nx = NX, nu = NU, np = 0, nr = NX, nr_terminal = NX, nh = 0;
+  static constexpr int nx = NX, nu = NU, np = NP, nr = NX, nr_terminal = NX, nh = 0;
   template <class T>
   void stage_residual(const T* x, const T*, const T*, T* r) const {
     for (int i = 0; i < NX; ++i) r[i] = x[i];

@@ -4,6 +4,8 @@
 // central finite differences; sparsity patterns are exactly the structural nonzeros.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <algorithm>
 #include <map>
 #include <memory>
@@ -233,17 +235,7 @@ void expect_structural(const Function& jac, const std::vector<int>& wrt) {
 template <class M>
 class CodegenModel : public ::testing::Test {};
 
-template <class Tuple>
-struct AsGtestTypes;
-template <class... Ts>
-struct AsGtestTypes<std::tuple<Ts...>> {
-  using type = ::testing::Types<Ts...>;
-};
-struct ModelName {
-  template <class M>
-  static std::string GetName(int) { return std::string(M::name); }
-};
-TYPED_TEST_SUITE(CodegenModel, AsGtestTypes<ShippedModelTypes>::type, ModelName);
+TYPED_TEST_SUITE(CodegenModel, testing::ShippedModels, testing::ModelName);
 
 constexpr int kPoints = 3;
 

@@ -4,6 +4,9 @@
 // the method name what went wrong and the stage; re-running a stage is bit-identical.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+#include "integrator_test_models.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -27,24 +30,8 @@ namespace {
 
 using Vector = std::vector<double>;
 
-// Boilerplate of a test model: residual r = x, no constraints, no bounds.
 template <int NX, int NU, int NP>
-struct TestModel {
-  static constexpr int nx = NX, nu = NU, np = NP, nr = NX, nr_terminal = NX, nh = 0;
-  template <class T>
-  void stage_residual(const T* x, const T*, const T*, T* r) const {
-    for (int i = 0; i < NX; ++i) r[i] = x[i];
-  }
-  template <class T>
-  void terminal_residual(const T* x, const T*, T* r) const {
-    for (int i = 0; i < NX; ++i) r[i] = x[i];
-  }
-  template <class T>
-  void path_constraints(const T*, const T*, const T*, T*) const {}
-  ocp::Bounds<NX, NU, 0> bounds() const { return {}; }
-  std::array<double, NX> stage_weights() const { return ocp::Bounds<NX, NU, 0>::template filled<NX>(1.0); }
-  std::array<double, NX> terminal_weights() const { return stage_weights(); }
-};
+using TestModel = models::TestModelBase<NX, NU, NP>;
 
 // The linear inverted pendulum c̈ = ω² (c − z), ω² = g / h_com; x = (c, ċ), u = z (the CoP).
 struct Lipm : TestModel<2, 1, 0> {
@@ -132,14 +119,6 @@ void record(const std::string& key, double value) {
   ::testing::Test::RecordProperty(key, text);
 }
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
 
 // ---------------------------------------------------------------------------------------------
 // Closed forms, with the default rtol = atol = 1e-10. Errors are relative to max(1, |value|),
@@ -196,18 +175,7 @@ TEST(Cvodes, OscillatorOverFivePeriodsMatchesItsClosedFormAndSensitivities) {
 
 template <class M>
 class CvodesModel : public ::testing::Test {};
-template <class Tuple>
-struct AsTypes;
-template <class... Ms>
-struct AsTypes<std::tuple<Ms...>> {
-  using type = ::testing::Types<Ms...>;
-};
-using CvodesModels = AsTypes<models::ShippedModelTypes>::type;
-struct ModelName {
-  template <class M>
-  static std::string GetName(int) { return std::string(M::name); }
-};
-TYPED_TEST_SUITE(CvodesModel, CvodesModels, ModelName);
+TYPED_TEST_SUITE(CvodesModel, testing::ShippedModels, testing::ModelName);
 
 TYPED_TEST(CvodesModel, SensitivitiesMatchCentralDifferencesOfTheMap) {
   using M = TypeParam;
@@ -245,15 +213,15 @@ TYPED_TEST(CvodesModel, SensitivitiesMatchCentralDifferencesOfTheMap) {
 TEST(Cvodes, NonFiniteInputAndBadStepNameTheEntryAndTheStage) {
   Cvodes cvodes = make_cvodes(Lipm{});
   double x[2] = {0.1, std::numeric_limits<double>::quiet_NaN()}, z = 0.0, out[2];
-  EXPECT_EQ(message_of([&] { cvodes.integrate(4, 0.1, x, &z, nullptr, out); }),
+  EXPECT_EQ(testing::message_of([&] { cvodes.integrate(4, 0.1, x, &z, nullptr, out); }),
             "stage 4: cvodes on lipm: input x[1] is NaN");
   x[1] = 0.0;
   z = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(message_of([&] { cvodes.integrate(5, 0.1, x, &z, nullptr, out); }),
+  EXPECT_EQ(testing::message_of([&] { cvodes.integrate(5, 0.1, x, &z, nullptr, out); }),
             "stage 5: cvodes on lipm: input u[0] is inf");
   z = 0.0;
   for (const double h : {0.0, -0.1}) {
-    const std::string m = message_of([&] { cvodes.integrate(6, h, x, &z, nullptr, out); });
+    const std::string m = testing::message_of([&] { cvodes.integrate(6, h, x, &z, nullptr, out); });
     EXPECT_TRUE(m.starts_with("stage 6: cvodes on lipm: step h = ")) << m;
     EXPECT_NE(m.find("must be positive"), std::string::npos) << m;
   }
@@ -284,7 +252,7 @@ TEST(Cvodes, MaxStepsReachedNamesTheFlagTheLimitAndTheStage) {
   Cvodes cvodes = make_cvodes(Oscillator{}, {.max_steps = 3});
   const double x[2] = {1.0, 0.0}, omega = 2 * std::numbers::pi;
   double out[2];
-  const std::string m = message_of([&] { cvodes.integrate(7, 10.0, x, nullptr, &omega, out); });
+  const std::string m = testing::message_of([&] { cvodes.integrate(7, 10.0, x, nullptr, &omega, out); });
   EXPECT_TRUE(m.starts_with("stage 7: cvodes on oscillator: CVode failed with CV_TOO_MUCH_WORK (max_steps = 3 reached) at t = ")) << m;
 }
 

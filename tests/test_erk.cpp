@@ -3,6 +3,8 @@
 // against central finite differences for every shipped model, and the error paths.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -14,14 +16,6 @@
 namespace stride::integrators {
 namespace {
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
 
 // Least-squares slope of log(error) over log(step).
 double slope(const std::vector<double>& steps, const std::vector<double>& errors) {
@@ -112,17 +106,7 @@ double worst_sensitivity_error(Integrator& integrator, const models::Point<M>& p
 
 template <class M>
 class ErkModel : public ::testing::Test {};
-template <class Tuple>
-struct AsGtestTypes;
-template <class... Ts>
-struct AsGtestTypes<std::tuple<Ts...>> {
-  using type = ::testing::Types<Ts...>;
-};
-struct ModelName {
-  template <class M>
-  static std::string GetName(int) { return std::string(M::name); }
-};
-TYPED_TEST_SUITE(ErkModel, AsGtestTypes<models::ShippedModelTypes>::type, ModelName);
+TYPED_TEST_SUITE(ErkModel, testing::ShippedModels, testing::ModelName);
 
 TYPED_TEST(ErkModel, SensitivitiesMatchCentralDifferencesOfTheMap) {
   using M = TypeParam;
@@ -156,13 +140,13 @@ TEST(Erk, BadInputNamesTheStage) {
   std::array<double, 4> x = {0, 1, 0, 0}, next{};
   double u = 0;
   x[2] = std::nan("");
-  EXPECT_NE(message_of([&] { erk->integrate(3, 0.1, x.data(), &u, nullptr, next.data()); }).find("stage 3: erk on cart_pole: input x[2] is NaN"), std::string::npos);
+  EXPECT_NE(testing::message_of([&] { erk->integrate(3, 0.1, x.data(), &u, nullptr, next.data()); }).find("stage 3: erk on cart_pole: input x[2] is NaN"), std::string::npos);
   x[2] = 0;
   u = INFINITY;
-  EXPECT_NE(message_of([&] { erk->integrate(4, 0.1, x.data(), &u, nullptr, next.data()); }).find("stage 4: erk on cart_pole: input u[0] is inf"), std::string::npos);
+  EXPECT_NE(testing::message_of([&] { erk->integrate(4, 0.1, x.data(), &u, nullptr, next.data()); }).find("stage 4: erk on cart_pole: input u[0] is inf"), std::string::npos);
   u = 0;
   for (double h : {0.0, -0.1, std::nan("")})
-    EXPECT_NE(message_of([&] { erk->integrate(5, h, x.data(), &u, nullptr, next.data()); }).find("stage 5: erk on cart_pole: step h"), std::string::npos) << h;
+    EXPECT_NE(testing::message_of([&] { erk->integrate(5, h, x.data(), &u, nullptr, next.data()); }).find("stage 5: erk on cart_pole: step h"), std::string::npos) << h;
 }
 
 TEST(Erk, NanFromTheModelMidIntegrationIsAnError) {
@@ -171,16 +155,16 @@ TEST(Erk, NanFromTheModelMidIntegrationIsAnError) {
   double next = 0;
   erk->integrate(0, 0.2, &x0, &u, nullptr, &next);  // stays below 1: fine
   EXPECT_TRUE(std::isfinite(next));
-  const std::string m = message_of([&] { erk->integrate(7, 2.0, &x0, &u, nullptr, &next); });
+  const std::string m = testing::message_of([&] { erk->integrate(7, 2.0, &x0, &u, nullptr, &next); });
   EXPECT_NE(m.find("stage 7: erk on nan_above_one: the state became non-finite"), std::string::npos) << m;
 }
 
 TEST(Erk, InvalidTablesAndSubstepsAreRejected) {
   ButcherTable implicit = ButcherTable::heun();
   implicit.a[1] = 0.5;  // a(0,1): not explicit
-  EXPECT_NE(message_of([&] { (void)make_erk(models::CartPole{}, {implicit, 1, codegen::Backend::Interpreter}); }).find("not an explicit method"), std::string::npos);
-  EXPECT_NE(message_of([&] { (void)make_erk(models::CartPole{}, {ButcherTable::rk4(), 0, codegen::Backend::Interpreter}); }).find("substeps = 0"), std::string::npos);
-  EXPECT_NE(message_of([] { (void)ButcherTable::by_name("rk5"); }).find("known: euler, midpoint, heun, rk4"), std::string::npos);
+  EXPECT_NE(testing::message_of([&] { (void)make_erk(models::CartPole{}, {implicit, 1, codegen::Backend::Interpreter}); }).find("not an explicit method"), std::string::npos);
+  EXPECT_NE(testing::message_of([&] { (void)make_erk(models::CartPole{}, {ButcherTable::rk4(), 0, codegen::Backend::Interpreter}); }).find("substeps = 0"), std::string::npos);
+  EXPECT_NE(testing::message_of([] { (void)ButcherTable::by_name("rk5"); }).find("known: euler, midpoint, heun, rk4"), std::string::npos);
 }
 
 }  // namespace

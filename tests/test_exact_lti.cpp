@@ -3,6 +3,8 @@
 // ("Known slips"); sensitivities; models that wrongly claim to be LTI are refused.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -118,18 +120,10 @@ struct AffineClaimsLti : models::JerkPointMass {
   }
 };
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
 
 TEST(ExactLti, FalseClaimsAreRefused) {
-  EXPECT_NE(message_of([] { (void)make_exact_lti(NonlinearClaimsLti{}); }).find("not constant"), std::string::npos);
-  EXPECT_NE(message_of([] { (void)make_exact_lti(AffineClaimsLti{}); }).find("affine"), std::string::npos);
+  EXPECT_NE(testing::message_of([] { (void)make_exact_lti(NonlinearClaimsLti{}); }).find("not constant"), std::string::npos);
+  EXPECT_NE(testing::message_of([] { (void)make_exact_lti(AffineClaimsLti{}); }).find("affine"), std::string::npos);
   static_assert(!LinearTimeInvariant<models::CartPole>);
   static_assert(LinearTimeInvariant<models::JerkPointMass>);
 }
@@ -139,9 +133,9 @@ TEST(ExactLti, BadInputNamesTheStage) {
   std::array<double, 6> x{}, next{};
   std::array<double, 2> u = {0, std::nan("")};
   std::array<double, 4> p{};
-  EXPECT_NE(message_of([&] { lti->integrate(9, kT, x.data(), u.data(), p.data(), next.data()); }).find("stage 9: exact-lti on jerk_point_mass: input u[1] is NaN"), std::string::npos);
+  EXPECT_NE(testing::message_of([&] { lti->integrate(9, kT, x.data(), u.data(), p.data(), next.data()); }).find("stage 9: exact-lti on jerk_point_mass: input u[1] is NaN"), std::string::npos);
   u[1] = 0;
-  EXPECT_NE(message_of([&] { lti->integrate(1, 0.0, x.data(), u.data(), p.data(), next.data()); }).find("stage 1"), std::string::npos);
+  EXPECT_NE(testing::message_of([&] { lti->integrate(1, 0.0, x.data(), u.data(), p.data(), next.data()); }).find("stage 1"), std::string::npos);
 }
 
 }  // namespace

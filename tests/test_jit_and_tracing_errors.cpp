@@ -2,6 +2,8 @@
 // its outputs or leaving one unassigned.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <filesystem>
 #include <unistd.h>
 
@@ -20,14 +22,6 @@ Function small_function(double constant) {
   return t.function("f", {{"y", {sin(x[0]) * x[1] + constant, x[0] / x[1]}}});
 }
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
 
 std::filesystem::path fresh_cache(const std::string& tag) {
   const auto dir = std::filesystem::temp_directory_path() /
@@ -58,7 +52,7 @@ TEST(Jit, CompilerFailureIsReported) {
   codegen::JitOptions options;
   options.cache_dir = fresh_cache("badcc");
   options.compiler = "/nonexistent/cc";
-  const std::string m = message_of([&] { (void)codegen::jit_compile({small_function(1.0)}, options); });
+  const std::string m = testing::message_of([&] { (void)codegen::jit_compile({small_function(1.0)}, options); });
   EXPECT_NE(m.find("compilation failed"), std::string::npos) << m;
   EXPECT_NE(m.find("/nonexistent/cc"), std::string::npos) << m;
   std::filesystem::remove_all(options.cache_dir);
@@ -67,12 +61,12 @@ TEST(Jit, CompilerFailureIsReported) {
 TEST(Jit, UnwritableCacheFolderIsNamed) {
   codegen::JitOptions options;
   options.cache_dir = "/proc/stride-jit";
-  const std::string m = message_of([&] { (void)codegen::jit_compile({small_function(2.0)}, options); });
+  const std::string m = testing::message_of([&] { (void)codegen::jit_compile({small_function(2.0)}, options); });
   EXPECT_NE(m.find("cache folder /proc/stride-jit"), std::string::npos) << m;
 }
 
 TEST(Jit, DuplicateNamesAreRejected) {
-  const std::string m = message_of([&] { (void)codegen::jit_compile({small_function(1.0), small_function(2.0)}); });
+  const std::string m = testing::message_of([&] { (void)codegen::jit_compile({small_function(1.0), small_function(2.0)}); });
   EXPECT_NE(m.find("two functions are named f"), std::string::npos) << m;
 }
 
@@ -97,12 +91,12 @@ struct LeavesOutputUnassigned : models::CartPole {
 };
 
 TEST(ModelTracing, WritingPastAnOutputIsCaught) {
-  const std::string m = message_of([] { (void)ocp::model_functions(WritesPastOutputs{}); });
+  const std::string m = testing::message_of([] { (void)ocp::model_functions(WritesPastOutputs{}); });
   EXPECT_NE(m.find("model cart_pole: dynamics wrote xdot[4], past its 4 outputs"), std::string::npos) << m;
 }
 
 TEST(ModelTracing, AnUnassignedOutputIsCaught) {
-  const std::string m = message_of([] { (void)ocp::model_functions(LeavesOutputUnassigned{}); });
+  const std::string m = testing::message_of([] { (void)ocp::model_functions(LeavesOutputUnassigned{}); });
   EXPECT_NE(m.find("model cart_pole: stage_residual left r[2] unassigned"), std::string::npos) << m;
 }
 

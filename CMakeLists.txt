@@ -29,6 +29,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_subdirectory(codegen)
 add_subdirectory(ocp)
 add_subdirectory(integrators)
+add_subdirectory(solvers)
 add_subdirectory(models)
 add_subdirectory(apps)
 

@@ -1,3 +1,3 @@
 # The stride command-line tool, at build/stride.
-add_executable(stride stride.cpp)
-target_link_libraries(stride PRIVATE stride_models CLI11::CLI11)
+add_executable(stride stride.cpp qp_command.cpp)
+target_link_libraries(stride PRIVATE stride_models stride_solvers CLI11::CLI11)

@@ -2,11 +2,13 @@
 //   stride codegen --list
 //   stride codegen --model NAME [--model NAME...] --out DIR
 //   stride codegen --all --out DIR
+//   stride qp solve FILE... [--warm-sequence] [--out DIR]
 #include <CLI/CLI.hpp>
 
 #include <iomanip>
 #include <iostream>
 
+#include "apps/qp_command.hpp"
 #include "models/registry.hpp"
 
 namespace {
@@ -47,6 +49,17 @@ int main(int argc, char** argv) {
   codegen->add_option("--model", models, "model to generate (repeatable)");
   codegen->add_option("--out", out, "output folder (created if missing)");
 
+  auto* qp = app.add_subcommand("qp", "dense QPs in stride's exchange format (solvers/qp/qp_file.hpp)");
+  qp->require_subcommand(1);
+  auto* qp_solve = qp->add_subcommand("solve", "solve QP files, one CSV row per QP");
+  std::vector<std::string> qp_files;
+  bool warm_sequence = false;
+  std::string qp_out;
+  qp_solve->add_option("files", qp_files, "QP files (JSON)")->required()->check(CLI::ExistingFile);
+  qp_solve->add_flag("--warm-sequence", warm_sequence,
+                     "warm-start each QP from the previous one's working set (same sizes)");
+  qp_solve->add_option("--out", qp_out, "write DIR/qp_results.csv instead of standard output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -54,6 +67,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*codegen) return run_codegen(list, all, models, out);
+    if (*qp_solve) return stride::apps::run_qp_solve(qp_files, warm_sequence, qp_out);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const std::invalid_argument& e) {

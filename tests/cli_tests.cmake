@@ -38,3 +38,22 @@ add_test(NAME cli.codegen_writes_model
 add_test(NAME cli.codegen_output_compiles
   COMMAND ${CMAKE_C_COMPILER} -std=c99 -Wall -Wextra -Werror -c ${cli_out}/point_mass_3d.c -o ${cli_out}/point_mass_3d.o)
 set_tests_properties(cli.codegen_output_compiles PROPERTIES DEPENDS cli.codegen_writes_model)
+
+# stride qp solve: one CSV row per QP, statuses in the rows, malformed files are errors.
+set(qp_data ${CMAKE_CURRENT_SOURCE_DIR}/data/qp)
+add_test(NAME cli.qp_solve
+  COMMAND ${expect} 0 "box_2d,solved,-7,"
+          $<TARGET_FILE:stride> qp solve ${qp_data}/box_2d.json)
+add_test(NAME cli.qp_solve_infeasible
+  COMMAND ${expect} 0 "infeasible,infeasible,"
+          $<TARGET_FILE:stride> qp solve ${qp_data}/infeasible.json)
+add_test(NAME cli.qp_solve_warm_sequence_to_folder
+  COMMAND ${expect} 0 "wrote .*/qp_results.csv \\(2 QPs\\)"
+          $<TARGET_FILE:stride> qp solve --warm-sequence ${qp_data}/box_2d.json ${qp_data}/box_2d_shifted.json
+          --out ${CMAKE_CURRENT_BINARY_DIR}/qp-out)
+add_test(NAME cli.qp_solve_malformed
+  COMMAND ${expect} 1 "malformed_row.json: \"H\" row 1 must have 2 entries"
+          $<TARGET_FILE:stride> qp solve ${qp_data}/malformed_row.json)
+add_test(NAME cli.qp_solve_missing_file
+  COMMAND ${expect} 105 "File does not exist"
+          $<TARGET_FILE:stride> qp solve ${qp_data}/no_such_file.json)

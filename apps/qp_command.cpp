@@ -1,0 +1,73 @@
+#include "apps/qp_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "solvers/qp/dense_qp.hpp"
+#include "solvers/qp/qp_file.hpp"
+
+namespace stride::apps {
+
+int run_qp_solve(const std::vector<std::string>& files, bool warm_sequence, const std::string& out_dir) {
+  using namespace solvers::qp;
+  std::ofstream file;
+  std::ostream* out = &std::cout;
+  if (!out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    const std::string path = out_dir + "/qp_results.csv";
+    file.open(path);
+    if (ec || !file) {
+      std::cerr << "stride: cannot write " << path << (ec ? ": " + ec.message() : "") << '\n';
+      return 1;
+    }
+    out = &file;
+  }
+  *out << "name,status,objective,iterations,primal_residual,dual_residual,complementarity,solve_us\n";
+  std::unique_ptr<DenseQpSolver> solver;
+  std::optional<WorkingSet> previous;  // the last solved working set, for --warm-sequence
+  for (const std::string& path : files) {
+    NamedQp qp;
+    try {
+      qp = read_qp_file(path);
+    } catch (const QpFileError& e) {
+      std::cerr << "stride: " << e.what() << '\n';
+      return 1;
+    }
+    const int n = qp.problem.n(), m = static_cast<int>(qp.problem.A.rows());
+    if (!solver || solver->n() != n || solver->m() != m) {
+      solver = std::make_unique<DenseQpSolver>(n, m);
+      previous.reset();
+    }
+    const WorkingSet* warm = warm_sequence && previous ? &*previous : nullptr;
+    // The median of kRepeats identical solves (same problem, same warm start): a first solve
+    // alone mostly measures cold caches.
+    constexpr int kRepeats = 5;
+    double times[kRepeats];
+    for (double& t : times) {
+      const auto start = std::chrono::steady_clock::now();
+      solver->solve(qp.problem, warm);
+      t = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    }
+    std::nth_element(times, times + kRepeats / 2, times + kRepeats);
+    const double us = times[kRepeats / 2];
+    const QpResult& r = solver->solve(qp.problem, warm);
+    if (r.status == QpStatus::Solved) previous = r.working_set;
+    if (r.status != QpStatus::Solved) std::cerr << "stride: " << qp.name << ": " << to_string(r.status) << ": " << r.message << '\n';
+    char line[512];
+    std::snprintf(line, sizeof line, "%s,%s,%.17g,%d,%.3e,%.3e,%.3e,%.3f\n", qp.name.c_str(), to_string(r.status),
+                  r.objective, r.iterations, r.kkt.primal_infeasibility,
+                  std::max(r.kkt.stationarity, r.kkt.dual_sign_violation), r.kkt.complementarity, us);
+    *out << line;
+  }
+  if (!out_dir.empty()) std::cout << "wrote " << out_dir << "/qp_results.csv (" << files.size() << " QPs)\n";
+  return 0;
+}
+
+}  // namespace stride::apps

@@ -1,0 +1,151 @@
+// The dense QP solver on MPC-like QPs: the velocity-tracking walking QP of chapter 2 (jerk
+// controls of both axes over N samples, CoP kept within a box around the previewed foot
+// positions, speed bounded), generated along a receding-horizon run, solved cold and warm
+// (from the previous sample's working set, shifted by one sample).
+//   n = 2N variables, m = 4N + 8 constraints: N = 18 gives 36 x 80 (the target size),
+//   N = 32 gives 64 x 136.
+//   build/benchmarks/bench_qp [--benchmark_repetitions=N]
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <vector>
+
+#include "integrators/exact_lti.hpp"
+#include "median_reporter.hpp"
+#include "solvers/qp/dense_qp.hpp"
+
+namespace {
+
+using namespace stride;
+using solvers::qp::ActiveSide;
+using solvers::qp::DenseQpSolver;
+using solvers::qp::QpProblem;
+using solvers::qp::WorkingSet;
+
+constexpr double kT = 0.1, kHeightOverG = 0.814 / 9.81;
+
+struct Sequence {
+  std::vector<QpProblem> qps;
+  std::vector<WorkingSet> warm;  // warm[i]: the solution of qps[i − 1], shifted by one sample
+  double mean_cold_iterations = 0, mean_warm_iterations = 0;
+};
+
+// The shift of a working set by one sample: per block of N rows, row k takes row k + 1.
+std::vector<ActiveSide> shifted(const std::vector<ActiveSide>& sides, int N) {
+  std::vector<ActiveSide> out(sides.size(), ActiveSide::Inactive);
+  for (std::size_t block = 0; block + N <= sides.size(); block += static_cast<std::size_t>(N))
+    for (int k = 0; k + 1 < N; ++k) out[block + static_cast<std::size_t>(k)] = sides[block + static_cast<std::size_t>(k) + 1];
+  return out;
+}
+
+Sequence receding_horizon(int N, int samples) {
+  // One axis: state (c, ċ, c̈), control the jerk; exact (2.38) and the predictions (2.40)–(2.46).
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  A(0, 1) = A(1, 2) = 1.0;
+  const integrators::ZeroOrderHold zoh = integrators::zero_order_hold(A, Eigen::Vector3d(0, 0, 1), kT);
+  const auto cop = integrators::lti_prediction(zoh, Eigen::RowVector3d(1, 0, -kHeightOverG), N);
+  const auto vel = integrators::lti_prediction(zoh, Eigen::RowVector3d(0, 1, 0), N);
+  const double alpha = 1e-6, beta = 1e-2;  // jerk and CoP-centring weights
+  Eigen::MatrixXd Hc = alpha * Eigen::MatrixXd::Identity(N, N) + beta * cop.U.transpose() * cop.U + vel.U.transpose() * vel.U;
+
+  Sequence seq;
+  Eigen::Vector3d state[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0)};
+  DenseQpSolver cold(2 * N, 4 * N + 8), warm(2 * N, 4 * N + 8);
+  WorkingSet previous;
+  for (int i = 0; i < samples; ++i) {
+    QpProblem qp;
+    const int n = 2 * N, m = 4 * N + 8;
+    qp.H = Eigen::MatrixXd::Zero(n, n);
+    qp.g = Eigen::VectorXd::Zero(n);
+    qp.A = Eigen::MatrixXd::Zero(m, n);
+    qp.lbA.resize(m);
+    qp.ubA.resize(m);
+    qp.lb = Eigen::VectorXd::Constant(n, -50.0);  // jerk bounds [m/s³]
+    qp.ub = Eigen::VectorXd::Constant(n, 50.0);
+    for (int axis = 0; axis < 2; ++axis) {
+      const Eigen::VectorXd v_ref = Eigen::VectorXd::Constant(N, axis == 0 ? 0.3 : 0.0);
+      // CoP reference: centred for the first 8 samples, then steps of 8 samples (0.8 s) of
+      // 0.24 m forward (0.3 m/s), alternating ±0.1 m laterally.
+      Eigen::VectorXd foot(N);
+      for (int k = 0; k < N; ++k) {
+        const int step = (i + k + 1) / 8;
+        foot(k) = axis == 0 ? 0.24 * step : (step == 0 ? 0.0 : (step % 2 ? 0.1 : -0.1));
+      }
+      const Eigen::VectorXd z_free = cop.S * state[axis], v_free = vel.S * state[axis];
+      qp.H.block(axis * N, axis * N, N, N) = Hc;
+      qp.g.segment(axis * N, N) = beta * cop.U.transpose() * (z_free - foot) + vel.U.transpose() * (v_free - v_ref);
+      // CoP within ±(0.07, 0.04) of the foot; |velocity| <= 0.5.
+      const double half = axis == 0 ? 0.07 : 0.04;
+      qp.A.block(axis * 2 * N, axis * N, N, N) = cop.U;
+      qp.lbA.segment(axis * 2 * N, N) = foot - z_free - Eigen::VectorXd::Constant(N, half);
+      qp.ubA.segment(axis * 2 * N, N) = foot - z_free + Eigen::VectorXd::Constant(N, half);
+      qp.A.block(axis * 2 * N + N, axis * N, N, N) = vel.U;
+      qp.lbA.segment(axis * 2 * N + N, N) = -Eigen::VectorXd::Constant(N, 0.5) - v_free;
+      qp.ubA.segment(axis * 2 * N + N, N) = Eigen::VectorXd::Constant(N, 0.5) - v_free;
+    }
+    for (int r = 0; r < 8; ++r) {  // a few coupling rows: |jerk_x + jerk_y| bounded early on
+      qp.A(4 * N + r, r) = qp.A(4 * N + r, N + r) = 1.0;
+      qp.lbA(4 * N + r) = -60.0;
+      qp.ubA(4 * N + r) = 60.0;
+    }
+    const auto& c = cold.solve(qp);
+    if (c.status != solvers::qp::QpStatus::Solved) {
+      std::fprintf(stderr, "bench_qp: sample %d: %s: %s\n", i, solvers::qp::to_string(c.status), c.message.c_str());
+      std::exit(1);
+    }
+    seq.mean_cold_iterations += c.iterations;
+    WorkingSet start;
+    if (i > 0) start = {shifted(previous.bounds, N), shifted(previous.constraints, N)};
+    const auto& w = warm.solve(qp, i > 0 ? &start : nullptr);
+    seq.mean_warm_iterations += w.iterations;
+    previous = w.working_set;
+    seq.warm.push_back(start);
+    seq.qps.push_back(qp);
+    // Apply the first jerk of each axis to the exact plant.
+    for (int axis = 0; axis < 2; ++axis) state[axis] = zoh.A * state[axis] + zoh.B * c.x(axis * N);
+  }
+  seq.mean_cold_iterations /= samples;
+  seq.mean_warm_iterations /= samples;
+  return seq;
+}
+
+const Sequence& sequence(int N) {
+  static std::map<int, Sequence> cache;
+  auto it = cache.find(N);
+  if (it == cache.end()) it = cache.emplace(N, receding_horizon(N, 120)).first;
+  return it->second;
+}
+
+void Solve(benchmark::State& state, int N, bool warm_start) {
+  const Sequence& seq = sequence(N);
+  DenseQpSolver solver(2 * N, 4 * N + 8);
+  std::size_t i = 1;
+  for (auto _ : state) {
+    const auto& r = solver.solve(seq.qps[i], warm_start ? &seq.warm[i] : nullptr);
+    benchmark::DoNotOptimize(r.x.data());
+    if (++i == seq.qps.size()) i = 1;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int N : {18, 32}) {
+    const std::string size = std::to_string(2 * N) + "x" + std::to_string(4 * N + 8);
+    benchmark::RegisterBenchmark(("walking_qp_" + size + "/cold").c_str(), Solve, N, false)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("walking_qp_" + size + "/warm").c_str(), Solve, N, true)->Unit(benchmark::kMicrosecond);
+  }
+  bench::MedianCollector reporter;
+  bench::run_benchmarks(argc, argv, reporter);
+  std::printf("\nreceding-horizon walking QPs, median µs per solve over the sequence\n%-22s %10s %10s %8s %14s\n",
+              "size (n x m)", "cold", "warm", "warm/cold", "iterations c/w");
+  for (int N : {18, 32}) {
+    const std::string size = std::to_string(2 * N) + "x" + std::to_string(4 * N + 8);
+    const double c = reporter.median("walking_qp_" + size + "/cold"), w = reporter.median("walking_qp_" + size + "/warm");
+    if (c <= 0) continue;
+    std::printf("%-22s %10.2f %10.2f %8.2f %7.1f/%-6.1f\n", size.c_str(), c, w, w / c,
+                sequence(N).mean_cold_iterations, sequence(N).mean_warm_iterations);
+  }
+  benchmark::Shutdown();
+  return 0;
+}

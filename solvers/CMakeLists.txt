@@ -1,0 +1,9 @@
+# stride_solvers: the dense QP solver (qp/); the NLP solvers of issue 4 follow.
+add_library(stride_solvers STATIC qp/dense_qp.cpp qp/kkt.cpp)
+target_include_directories(stride_solvers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(stride_solvers PUBLIC Eigen3::Eigen)
+
+# qp/qp_file.*: the JSON exchange format of dense QPs.
+find_package(nlohmann_json 3.11 REQUIRED)
+target_sources(stride_solvers PRIVATE qp/qp_file.cpp)
+target_link_libraries(stride_solvers PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,37 @@
+#pragma once
+// KKT residuals of a candidate solution (x, y_bounds, y_constraints) of a QpProblem, independent
+// of any solver. Multiplier convention (dense_qp.hpp):
+//   H x + g − y_bounds − Aᵀ y_constraints = 0,  y ≥ 0 at a lower side, y ≤ 0 at an upper side.
+#include <Eigen/Core>
+
+#include "solvers/qp/problem.hpp"
+
+namespace stride::solvers::qp {
+
+struct KktResiduals {
+  double stationarity = 0.0;         // ‖Hx + g − y_b − Aᵀy_c‖∞
+  double primal_infeasibility = 0.0; // max violation of lb ≤ x ≤ ub, lbA ≤ Ax ≤ ubA (0 if feasible)
+  double complementarity = 0.0;      // max y⁺·|x − lb| and y⁻·|ub − x| over finite sides
+  double dual_sign_violation = 0.0;  // max y⁺ where lb = −inf, y⁻ where ub = +inf
+  // Scales for the relative measures: 1 + the largest term of each sum.
+  double stationarity_scale = 1.0;   // 1 + max(‖Hx‖∞, ‖g‖∞, ‖y_b‖∞, ‖Aᵀy_c‖∞)
+  double primal_scale = 1.0;         // 1 + max(‖x‖∞, ‖Ax‖∞)
+
+  /// The largest residual, stationarity and dual sign relative to stationarity_scale, primal
+  /// infeasibility to primal_scale, complementarity to both.
+  double max_scaled() const;
+};
+
+/// The residuals; sizes must match the problem (n = g.size(), m = lbA.size()). `scratch` [n]
+/// is a workspace, so that a caller (the solver) need not allocate.
+KktResiduals kkt_residuals(const QpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
+                           const Eigen::Ref<const Eigen::VectorXd>& y_bounds,
+                           const Eigen::Ref<const Eigen::VectorXd>& y_constraints,
+                           Eigen::Ref<Eigen::VectorXd> scratch);
+
+/// As above, with its own scratch (allocates).
+KktResiduals kkt_residuals(const QpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
+                           const Eigen::Ref<const Eigen::VectorXd>& y_bounds,
+                           const Eigen::Ref<const Eigen::VectorXd>& y_constraints);
+
+}  // namespace stride::solvers::qp

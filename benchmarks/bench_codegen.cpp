@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "median_reporter.hpp"
+#include "sample_point.hpp"
 
 #include <cstdio>
 #include <map>
@@ -24,21 +25,6 @@ namespace {
 
 using namespace stride;
 
-// A physically sensible evaluation point: CoM 1 m above the foot, chain spread along x.
-template <class M>
-struct Point {
-  std::vector<double> x, u, p;
-  Point() : x(M::nx), u(M::nu), p(M::np) {
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> uni(-0.1, 0.1);
-    for (double& v : x) v = uni(rng);
-    for (double& v : u) v = 100 + 100 * uni(rng);
-    for (double& v : p) v = uni(rng);
-    if constexpr (M::nx == 6 && M::nu == 4) x[2] = 1.0;  // point_mass_3d: CoM height
-    if constexpr (M::nx % 6 == 0 && M::nu == 3)
-      for (int i = 0; i < M::nx / 6; ++i) x[static_cast<std::size_t>(6 * i)] += 0.1 * (i + 1);
-  }
-};
 
 template <class M>
 codegen::Function dynamics_jacobian() {
@@ -49,7 +35,7 @@ codegen::Function dynamics_jacobian() {
 
 template <class M>
 void Generated(benchmark::State& state) {
-  const Point<M> pt;
+  const bench::SamplePoint<M> pt;
   const auto f = models::generated_function(M::name, "dynamics_jacobian");
   std::vector<double> xdot(M::nx), jac(static_cast<std::size_t>(f.output_sparsity()[1].nnz()));
   std::vector<double> work(static_cast<std::size_t>(f.work_size()));
@@ -64,7 +50,7 @@ void Generated(benchmark::State& state) {
 
 template <class M>
 void Interpreter(benchmark::State& state) {
-  const Point<M> pt;
+  const bench::SamplePoint<M> pt;
   const codegen::Tape tape(dynamics_jacobian<M>());
   std::vector<double> xdot(M::nx), jac(static_cast<std::size_t>(tape.output_sparsity()[1].nnz()));
   std::vector<double> work(static_cast<std::size_t>(tape.work_size()));
@@ -81,7 +67,7 @@ template <class M>
 void DualNumbers(benchmark::State& state) {
   constexpr int n = M::nx + M::nu;
   using D = codegen::Dual<n>;
-  const Point<M> pt;
+  const bench::SamplePoint<M> pt;
   const M model;
   std::vector<D> x(M::nx), u(M::nu), p(pt.p.begin(), pt.p.end()), xdot(M::nx);
   std::vector<double> jac(static_cast<std::size_t>(M::nx * n));
@@ -99,7 +85,7 @@ void DualNumbers(benchmark::State& state) {
 template <class M>
 void FiniteDifferences(benchmark::State& state) {
   constexpr int n = M::nx + M::nu;
-  const Point<M> pt;
+  const bench::SamplePoint<M> pt;
   const M model;
   std::vector<double> z(pt.x), xdot(M::nx), shifted(M::nx), jac(static_cast<std::size_t>(M::nx * n));
   z.insert(z.end(), pt.u.begin(), pt.u.end());

@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "median_reporter.hpp"
+#include "sample_point.hpp"
 
 #include <cstdio>
 #include <map>
@@ -25,29 +26,11 @@ using namespace stride;
 
 constexpr double kStage = 0.1;  // h [s]
 
-// A physically sensible point: CoM 1 m above the foot, forces near the weight, chain spread.
-template <class M>
-struct Point {
-  std::vector<double> x, u, p;
-  Point() : x(M::nx), u(M::nu), p(M::np) {
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> uni(-0.1, 0.1);
-    for (double& v : x) v = uni(rng);
-    for (double& v : u) v = uni(rng);
-    for (double& v : p) v = uni(rng);
-    if constexpr (std::is_same_v<M, models::PointMass3d>) {
-      x[2] = 1.0;
-      for (double& f : u) f = 120.0 + 100 * uni(rng);
-    }
-    if constexpr (M::nu == 3)  // the chain
-      for (int i = 0; i < M::nx / 6; ++i) x[static_cast<std::size_t>(6 * i)] += 0.1 * (i + 1);
-  }
-};
 
 template <class M>
 void Stage(benchmark::State& state, const char* method) {
   const M model;
-  const Point<M> pt;
+  const bench::SamplePoint<M> pt;
   integrators::IntegratorOptions options;
   options.erk.substeps = 2;
   options.cvodes.relative_tolerance = options.cvodes.absolute_tolerance = 1e-8;

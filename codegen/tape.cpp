@@ -221,11 +221,16 @@ op_invalid:
 }  // namespace
 
 void Tape::eval(const double* const* arg, double* const* res, double* w) const {
-  for (std::size_t i = 0; i < input_offset_.size(); ++i)
-    if (input_size_[i] > 0)
-      std::memcpy(w + input_offset_[i], arg[i], sizeof(double) * static_cast<std::size_t>(input_size_[i]));
-  if (!constants_.empty())
-    std::memcpy(w + constant_offset_, constants_.data(), sizeof(double) * constants_.size());
+  // Element loops, not memcpy: the blocks are a few doubles, where a library call costs more
+  // than the copy.
+  for (std::size_t i = 0; i < input_offset_.size(); ++i) {
+    const double* in = arg[i];
+    double* to = w + input_offset_[i];
+    for (int k = 0, n = input_size_[i]; k < n; ++k) to[k] = in[k];
+  }
+  const double* constants = constants_.data();
+  double* to = w + constant_offset_;
+  for (std::size_t k = 0, n = constants_.size(); k < n; ++k) to[k] = constants[k];
   run(code_.data(), code_.data() + code_.size(), w);
   for (std::size_t j = 0; j < output_registers_.size(); ++j) {
     double* out = res[j];

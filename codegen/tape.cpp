@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <vector>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 #include <unordered_map>
 

@@ -64,6 +64,7 @@ DenseQpSolver::DenseQpSolver(int n, int m, QpSettings settings)
   check("symmetry_tolerance", settings.symmetry_tolerance, 0.0, kInf, false);
 
   J0_.resize(n, n);
+  factored_H_.resize(n, n);
   J_.resize(n, n);
   R_.resize(n, n);
   At_.resize(n, m);
@@ -359,22 +360,29 @@ const QpResult& DenseQpSolver::solve(const QpProblem& p, const WorkingSet* warm_
     return result_;
   }
 
-  // H = LLᵀ, J₀ = L⁻ᵀ, the unconstrained minimiser −H⁻¹g.
-  llt_.compute(p.H);
-  const double h_diagonal = p.H.diagonal().maxCoeff();
-  if (llt_.info() != Eigen::Success ||
-      llt_.matrixLLT().diagonal().cwiseAbs2().minCoeff() < settings_.convexity_tolerance * h_diagonal) {
-    fail(QpStatus::NotConvex, "the Cholesky factorisation of H failed: H is not (numerically) positive definite");
-    finish();
-    return result_;
+  // H = LLᵀ and J₀ = L⁻ᵀ, kept while H does not change (in MPC of an LTI model it never does:
+  // an O(n²) comparison instead of an O(n³) factorisation per solve).
+  if (!factored_ || p.H != factored_H_) {
+    factored_ = false;
+    llt_.compute(p.H);
+    const double h_diagonal = p.H.diagonal().maxCoeff();
+    if (llt_.info() != Eigen::Success ||
+        llt_.matrixLLT().diagonal().cwiseAbs2().minCoeff() < settings_.convexity_tolerance * h_diagonal) {
+      fail(QpStatus::NotConvex, "the Cholesky factorisation of H failed: H is not (numerically) positive definite");
+      finish();
+      return result_;
+    }
+    J0_.setIdentity();
+    llt_.matrixU().solveInPlace(J0_);
+    factored_H_ = p.H;
+    factored_ = true;
   }
-  J0_.setIdentity();
-  llt_.matrixU().solveInPlace(J0_);
-  x_unconstrained_ = llt_.solve(p.g);
+  x_unconstrained_ = llt_.solve(p.g);  // −H⁻¹g, the unconstrained minimiser
   x_unconstrained_ = -x_unconstrained_;
-  if (m_ > 0) {
+  if (m_ > 0 && (!transposed_ || p.A != At_.transpose())) {
     At_ = p.A.transpose();
     row_norm_ = At_.colwise().norm().transpose();
+    transposed_ = true;
   }
 
   // Warm start: the sides a previous solve reported, where that side has a finite bound.

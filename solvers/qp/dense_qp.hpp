@@ -3,7 +3,7 @@
 //
 //   min ½ xᵀHx + gᵀx   s.t.   lb ≤ x ≤ ub,   lbA ≤ A x ≤ ubA        (H ≻ 0)
 //
-// H = LLᵀ once per solve; the active constraints' normals N are kept as Jᵀ N = [R; 0] with
+// H = LLᵀ once per distinct H (reused while H is unchanged); the active constraints' normals N are kept as Jᵀ N = [R; 0] with
 // J = L⁻ᵀ Q, updated by Givens rotations when a constraint is added or dropped (no
 // refactorisation per working-set change). Bounds are constraints with unit normals: their
 // transformed normal is a row of J, no dense row is formed. A two-sided constraint is one
@@ -121,6 +121,9 @@ class DenseQpSolver {
 
   Eigen::LLT<Eigen::MatrixXd> llt_;  // H = LLᵀ [n × n]
   Eigen::MatrixXd J0_;               // L⁻ᵀ [n × n]
+  Eigen::MatrixXd factored_H_;       // the H that llt_ and J0_ belong to [n × n]
+  bool factored_ = false;            // llt_, J0_ valid for factored_H_
+  bool transposed_ = false;          // At_, row_norm_ valid for the last A
   Eigen::MatrixXd J_;                // L⁻ᵀ Q [n × n]
   Eigen::MatrixXd R_;                // leading q × q block upper triangular [n × n]
   Eigen::MatrixXd At_;               // Aᵀ, for contiguous rows of A [n × m]

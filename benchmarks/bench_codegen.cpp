@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "codegen/dual.hpp"
-#include "codegen/tape.hpp"
+#include "codegen/evaluator.hpp"
 #include "models/generated.hpp"
 #include "models/registry.hpp"
 #include "ocp/model_functions.hpp"
@@ -33,10 +33,13 @@ codegen::Function dynamics_jacobian() {
   throw std::logic_error("no dynamics_jacobian");
 }
 
+// Dynamics + Jacobian through a codegen evaluator: the build-time generated C or the interpreter.
 template <class M>
-void Generated(benchmark::State& state) {
+void Evaluated(benchmark::State& state, bool generated) {
   const bench::SamplePoint<M> pt;
-  const auto f = models::generated_function(M::name, "dynamics_jacobian");
+  const codegen::Evaluator f = generated
+                                   ? codegen::Evaluator(models::generated_function(M::name, "dynamics_jacobian"))
+                                   : codegen::Evaluator(codegen::Tape(dynamics_jacobian<M>()));
   std::vector<double> xdot(M::nx), jac(static_cast<std::size_t>(f.output_sparsity()[1].nnz()));
   std::vector<double> work(static_cast<std::size_t>(f.work_size()));
   const double* arg[] = {pt.x.data(), pt.u.data(), pt.p.data()};
@@ -47,21 +50,10 @@ void Generated(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-
 template <class M>
-void Interpreter(benchmark::State& state) {
-  const bench::SamplePoint<M> pt;
-  const codegen::Tape tape(dynamics_jacobian<M>());
-  std::vector<double> xdot(M::nx), jac(static_cast<std::size_t>(tape.output_sparsity()[1].nnz()));
-  std::vector<double> work(static_cast<std::size_t>(tape.work_size()));
-  const double* arg[] = {pt.x.data(), pt.u.data(), pt.p.data()};
-  double* res[] = {xdot.data(), jac.data()};
-  for (auto _ : state) {
-    tape.eval(arg, res, work.data());
-    benchmark::DoNotOptimize(jac.data());
-    benchmark::ClobberMemory();
-  }
-}
+void Generated(benchmark::State& state) { Evaluated<M>(state, true); }
+template <class M>
+void Interpreter(benchmark::State& state) { Evaluated<M>(state, false); }
 
 template <class M>
 void DualNumbers(benchmark::State& state) {

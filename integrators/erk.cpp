@@ -14,6 +14,7 @@ Erk::Erk(std::string model_name, int nx, int nu, int np, ErkOptions options,
          const codegen::Function& step, const codegen::Function& step_jacobian)
     : Integrator(std::move(model_name), nx, nu, np),
       options_(std::move(options)),
+      step_function_(step),
       step_(single(step, options_.backend)),
       jacobian_(single(step_jacobian, options_.backend)),
       sparsity_(jacobian_.output_sparsity().at(1)),
@@ -43,6 +44,28 @@ void Erk::step(int, double h, const double* x, const double* u, const double* p,
     for (int k = sparsity_.colptr[static_cast<std::size_t>(col)]; k < sparsity_.colptr[static_cast<std::size_t>(col) + 1]; ++k)
       target[local * nx() + sparsity_.rowind[static_cast<std::size_t>(k)]] = nonzeros_[static_cast<std::size_t>(k)];
   }
+}
+
+void Erk::step_hessian(int, double h, const double* x, const double* u, const double* p,
+                       const double* mu, double* H) {
+  if (!hessian_) {
+    const codegen::Function f =
+        codegen::lagrangian_hessian(step_function_, -1, 0, {0, 1}, "erk_step_hessian");
+    hessian_ = std::make_unique<codegen::Evaluator>(single(f, options_.backend));
+    hessian_work_.resize(static_cast<std::size_t>(hessian_->work_size()));
+    hessian_nonzeros_.resize(static_cast<std::size_t>(hessian_->output_sparsity().at(0).nnz()));
+  }
+  const double* arg[] = {x, u, p, &h, mu};
+  double* res[] = {hessian_nonzeros_.data()};
+  hessian_->eval(arg, res, hessian_work_.data());
+  const codegen::Sparsity& s = hessian_->output_sparsity()[0];
+  const int nz = nx() + nu();
+  std::fill(H, H + nz * nz, 0.0);
+  for (int col = 0; col < s.cols; ++col)  // lower triangle, mirrored
+    for (int k = s.colptr[static_cast<std::size_t>(col)]; k < s.colptr[static_cast<std::size_t>(col) + 1]; ++k) {
+      const int row = s.rowind[static_cast<std::size_t>(k)];
+      H[col * nz + row] = H[row * nz + col] = hessian_nonzeros_[static_cast<std::size_t>(k)];
+    }
 }
 
 }  // namespace stride::integrators

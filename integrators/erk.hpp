@@ -61,14 +61,21 @@ class Erk : public Integrator {
       const codegen::Function& step, const codegen::Function& step_jacobian);
 
   std::string_view name() const override { return "erk"; }
+  bool has_hessian() const override { return true; }
   const ErkOptions& options() const { return options_; }
 
  protected:
   void step(int stage, double h, const double* x, const double* u, const double* p, double* x_next,
             const Sensitivities* sensitivities) override;
+  /// Traces and compiles ∇²(μᵀF) on first use (it costs a compile the Gauss-Newton path never needs).
+  void step_hessian(int stage, double h, const double* x, const double* u, const double* p,
+                    const double* mu, double* H) override;
 
  private:
   ErkOptions options_;
+  codegen::Function step_function_;
+  std::unique_ptr<codegen::Evaluator> hessian_;
+  std::vector<double> hessian_work_, hessian_nonzeros_;
   codegen::Evaluator step_, jacobian_;
   codegen::Sparsity sparsity_;    // of ∂x_next/∂(x, u, p) [nx × (nx + nu + np)]
   std::vector<double> work_;      // [max work size]

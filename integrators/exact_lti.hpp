@@ -6,6 +6,7 @@
 // dual numbers, and the claim is checked (f(0, 0, p) = 0, no dependence on p, constant
 // Jacobian). Also: the prediction matrices S, U of a linear output y = C x over N stages,
 // (2.40)–(2.46).
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <random>
@@ -45,6 +46,7 @@ class ExactLti : public Integrator {
  public:
   ExactLti(std::string model_name, Eigen::MatrixXd A, Eigen::MatrixXd B, int np);
   std::string_view name() const override { return "exact-lti"; }
+  bool has_hessian() const override { return true; }  // a linear map: zero
   const Eigen::MatrixXd& A() const { return A_; }
   const Eigen::MatrixXd& B() const { return B_; }
   /// Ā, B̄ for h; computed once per distinct h and cached.
@@ -53,6 +55,10 @@ class ExactLti : public Integrator {
  protected:
   void step(int stage, double h, const double* x, const double* u, const double* p, double* x_next,
             const Sensitivities* sensitivities) override;
+  void step_hessian(int, double, const double*, const double*, const double*, const double*,
+                    double* H) override {
+    std::fill(H, H + (nx() + nu()) * (nx() + nu()), 0.0);
+  }
 
  private:
   Eigen::MatrixXd A_, B_;

@@ -20,8 +20,28 @@ std::string value_text(double v) { return std::isnan(v) ? "NaN" : (v > 0 ? "inf"
 
 }  // namespace
 
-void Integrator::integrate(int stage, double h, const double* x, const double* u, const double* p,
-                           double* x_next, const Sensitivities* sensitivities) {
+void Integrator::hessian(int stage, double h, const double* x, const double* u, const double* p,
+                         const double* mu, double* H) {
+  if (!has_hessian())
+    throw std::logic_error(std::string(name()) + " on " + model_name_ + " provides no second derivatives");
+  check_inputs(stage, h, x, u, p);
+  if (const int i = first_non_finite(mu, nx_); i >= 0)
+    throw IntegrationError(stage, std::string(name()) + " on " + model_name_ + ": multiplier mu[" +
+                                      std::to_string(i) + "] is " + value_text(mu[i]));
+  step_hessian(stage, h, x, u, p, mu, H);
+  const int nz = nx_ + nu_;
+  if (const int i = first_non_finite(H, nz * nz); i >= 0)
+    throw IntegrationError(stage, std::string(name()) + " on " + model_name_ + ": Hessian entry " +
+                                      std::to_string(i) + " is " + value_text(H[i]));
+}
+
+void Integrator::step_hessian(int, double, const double*, const double*, const double*,
+                              const double*, double*) {
+  throw std::logic_error(std::string(name()) + " provides no second derivatives");
+}
+
+void Integrator::check_inputs(int stage, double h, const double* x, const double* u,
+                              const double* p) const {
   // Built only on an error path: the checks themselves allocate nothing.
   auto who = [this] { return std::string(name()) + " on " + model_name_; };
   if (!std::isfinite(h) || h <= 0)
@@ -34,6 +54,12 @@ void Integrator::integrate(int stage, double h, const double* x, const double* u
   for (const auto& in : inputs)
     if (const int i = first_non_finite(in.v, in.n); i >= 0)
       throw IntegrationError(stage, who() + ": input " + in.label + "[" + std::to_string(i) + "] is " + value_text(in.v[i]));
+}
+
+void Integrator::integrate(int stage, double h, const double* x, const double* u, const double* p,
+                           double* x_next, const Sensitivities* sensitivities) {
+  check_inputs(stage, h, x, u, p);
+  auto who = [this] { return std::string(name()) + " on " + model_name_; };
   step(stage, h, x, u, p, x_next, sensitivities);
   if (const int i = first_non_finite(x_next, nx_); i >= 0)
     throw IntegrationError(stage, who() + ": the state became non-finite (x_next[" + std::to_string(i) + "] = " +

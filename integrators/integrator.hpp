@@ -50,12 +50,24 @@ class Integrator {
   void integrate(int stage, double h, const double* x, const double* u, const double* p,
                  double* x_next, const Sensitivities* sensitivities = nullptr);
 
+  /// Whether `hessian` is available (second derivatives of the discrete map; the exact-Hessian
+  /// SQP and Ipopt's exact Hessian need it, Gauss-Newton does not).
+  virtual bool has_hessian() const { return false; }
+  /// H = ∇²_(x,u) μᵀF(x, u, p; h), dense [(nx+nu) × (nx+nu)] column-major, μ [nx]. Throws
+  /// std::logic_error if !has_hessian(), IntegrationError for non-finite input or output.
+  void hessian(int stage, double h, const double* x, const double* u, const double* p,
+               const double* mu, double* H);
+
  protected:
   /// The method itself; inputs are already checked, the result is checked afterwards.
   virtual void step(int stage, double h, const double* x, const double* u, const double* p,
                     double* x_next, const Sensitivities* sensitivities) = 0;
+  virtual void step_hessian(int stage, double h, const double* x, const double* u, const double* p,
+                            const double* mu, double* H);
 
  private:
+  void check_inputs(int stage, double h, const double* x, const double* u, const double* p) const;
+
   std::string model_name_;
   int nx_, nu_, np_;
 };

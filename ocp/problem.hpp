@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "ocp/model.hpp"
+#include "ocp/ocp_functions.hpp"
 
 namespace stride::ocp {
 
@@ -49,6 +50,17 @@ class ProblemChecks {
 };
 
 }  // namespace detail
+
+/// A Problem's data without its model type: what the transcription reads. Same layout and
+/// meaning as the Problem accessors.
+struct ProblemData {
+  std::string model_name;
+  OcpDimensions dims;
+  int horizon = 0;
+  Eigen::VectorXd durations, x0, terminal_weights;
+  Eigen::MatrixXd parameters, stage_weights;
+  Eigen::MatrixXd x_lower, x_upper, u_lower, u_upper, h_lower, h_upper;
+};
 
 template <Model M>
 class Problem {
@@ -143,6 +155,14 @@ class Problem {
   void set_constraint_bounds(int stage, const Eigen::Ref<const Eigen::VectorXd>& lower,
                              const Eigen::Ref<const Eigen::VectorXd>& upper) {
     set_bounds(h_lower_, h_upper_, "h bounds", stage, horizon_ - 1, lower, upper, "nh", nh);
+  }
+
+  /// The data, validated, for the transcription.
+  ProblemData data() const {
+    validate();
+    return {std::string(M::name), {nx, nu, np, nr, nr_terminal, nh}, horizon_, durations_, x0_,
+            terminal_weights_, parameters_, stage_weights_, x_lower_, x_upper_, u_lower_, u_upper_,
+            h_lower_, h_upper_};
   }
 
   /// Checks every value; throws ProblemError naming the first bad one.

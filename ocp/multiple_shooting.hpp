@@ -1,0 +1,126 @@
+#pragma once
+// Multiple-shooting transcription of an OCP into a sparse NLP (ocp/nlp.hpp):
+//
+//   w = [x_0, u_0, x_1, u_1, …, u_{N−1}, x_N]
+//   min  Σ_k ½ Σ w_k r_k(x_k, u_k, p_k)² + ½ Σ w_N r_N(x_N, p_N)²
+//   s.t. x_0 − x̄0 = 0                                   (x̄0 a parameter: set_initial_state)
+//        F(x_k, u_k, p_k; T_k) − x_{k+1} = 0            (defects, k = 0..N−1)
+//        h_lower ≤ h(x_k, u_k, p_k) ≤ h_upper          (path constraints, k = 0..N−1)
+//        x bounds on x_1..x_N, u bounds on u_0..u_{N−1}  (x_0 is fixed by its constraint)
+//
+// Constraint rows: [x_0 − x̄0 (nx)], then per stage k [defect_k (nx), h_k (nh)].
+// Jacobian and Hessian-of-the-Lagrangian patterns are fixed: dense per-stage blocks, assembled
+// from the model's generated functions (ocp_functions.hpp) and the integrator's sensitivities.
+// `linearize` gives the same derivatives in stage structure (ocp_qp.hpp) for SQP.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "integrators/integrator.hpp"
+#include "ocp/nlp.hpp"
+#include "ocp/ocp_functions.hpp"
+#include "ocp/ocp_qp.hpp"
+#include "ocp/problem.hpp"
+
+namespace stride::ocp {
+
+enum class HessianKind {
+  GaussNewton,  // Σ JᵀWJ of the least-squares residuals; no constraint curvature
+  Exact,        // ∇² of the Lagrangian (needs the integrator's second derivatives)
+};
+
+class MultipleShooting : public Nlp {
+ public:
+  MultipleShooting(ProblemData problem, std::shared_ptr<OcpFunctions> functions,
+                   std::shared_ptr<integrators::Integrator> integrator);
+
+  const ProblemData& problem() const { return problem_; }
+  const OcpDimensions& dims() const { return problem_.dims; }
+  int horizon() const { return problem_.horizon; }
+  integrators::Integrator& integrator() { return *integrator_; }
+  OcpFunctions& functions() { return *functions_; }
+
+  // Layout of w and of the constraint rows.
+  int x_offset(int stage) const { return stage * dims().nz(); }
+  int u_offset(int stage) const { return stage * dims().nz() + dims().nx; }
+  int stage_row(int stage) const { return dims().nx + stage * (dims().nx + dims().nh); }
+
+  /// The measured state x̄0; rejects a non-finite entry (ProblemError naming it), so a NaN
+  /// never reaches a solver. No rebuild: the constraint's value changes, not its pattern.
+  void set_initial_state(const Eigen::Ref<const Eigen::VectorXd>& x0);
+  const Eigen::VectorXd& initial_state() const { return problem_.x0; }
+  /// The parameters of stage k [np].
+  void set_parameters(int stage, const Eigen::Ref<const Eigen::VectorXd>& p);
+
+  /// The starting point: default x_k = x̄0 and u_k = 0 clipped to its bounds.
+  void set_initial_guess(const Eigen::Ref<const Eigen::VectorXd>& w);
+  /// w with every x_k = x (k = 0..N) and every u_k = u.
+  Eigen::VectorXd constant_guess(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                 const Eigen::Ref<const Eigen::VectorXd>& u) const;
+  /// Moves w one stage forward (x_k ← x_{k+1}, u_k ← u_{k+1}); the last control is kept and
+  /// x_N = F(x_{N−1}, u_{N−1}) from the shifted values, the usual MPC initialisation.
+  void shift(Eigen::Ref<Eigen::VectorXd> w);
+  /// Shifts constraint multipliers the same way (the new last stage's copies the old last).
+  void shift_multipliers(Eigen::Ref<Eigen::VectorXd> lambda) const;
+  /// Shifts bound multipliers [n_variables] like w (the last stage's are kept).
+  void shift_bound_multipliers(Eigen::Ref<Eigen::VectorXd> nu) const;
+
+  /// The structured QP of one SQP iteration at w (deltas; see ocp_qp.hpp). With
+  /// HessianKind::Exact, `lambda` (Nlp constraint multipliers, Ipopt's sign) weighs the
+  /// constraint curvature. Bounds are shifted to the step: lbu − u_k ≤ Δu_k ≤ ubu − u_k, etc.
+  void linearize(const Eigen::VectorXd& w, HessianKind hessian, const Eigen::VectorXd* lambda,
+                 OcpQp& qp);
+
+  // Nlp
+  std::string name() const override;
+  int n_variables() const override { return n_variables_; }
+  int n_constraints() const override { return n_constraints_; }
+  void variable_bounds(double* lower, double* upper) const override;
+  void constraint_bounds(double* lower, double* upper) const override;
+  void initial_guess(double* w) const override;
+  double objective(const double* w) override;
+  void objective_gradient(const double* w, double* gradient) override;
+  void constraints(const double* w, double* g) override;
+  const Triplets& jacobian_pattern() const override { return jacobian_pattern_; }
+  void jacobian_values(const double* w, double* values) override;
+  bool has_hessian() const override { return integrator_->has_hessian(); }
+  const Triplets& hessian_pattern() const override { return hessian_pattern_; }
+  void hessian_values(const double* w, double sigma, const double* lambda,
+                      double* values) override;
+
+ private:
+  const double* parameters(int k) const { return problem_.parameters.col(k).data(); }
+  // Integrates every stage at w (with sensitivities if asked); cached for the last w.
+  void simulate(const double* w, bool sensitivities);
+
+  ProblemData problem_;
+  std::shared_ptr<OcpFunctions> functions_;
+  std::shared_ptr<integrators::Integrator> integrator_;
+  int n_variables_ = 0, n_constraints_ = 0;
+  Triplets jacobian_pattern_, hessian_pattern_;
+  Eigen::VectorXd initial_guess_;
+
+  // Per stage k < N: F(x_k, u_k), A_k, B_k at the cached w.
+  Eigen::MatrixXd next_;           // [nx × N]
+  std::vector<Eigen::MatrixXd> A_, B_;
+  Eigen::VectorXd cached_w_;
+  bool cached_values_ = false, cached_sensitivities_ = false;
+  // Scratch.
+  Eigen::VectorXd gradient_, h_, mu_;
+  Eigen::MatrixXd hessian_, dynamics_hessian_, h_jacobian_;
+};
+
+/// A transcription of `problem` with its model's functions evaluated by `backend` and the
+/// given integrator.
+template <Model M>
+std::unique_ptr<MultipleShooting> make_multiple_shooting(
+    const Problem<M>& problem, std::shared_ptr<integrators::Integrator> integrator,
+    codegen::Backend backend = codegen::Backend::Jit) {
+  return std::make_unique<MultipleShooting>(
+      problem.data(), std::make_shared<OcpFunctions>(OcpFunctions::of(problem.model(), backend)),
+      std::move(integrator));
+}
+
+}  // namespace stride::ocp

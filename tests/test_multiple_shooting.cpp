@@ -1,0 +1,198 @@
+// The multiple-shooting transcription (ocp/multiple_shooting.hpp): its sparse Jacobian,
+// gradient and Lagrangian Hessian against central finite differences of its own constraint
+// and objective values, the structured linearisation against the same derivatives, the
+// patterns, shifting, and bad input.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include <Eigen/Eigenvalues>
+
+#include "integrators/erk.hpp"
+#include "model_samples.hpp"
+#include "ocp/multiple_shooting.hpp"
+#include "test_support.hpp"
+
+namespace stride::ocp {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using stride::testing::message_of;
+
+template <class M>
+std::unique_ptr<MultipleShooting> transcription(const M& model, int horizon) {
+  Problem<M> problem(model, horizon, 0.05);
+  std::mt19937 rng(3);
+  const auto p0 = models::random_point(model, rng);
+  problem.set_initial_state(Eigen::Map<const VectorXd>(p0.x.data(), M::nx));
+  for (int k = 0; k <= horizon; ++k) {
+    const auto pk = models::random_point(model, rng);
+    problem.set_parameters(k, Eigen::Map<const VectorXd>(pk.p.data(), M::np));
+  }
+  integrators::ErkOptions erk;
+  erk.substeps = 2;
+  erk.backend = codegen::Backend::Interpreter;
+  return make_multiple_shooting(problem, std::shared_ptr<integrators::Integrator>(integrators::make_erk(model, erk)),
+                                codegen::Backend::Interpreter);
+}
+
+// A point with every stage at a random evaluation point of the model.
+template <class M>
+VectorXd random_w(const M& model, const MultipleShooting& ms, std::mt19937& rng) {
+  VectorXd w(ms.n_variables());
+  for (int k = 0; k <= ms.horizon(); ++k) {
+    const auto pt = models::random_point(model, rng);
+    w.segment(ms.x_offset(k), M::nx) = Eigen::Map<const VectorXd>(pt.x.data(), M::nx);
+    if (k < ms.horizon()) w.segment(ms.u_offset(k), M::nu) = Eigen::Map<const VectorXd>(pt.u.data(), M::nu);
+  }
+  return w;
+}
+
+MatrixXd dense(const Triplets& t, const VectorXd& values, int rows, int cols) {
+  MatrixXd m = MatrixXd::Zero(rows, cols);
+  for (int i = 0; i < t.size(); ++i) m(t.rows[static_cast<std::size_t>(i)], t.cols[static_cast<std::size_t>(i)]) += values(i);
+  return m;
+}
+
+double relative_error(const MatrixXd& a, const MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());
+}
+
+template <class M>
+class MultipleShootingTest : public ::testing::Test {};
+using TestedModels = ::testing::Types<models::CartPole, models::PointMass3d, models::HangingChain<2>,
+                                      models::JerkPointMass>;
+TYPED_TEST_SUITE(MultipleShootingTest, TestedModels, testing::ModelName);
+
+TYPED_TEST(MultipleShootingTest, DerivativesMatchFiniteDifferences) {
+  const TypeParam model;
+  auto ms = transcription(model, 3);
+  const int n = ms->n_variables(), m = ms->n_constraints();
+  std::mt19937 rng(11);
+  const VectorXd w = random_w(model, *ms, rng);
+  const VectorXd lambda = VectorXd::NullaryExpr(m, [&] { return models::uniform(rng, -1, 1); });
+  const double sigma = 0.7;
+
+  VectorXd jac(ms->jacobian_pattern().size()), grad(n), hess(ms->hessian_pattern().size());
+  ms->jacobian_values(w.data(), jac.data());
+  ms->objective_gradient(w.data(), grad.data());
+  ms->hessian_values(w.data(), sigma, lambda.data(), hess.data());
+  const MatrixXd J = dense(ms->jacobian_pattern(), jac, m, n);
+  MatrixXd H = dense(ms->hessian_pattern(), hess, n, n);
+  H = H.selfadjointView<Eigen::Lower>();
+
+  // Central differences of g, f and of ∇L = σ∇f + Jᵀλ (from the transcription's own values).
+  const double step = 1e-6;
+  MatrixXd J_fd(m, n), H_fd(n, n);
+  VectorXd grad_fd(n), gp(m), gm(m), gradp(n), gradm(n), jp(jac.size()), jm(jac.size());
+  for (int j = 0; j < n; ++j) {
+    VectorXd wp = w, wm = w;
+    wp(j) += step;
+    wm(j) -= step;
+    ms->constraints(wp.data(), gp.data());
+    ms->constraints(wm.data(), gm.data());
+    J_fd.col(j) = (gp - gm) / (2 * step);
+    grad_fd(j) = (ms->objective(wp.data()) - ms->objective(wm.data())) / (2 * step);
+    ms->objective_gradient(wp.data(), gradp.data());
+    ms->objective_gradient(wm.data(), gradm.data());
+    ms->jacobian_values(wp.data(), jp.data());
+    ms->jacobian_values(wm.data(), jm.data());
+    const VectorXd lp = sigma * gradp + dense(ms->jacobian_pattern(), jp, m, n).transpose() * lambda;
+    const VectorXd lm = sigma * gradm + dense(ms->jacobian_pattern(), jm, m, n).transpose() * lambda;
+    H_fd.col(j) = (lp - lm) / (2 * step);
+  }
+  EXPECT_LT(relative_error(J, J_fd), 1e-6);
+  EXPECT_LT(relative_error(grad, grad_fd), 1e-6);
+  EXPECT_LT(relative_error(H, H_fd), 1e-5);
+}
+
+TYPED_TEST(MultipleShootingTest, LinearizationEqualsTheNlpDerivatives) {
+  const TypeParam model;
+  auto ms = transcription(model, 3);
+  const int n = ms->n_variables(), m = ms->n_constraints(), N = ms->horizon();
+  const int nx = TypeParam::nx, nu = TypeParam::nu, nh = TypeParam::nh;
+  std::mt19937 rng(5);
+  const VectorXd w = random_w(model, *ms, rng);
+  const VectorXd lambda = VectorXd::NullaryExpr(m, [&] { return models::uniform(rng, -1, 1); });
+  VectorXd jac(ms->jacobian_pattern().size()), grad(n), hess(ms->hessian_pattern().size()), g(m);
+  ms->jacobian_values(w.data(), jac.data());
+  ms->objective_gradient(w.data(), grad.data());
+  ms->hessian_values(w.data(), 1.0, lambda.data(), hess.data());
+  ms->constraints(w.data(), g.data());
+  const MatrixXd J = dense(ms->jacobian_pattern(), jac, m, n);
+  const MatrixXd H_lower = dense(ms->hessian_pattern(), hess, n, n);
+  const MatrixXd H = H_lower.selfadjointView<Eigen::Lower>();
+  OcpQp qp;
+  ms->linearize(w, HessianKind::Exact, &lambda, qp);
+  for (int k = 0; k < N; ++k) {
+    const int row = ms->stage_row(k), xo = ms->x_offset(k), uo = ms->u_offset(k);
+    EXPECT_LT(relative_error(qp[k].A, J.block(row, xo, nx, nx)), 1e-14) << "stage " << k;
+    EXPECT_LT(relative_error(qp[k].B, J.block(row, uo, nx, nu)), 1e-14);
+    EXPECT_LT(relative_error(qp[k].b, g.segment(row, nx)), 1e-14);
+    EXPECT_LT(relative_error(qp[k].Q, H.block(xo, xo, nx, nx)), 1e-14);
+    EXPECT_LT(relative_error(qp[k].S, H.block(uo, xo, nu, nx)), 1e-14);
+    EXPECT_LT(relative_error(qp[k].R, H.block(uo, uo, nu, nu)), 1e-14);
+    EXPECT_LT(relative_error(qp[k].q, grad.segment(xo, nx)), 1e-14);
+    EXPECT_LT(relative_error(qp[k].r, grad.segment(uo, nu)), 1e-14);
+    if (nh > 0) {
+      EXPECT_LT(relative_error(qp[k].C, J.block(row + nx, xo, nh, nx)), 1e-14);
+      EXPECT_LT(relative_error(qp[k].D, J.block(row + nx, uo, nh, nu)), 1e-14);
+    }
+  }
+  EXPECT_LT(relative_error(qp[N].Q, H.block(ms->x_offset(N), ms->x_offset(N), nx, nx)), 1e-14);
+  // Gauss-Newton: positive semidefinite stage blocks.
+  ms->linearize(w, HessianKind::GaussNewton, nullptr, qp);
+  for (int k = 0; k < N; ++k) {
+    MatrixXd block(nx + nu, nx + nu);
+    block << qp[k].Q, qp[k].S.transpose(), qp[k].S, qp[k].R;
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<MatrixXd>(block).eigenvalues().minCoeff(), -1e-10);
+  }
+}
+
+TYPED_TEST(MultipleShootingTest, PatternsHaveNoDuplicatesAndTheHessianIsLower) {
+  auto ms = transcription(TypeParam{}, 4);
+  for (const Triplets* t : {&ms->jacobian_pattern(), &ms->hessian_pattern()}) {
+    std::set<std::pair<int, int>> seen;
+    for (int i = 0; i < t->size(); ++i)
+      EXPECT_TRUE(seen.emplace(t->rows[static_cast<std::size_t>(i)], t->cols[static_cast<std::size_t>(i)]).second);
+  }
+  for (int i = 0; i < ms->hessian_pattern().size(); ++i)
+    EXPECT_GE(ms->hessian_pattern().rows[static_cast<std::size_t>(i)], ms->hessian_pattern().cols[static_cast<std::size_t>(i)]);
+  EXPECT_EQ(ms->n_variables(), 4 * (TypeParam::nx + TypeParam::nu) + TypeParam::nx);
+  EXPECT_EQ(ms->n_constraints(), TypeParam::nx + 4 * (TypeParam::nx + TypeParam::nh));
+}
+
+TEST(MultipleShooting, InitialStateIsAParameterAndNaNIsRejected) {
+  auto ms = transcription(models::CartPole{}, 5);
+  VectorXd w(ms->n_variables()), g(ms->n_constraints());
+  ms->initial_guess(w.data());
+  const VectorXd x0 = (VectorXd(4) << 0.1, 3.0, -0.2, 0.3).finished();
+  ms->set_initial_state(x0);
+  ms->constraints(w.data(), g.data());
+  EXPECT_LT((g.head(4) - (w.head(4) - x0)).norm(), 1e-15);
+  VectorXd bad = x0;
+  bad(2) = std::nan("");
+  const std::string message = message_of([&] { ms->set_initial_state(bad); });
+  EXPECT_NE(message.find("x0[2] is NaN"), std::string::npos) << message;
+  EXPECT_EQ(ms->initial_state(), x0);  // unchanged
+}
+
+TEST(MultipleShooting, ShiftMovesStagesAndSimulatesTheLastOne) {
+  auto ms = transcription(models::CartPole{}, 4);
+  std::mt19937 rng(2);
+  VectorXd w = random_w(models::CartPole{}, *ms, rng);
+  const VectorXd before = w;
+  ms->shift(w);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(w.segment(ms->x_offset(k), 5), before.segment(ms->x_offset(k + 1), 5));
+  EXPECT_EQ(w.segment(ms->x_offset(3), 4), before.segment(ms->x_offset(4), 4));
+  VectorXd next(4);
+  ms->integrator().integrate(3, 0.05, w.data() + ms->x_offset(3), w.data() + ms->u_offset(3),
+                             ms->problem().parameters.col(3).data(), next.data());
+  EXPECT_EQ(w.segment(ms->x_offset(4), 4), next);
+}
+
+}  // namespace
+}  // namespace stride::ocp

@@ -7,3 +7,12 @@ target_link_libraries(stride_solvers PUBLIC Eigen3::Eigen)
 find_package(nlohmann_json 3.11 REQUIRED)
 target_sources(stride_solvers PRIVATE qp/qp_file.cpp)
 target_link_libraries(stride_solvers PRIVATE nlohmann_json::nlohmann_json)
+
+# ipopt/: the full-Ipopt NLP backend (IpoptSolver) and QpNlp. Debian's Ipopt 3.11 has no CMake
+# config, only ipopt.pc (which adds -DHAVE_CSTDDEF -I/usr/include/coin); linked PRIVATE, so
+# that only ipopt/ipopt_solver.cpp sees Ipopt's headers.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+target_sources(stride_solvers PRIVATE ipopt/ipopt_solver.cpp ipopt/qp_nlp.cpp)
+target_link_libraries(stride_solvers PRIVATE PkgConfig::IPOPT)
+

@@ -29,3 +29,9 @@ target_link_libraries(stride_generated PUBLIC stride_codegen m)
 set_source_files_properties(${generated_sources} PROPERTIES COMPILE_OPTIONS "-O2")
 set(STRIDE_GENERATED_DIR ${generated_dir} PARENT_SCOPE)
 set(STRIDE_SHIPPED_MODELS ${STRIDE_SHIPPED_MODELS} PARENT_SCOPE)
+
+# standard_problems.*: cart-pole and the hanging chain as OCPs (data/chain_acados.json).
+find_package(nlohmann_json 3.11 REQUIRED)
+add_library(stride_standard_problems STATIC standard_problems.cpp)
+target_link_libraries(stride_standard_problems PUBLIC stride_transcription PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(stride_standard_problems PRIVATE STRIDE_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -16,3 +16,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 target_sources(stride_solvers PRIVATE ipopt/ipopt_solver.cpp ipopt/qp_nlp.cpp)
 target_link_libraries(stride_solvers PRIVATE PkgConfig::IPOPT)
 
+# condensing/, sqp/: the condensed QP of the multiple-shooting OCP, SQP and real-time iteration.
+add_library(stride_sqp STATIC condensing/condenser.cpp sqp/sqp_step.cpp sqp/sqp_solver.cpp
+  sqp/real_time_iteration.cpp)
+target_link_libraries(stride_sqp PUBLIC stride_solvers stride_transcription)

@@ -1,0 +1,380 @@
+#include "solvers/condensing/condenser.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace stride::solvers {
+
+namespace {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+bool finite_side(double lower, double upper) { return std::isfinite(lower) || std::isfinite(upper); }
+}  // namespace
+
+Condenser::Condenser(int horizon, int nx, int nu, int nh) : N_(horizon), nx_(nx), nu_(nu), nh_(nh) {
+  if (horizon < 1 || nx < 1 || nu < 1 || nh < 0)
+    throw std::invalid_argument("Condenser: needs N >= 1, nx >= 1, nu >= 1, nh >= 0 (got N = " +
+                                std::to_string(horizon) + ", nx = " + std::to_string(nx) + ", nu = " +
+                                std::to_string(nu) + ", nh = " + std::to_string(nh) + ")");
+  const int nU = N_ * nu_, nX = (N_ + 1) * nx_;
+  M_.setZero(nX, nx_ + 1 + nU);
+  W_.setZero(nX, nx_ + 1 + nU);
+  T_.setZero(nu_, nx_ + 1 + nU);
+  v_.setZero(nX);
+  H_.setZero(nU, nU);
+  Gx0_.setZero(nU, nx_);
+  g_.setZero(nU);
+  lb_.setZero(nU);
+  ub_.setZero(nU);
+  u_fixed_.setZero(nU);
+  U_.setZero(nU);
+  stationarity_.setZero(nU);
+  lambda_next_.setZero(nx_);
+}
+
+void Condenser::condense(const ocp::OcpQp& qp) {
+  if (qp.horizon != N_ || qp.nx != nx_ || qp.nu != nu_ || qp.nh != nh_)
+    throw std::invalid_argument("Condenser: the QP has other dimensions than the condenser");
+  source_ = &qp;
+  const int nU = N_ * nu_;
+
+  // Which rows and which fixed controls; resized only when that changes.
+  bool layout_changed = false;
+  std::size_t row = 0;
+  const auto keep_row = [&](int stage, int index, bool path) {
+    if (row >= rows_.size() || rows_[row].stage != stage || rows_[row].index != index || rows_[row].path != path) {
+      rows_.resize(row);
+      rows_.push_back({stage, index, path});
+      layout_changed = true;
+    }
+    ++row;
+  };
+  for (int k = 0; k <= N_; ++k) {
+    const ocp::OcpQpStage& s = qp[k];
+    if (k > 0)
+      for (int i = 0; i < nx_; ++i)
+        if (finite_side(s.lbx(i), s.ubx(i))) keep_row(k, i, false);
+    if (k < N_)
+      for (int i = 0; i < nh_; ++i)
+        if (finite_side(s.lg(i), s.ug(i))) keep_row(k, i, true);
+  }
+  if (row != rows_.size()) rows_.resize(row), layout_changed = true;
+  std::size_t free_count = 0, n_fixed = 0;
+  for (int k = 0; k < N_; ++k)
+    for (int i = 0; i < nu_; ++i) {
+      const int c = k * nu_ + i;
+      lb_(c) = qp[k].lbu(i);
+      ub_(c) = qp[k].ubu(i);
+      const bool fixed = std::isfinite(lb_(c)) && lb_(c) == ub_(c);
+      std::vector<int>& list = fixed ? fixed_ : free_;
+      std::size_t& count = fixed ? n_fixed : free_count;
+      if (count >= list.size() || list[count] != c) {
+        list.resize(count);
+        list.push_back(c);
+        layout_changed = true;
+      }
+      ++count;
+    }
+  if (free_count != free_.size() || n_fixed != fixed_.size()) {
+    free_.resize(free_count), fixed_.resize(n_fixed);
+    layout_changed = true;
+  }
+  if (free_.empty()) throw std::invalid_argument("Condenser: every control is fixed by equal bounds");
+  const int m = n_rows(), nf = n_free();
+  if (layout_changed || A_.rows() != m) {
+    A_.setZero(m, nU);
+    Ax0_.setZero(m, nx_);
+    lbA_.setZero(m);
+    ubA_.setZero(m);
+    Grx0_.setZero(nf, nx_);
+    gr_.setZero(nf);
+    lbAr_.setZero(m);
+    ubAr_.setZero(m);
+    reduced_.H.setZero(nf, nf);
+    reduced_.g.setZero(nf);
+    reduced_.A.setZero(m, nf);
+    reduced_.lb.setZero(nf);
+    reduced_.ub.setZero(nf);
+    reduced_.lbA.setZero(m);
+    reduced_.ubA.setZero(m);
+    build_shift_maps();
+  }
+
+  // The matrices depend only on A, B, Q, S, R, C, D: when none of them changed (an LTI model
+  // with a quadratic cost: the linear special case), only the vectors are recomputed.
+  reused_ = !layout_changed && matrices_valid_ && same_matrices(qp);
+  if (reused_) {
+    condense_vectors(qp);
+  } else {
+    condense_matrices(qp);
+    save_matrices(qp);
+  }
+
+  // Fixed-variable elimination: U = E z + u_fixed.
+  u_fixed_.setZero();
+  for (int c : fixed_) u_fixed_(c) = lb_(c);
+  stationarity_.noalias() = H_ * u_fixed_;  // H u_fixed
+  for (int a = 0; a < nf; ++a) {
+    const int ca = free_[static_cast<std::size_t>(a)];
+    for (int b = 0; b < nf; ++b) reduced_.H(a, b) = H_(ca, free_[static_cast<std::size_t>(b)]);
+    gr_(a) = g_(ca) + stationarity_(ca);
+    Grx0_.row(a) = Gx0_.row(ca);
+    reduced_.lb(a) = lb_(ca);
+    reduced_.ub(a) = ub_(ca);
+    reduced_.A.col(a) = A_.col(ca);
+  }
+  lbAr_ = lbA_;
+  ubAr_ = ubA_;
+  if (!fixed_.empty()) {
+    for (int c = 0; c < m; ++c) {
+      double shift = 0.0;
+      for (int f : fixed_) shift += A_(c, f) * u_fixed_(f);
+      lbAr_(c) -= shift;
+      ubAr_(c) -= shift;
+    }
+  }
+}
+
+void Condenser::condense_matrices(const ocp::OcpQp& qp) {
+  const int m = n_rows();
+  // Forward: M_k = [Φ_k γ_k G_{k,0} … G_{k,k−1}], the sensitivity of Δx_k to (Δx_0, 1, Δu_0..Δu_{k−1}):
+  //   M_{k+1}[:, 0:c_k] = A_k M_k,   γ_{k+1} += b_k,   G_{k+1,k} = B_k   (c_k = nx + 1 + k·nu).
+  const int p = nx_ + 1;  // the columns Φ, γ
+  const auto width = [&](int k) { return p + k * nu_; };
+  M_.topRows(nx_).setZero();
+  M_.topLeftCorner(nx_, nx_).setIdentity();
+  for (int k = 0; k < N_; ++k) {
+    const ocp::OcpQpStage& s = qp[k];
+    const int r = k * nx_, rn = (k + 1) * nx_, c = width(k);
+    M_.block(rn, 0, nx_, c).noalias() = s.A * M_.block(r, 0, nx_, c);
+    M_.block(rn, nx_, nx_, 1) += s.b;
+    M_.block(rn, c, nx_, nu_) = s.B;
+  }
+
+  // Backward: W_k = Q_k M_k + A_kᵀ W_{k+1} (on M_k's columns), v_k = q_k + A_kᵀ v_{k+1}.
+  W_.block(N_ * nx_, 0, nx_, width(N_)).noalias() = qp[N_].Q * M_.block(N_ * nx_, 0, nx_, width(N_));
+  v_.segment(N_ * nx_, nx_) = qp[N_].q;
+  for (int k = N_ - 1; k >= 1; --k) {
+    const int r = k * nx_, c = width(k);
+    W_.block(r, 0, nx_, c).noalias() = qp[k].Q * M_.block(r, 0, nx_, c);
+    W_.block(r, 0, nx_, c).noalias() += qp[k].A.transpose() * W_.block(r + nx_, 0, nx_, c);
+    v_.segment(r, nx_) = qp[k].q;
+    v_.segment(r, nx_).noalias() += qp[k].A.transpose() * v_.segment(r + nx_, nx_);
+  }
+
+  // Control block i: T_i = B_iᵀ W_{i+1} + S_i M_i = [∂g_i/∂Δx_0, g_i's constant, H_{i,0..i}]:
+  //   H_{ij} = B_iᵀ W_{i+1,j} + [j < i] S_i G_{i,j} + [j = i] R_i,
+  //   g_i = r_i + S_i γ_i + B_iᵀ (W_{i+1}γ + v_{i+1}),   ∂g_i/∂Δx_0 = S_i Φ_i + B_iᵀ W_{i+1}Φ.
+  for (int i = 0; i < N_; ++i) {
+    const ocp::OcpQpStage& s = qp[i];
+    const int rn = (i + 1) * nx_;
+    auto T = T_.leftCols(width(i + 1));
+    T.noalias() = s.B.transpose() * W_.block(rn, 0, nx_, width(i + 1));
+    T.leftCols(width(i)).noalias() += s.S * M_.block(i * nx_, 0, nx_, width(i));
+    Gx0_.middleRows(i * nu_, nu_) = T.leftCols(nx_);
+    auto gi = g_.segment(i * nu_, nu_);
+    gi = s.r + T.col(nx_);
+    gi.noalias() += s.B.transpose() * v_.segment(rn, nx_);
+    H_.block(i * nu_, 0, nu_, (i + 1) * nu_) = T.rightCols((i + 1) * nu_);
+    H_.block(i * nu_, i * nu_, nu_, nu_) += s.R;
+  }
+  H_.triangularView<Eigen::StrictlyUpper>() = H_.transpose();
+
+  // Rows: state bounds read M_k's rows, path constraints C_k M_k + D_k on Δu_k.
+  for (int c = 0; c < m; ++c) {
+    const Row& rw = rows_[static_cast<std::size_t>(c)];
+    const int k = rw.stage, r = k * nx_;
+    const ocp::OcpQpStage& s = qp[k];
+    A_.row(c).setZero();
+    if (!rw.path) {
+      const auto row = M_.row(r + rw.index);
+      A_.row(c).head(k * nu_) = row.segment(p, k * nu_);
+      Ax0_.row(c) = row.head(nx_);
+      lbA_(c) = s.lbx(rw.index) - row(nx_);
+      ubA_(c) = s.ubx(rw.index) - row(nx_);
+    } else {
+      auto row = T_.row(0).head(width(k));
+      row.noalias() = s.C.row(rw.index) * M_.block(r, 0, nx_, width(k));
+      A_.row(c).head(k * nu_) = row.segment(p, k * nu_);
+      A_.row(c).segment(k * nu_, nu_) = s.D.row(rw.index);
+      Ax0_.row(c) = row.head(nx_);
+      lbA_(c) = s.lg(rw.index) - row(nx_);
+      ubA_(c) = s.ug(rw.index) - row(nx_);
+    }
+  }
+
+}
+
+void Condenser::condense_vectors(const ocp::OcpQp& qp) {
+  // The columns γ of M and W, v, the gradient and the rows' bounds; see condense_matrices.
+  const int m = n_rows();
+  M_.block(0, nx_, nx_, 1).setZero();
+  for (int k = 0; k < N_; ++k) {
+    const int r = k * nx_, rn = (k + 1) * nx_;
+    M_.block(rn, nx_, nx_, 1).noalias() = qp[k].A * M_.block(r, nx_, nx_, 1);
+    M_.block(rn, nx_, nx_, 1) += qp[k].b;
+  }
+  W_.block(N_ * nx_, nx_, nx_, 1).noalias() = qp[N_].Q * M_.block(N_ * nx_, nx_, nx_, 1);
+  v_.segment(N_ * nx_, nx_) = qp[N_].q;
+  for (int k = N_ - 1; k >= 1; --k) {
+    const int r = k * nx_;
+    W_.block(r, nx_, nx_, 1).noalias() = qp[k].Q * M_.block(r, nx_, nx_, 1);
+    W_.block(r, nx_, nx_, 1).noalias() += qp[k].A.transpose() * W_.block(r + nx_, nx_, nx_, 1);
+    v_.segment(r, nx_) = qp[k].q;
+    v_.segment(r, nx_).noalias() += qp[k].A.transpose() * v_.segment(r + nx_, nx_);
+  }
+  for (int i = 0; i < N_; ++i) {
+    const int rn = (i + 1) * nx_;
+    auto gi = g_.segment(i * nu_, nu_);
+    gi = qp[i].r;
+    gi.noalias() += qp[i].S * M_.block(i * nx_, nx_, nx_, 1);
+    gi.noalias() += qp[i].B.transpose() * (W_.block(rn, nx_, nx_, 1) + v_.segment(rn, nx_));
+  }
+  for (int c = 0; c < m; ++c) {
+    const Row& rw = rows_[static_cast<std::size_t>(c)];
+    const int r = rw.stage * nx_;
+    const ocp::OcpQpStage& s = qp[rw.stage];
+    if (!rw.path) {
+      lbA_(c) = s.lbx(rw.index) - M_(r + rw.index, nx_);
+      ubA_(c) = s.ubx(rw.index) - M_(r + rw.index, nx_);
+    } else {
+      const double shift = s.C.row(rw.index).dot(M_.block(r, nx_, nx_, 1).col(0));
+      lbA_(c) = s.lg(rw.index) - shift;
+      ubA_(c) = s.ug(rw.index) - shift;
+    }
+  }
+}
+
+bool Condenser::same_matrices(const ocp::OcpQp& qp) const {
+  for (int k = 0; k <= N_; ++k) {
+    const ocp::OcpQpStage &a = qp[k], &b = saved_[k];
+    if (!(a.A == b.A && a.B == b.B && a.Q == b.Q && a.S == b.S && a.R == b.R && a.C == b.C && a.D == b.D)) return false;
+  }
+  return true;
+}
+
+void Condenser::save_matrices(const ocp::OcpQp& qp) {
+  if (saved_.horizon != N_) saved_ = ocp::OcpQp(N_, nx_, nu_, nh_);
+  for (int k = 0; k <= N_; ++k) {
+    ocp::OcpQpStage& t = saved_[k];
+    const ocp::OcpQpStage& s = qp[k];
+    t.A = s.A, t.B = s.B, t.Q = s.Q, t.S = s.S, t.R = s.R, t.C = s.C, t.D = s.D;
+  }
+  matrices_valid_ = true;
+}
+
+void Condenser::build_shift_maps() {
+  std::vector<int> free_index(static_cast<std::size_t>(N_ * nu_), -1);
+  for (int a = 0; a < n_free(); ++a) free_index[static_cast<std::size_t>(free_[static_cast<std::size_t>(a)])] = a;
+  next_free_.assign(free_.size(), -1);
+  for (int a = 0; a < n_free(); ++a) {
+    const int later = free_[static_cast<std::size_t>(a)] + nu_;
+    if (later < N_ * nu_) next_free_[static_cast<std::size_t>(a)] = free_index[static_cast<std::size_t>(later)];
+  }
+  next_row_.assign(rows_.size(), -1);
+  for (std::size_t c = 0; c < rows_.size(); ++c)
+    for (std::size_t d = c + 1; d < rows_.size(); ++d)
+      if (rows_[d].stage == rows_[c].stage + 1 && rows_[d].index == rows_[c].index && rows_[d].path == rows_[c].path) {
+        next_row_[c] = static_cast<int>(d);
+        break;
+      }
+}
+
+void Condenser::shift_working_set(const qp::WorkingSet& previous, qp::WorkingSet& shifted) const {
+  if (previous.bounds.size() != free_.size() || previous.constraints.size() != rows_.size())
+    throw std::invalid_argument("Condenser::shift_working_set: the working set has another layout than the QP");
+  shifted.bounds.resize(free_.size());
+  shifted.constraints.resize(rows_.size());
+  for (std::size_t a = 0; a < free_.size(); ++a)
+    shifted.bounds[a] = next_free_[a] < 0 ? qp::ActiveSide::Inactive : previous.bounds[static_cast<std::size_t>(next_free_[a])];
+  for (std::size_t c = 0; c < rows_.size(); ++c)
+    shifted.constraints[c] = next_row_[c] < 0 ? qp::ActiveSide::Inactive : previous.constraints[static_cast<std::size_t>(next_row_[c])];
+}
+
+void Condenser::embed(const Eigen::Ref<const VectorXd>& dx0) {
+  if (!source_) throw std::logic_error("Condenser::embed before condense");
+  if (dx0.size() != nx_) throw std::invalid_argument("Condenser::embed: dx0 has " + std::to_string(dx0.size()) + " entries, needs nx = " + std::to_string(nx_));
+  dx0_ = dx0;
+  reduced_.g = gr_;
+  reduced_.g.noalias() += Grx0_ * dx0;
+  reduced_.lbA = lbAr_;
+  reduced_.lbA.noalias() -= Ax0_ * dx0;
+  reduced_.ubA = ubAr_;
+  reduced_.ubA.noalias() -= Ax0_ * dx0;
+}
+
+void Condenser::first_control(const qp::QpResult& solution, Eigen::Ref<VectorXd> du0) const {
+  for (int i = 0; i < nu_; ++i) du0(i) = u_fixed_(i);
+  for (int a = 0; a < n_free() && free_[static_cast<std::size_t>(a)] < nu_; ++a)
+    du0(free_[static_cast<std::size_t>(a)]) = solution.x(a);
+}
+
+void Condenser::expand_primal(const qp::QpResult& solution, Eigen::Ref<VectorXd> dw) const {
+  U_ = u_fixed_;
+  for (int a = 0; a < n_free(); ++a) U_(free_[static_cast<std::size_t>(a)]) = solution.x(a);
+  const int nz = nx_ + nu_;
+  dw.head(nx_) = dx0_;
+  for (int k = 0; k < N_; ++k) {
+    const ocp::OcpQpStage& s = (*source_)[k];
+    dw.segment(k * nz + nx_, nu_) = U_.segment(k * nu_, nu_);
+    auto next = dw.segment((k + 1) * nz, nx_);
+    next = s.b;
+    next.noalias() += s.A * dw.segment(k * nz, nx_);
+    next.noalias() += s.B * U_.segment(k * nu_, nu_);
+  }
+}
+
+void Condenser::expand_dual(const qp::QpResult& solution, const Eigen::Ref<const VectorXd>& dw,
+                            Eigen::Ref<VectorXd> lambda, Eigen::Ref<VectorXd> nu) const {
+  const int nz = nx_ + nu_, block = nx_ + nh_;
+  lambda.setZero();
+  nu.setZero();
+  const auto lambda_defect = [&](int k) { return lambda.segment(nx_ + k * block, nx_); };
+  const auto lambda_path = [&](int k) { return lambda.segment(nx_ + k * block + nx_, nh_); };
+  // Rows: path constraints λ_h = −y (Ipopt's sign), state bounds ν = y.
+  for (int c = 0; c < n_rows(); ++c) {
+    const Row& rw = rows_[static_cast<std::size_t>(c)];
+    const double y = solution.y_constraints(c);
+    if (rw.path)
+      lambda(nx_ + rw.stage * block + nx_ + rw.index) = -y;
+    else
+      nu(rw.stage * nz + rw.index) = y;
+  }
+  // Control bounds: free ones from the QP; fixed ones from the condensed stationarity
+  // y_b = H U + g(Δx_0) − Aᵀ y_c.
+  for (int a = 0; a < n_free(); ++a) {
+    const int c = free_[static_cast<std::size_t>(a)];
+    nu((c / nu_) * nz + nx_ + c % nu_) = solution.y_bounds(a);
+  }
+  if (!fixed_.empty()) {
+    U_ = u_fixed_;
+    for (int a = 0; a < n_free(); ++a) U_(free_[static_cast<std::size_t>(a)]) = solution.x(a);
+    stationarity_.noalias() = H_ * U_;
+    stationarity_ += g_;
+    stationarity_.noalias() += Gx0_ * dx0_;
+    stationarity_.noalias() -= A_.transpose() * solution.y_constraints;
+    for (int c : fixed_) nu((c / nu_) * nz + nx_ + c % nu_) = stationarity_(c);
+  }
+  // Dynamics multipliers backwards from the states' stationarity:
+  //   λ_{k−1} = Q_k Δx_k + S_kᵀ Δu_k + q_k + A_kᵀ λ_k + C_kᵀ λ_h,k − ν_x,k,  λ_{N−1} = Q_N Δx_N + q_N − ν_x,N,
+  //   λ_init = −(Q_0 Δx_0 + S_0ᵀ Δu_0 + q_0 + A_0ᵀ λ_0 + C_0ᵀ λ_h,0).
+  for (int k = N_; k >= 0; --k) {
+    const ocp::OcpQpStage& s = (*source_)[k];
+    lambda_next_.noalias() = s.Q * dw.segment(k * nz, nx_);
+    lambda_next_ += s.q;
+    if (k < N_) {
+      lambda_next_.noalias() += s.S.transpose() * dw.segment(k * nz + nx_, nu_);
+      lambda_next_.noalias() += s.A.transpose() * lambda_defect(k);
+      if (nh_ > 0) lambda_next_.noalias() += s.C.transpose() * lambda_path(k);
+    }
+    if (k > 0) {
+      lambda_defect(k - 1) = lambda_next_ - nu.segment(k * nz, nx_);
+    } else {
+      lambda.head(nx_) = -lambda_next_;
+    }
+  }
+}
+
+}  // namespace stride::solvers

@@ -1,0 +1,108 @@
+#pragma once
+// Condensing: the states of the structured QP (ocp/ocp_qp.hpp) are eliminated through the
+// dynamics, leaving a dense QP in the controls U = (Δu_0, …, Δu_{N−1}) that the dense QP solver
+// takes. The O(N²) algorithm (backward recursion of the Hessian's block columns, as in
+// Frison & Jørgensen's "O(N²) condensing"):
+//
+//   Δx_k = Σ_{j<k} G_{k,j} Δu_j + Φ_k Δx_0 + γ_k,   G_{j+1,j} = B_j, G_{k+1,j} = A_k G_{k,j},
+//                                                    Φ_0 = I, Φ_{k+1} = A_k Φ_k, γ_{k+1} = A_k γ_k + b_k
+//   W_{N,j} = Q_N G_{N,j},  W_{k,j} = Q_k G_{k,j} + A_kᵀ W_{k+1,j}
+//   H_{ij} = δ_ij R_i + [i > j] S_i G_{i,j} + B_iᵀ W_{i+1,j}      (i ≥ j)
+//
+// The measured-state step Δx_0 = x̄0 − x_0 enters only the gradient and the constraint bounds,
+// linearly: `condense` (the preparation phase) does everything that does not depend on it,
+// `embed` (the feedback phase) adds it in O(N·nu·nx + m·nx). Controls with equal bounds are
+// eliminated before the QP (fixed-variable elimination); `expand` recovers the full step and
+// the multipliers of the multiple-shooting NLP (Ipopt's sign convention, nlp_result.hpp).
+//
+// Rows of the dense QP: per stage k = 0..N, the state bounds of stage k (k ≥ 1) with a finite
+// side, then the path constraints of stage k with a finite side.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ocp/ocp_qp.hpp"
+#include "solvers/qp/dense_qp.hpp"
+#include "solvers/qp/problem.hpp"
+
+namespace stride::solvers {
+
+class Condenser {
+ public:
+  Condenser(int horizon, int nx, int nu, int nh);
+
+  /// Preparation: everything but Δx_0. The QP's size (free controls, rows) may change only
+  /// when which bounds are finite or equal changes; check n_free() / n_rows() afterwards.
+  void condense(const ocp::OcpQp& qp);
+  /// Feedback: the QP for Δx_0 = dx0 [nx], in `qp()`.
+  void embed(const Eigen::Ref<const Eigen::VectorXd>& dx0);
+  /// The dense QP in the free controls (valid after condense + embed).
+  const qp::QpProblem& qp() const { return reduced_; }
+  /// Adds δ to the diagonal of the QP's Hessian (regularisation of an indefinite exact
+  /// Hessian); undone by the next condense.
+  void add_to_hessian_diagonal(double delta) { reduced_.H.diagonal().array() += delta; }
+  /// Whether the last condense reused the previous matrices (A, B, Q, S, R, C, D unchanged).
+  bool reused_matrices() const { return reused_; }
+  int n_free() const { return static_cast<int>(free_.size()); }
+  int n_rows() const { return static_cast<int>(rows_.size()); }
+
+  /// The full step from the QP's solution: Δw [N(nx+nu)+nx] in multiple-shooting layout.
+  void expand_primal(const qp::QpResult& solution, Eigen::Ref<Eigen::VectorXd> dw) const;
+  /// Multipliers of the multiple-shooting NLP at the QP's solution (call after expand_primal,
+  /// passing its dw): constraint multipliers λ [nx + N(nx+nh)] (Ipopt's sign: ∇f + Jᵀλ − ν = 0)
+  /// and signed bound multipliers ν [n_variables] (ν = z_lower − z_upper).
+  void expand_dual(const qp::QpResult& solution, const Eigen::Ref<const Eigen::VectorXd>& dw,
+                   Eigen::Ref<Eigen::VectorXd> lambda, Eigen::Ref<Eigen::VectorXd> nu) const;
+  /// The first control step Δu_0 [nu] of a solution, without a full expansion.
+  void first_control(const qp::QpResult& solution, Eigen::Ref<Eigen::VectorXd> du0) const;
+
+  /// A warm start for the next sample's QP: `previous` (a working set of this QP's layout)
+  /// moved one stage forward — the set of stage k+1 becomes that of stage k, the last stage's
+  /// entries inactive (the thesis' shifted warm start, §2.5.2).
+  void shift_working_set(const qp::WorkingSet& previous, qp::WorkingSet& shifted) const;
+
+  /// The state prediction Δx_k = Σ G_{k,j} Δu_j + Φ_k Δx_0 + γ_k, stacked over k = 0..N:
+  /// G [(N+1)nx × N·nu], Φ [(N+1)nx × nx], γ [(N+1)nx] — for an LTI model the prediction
+  /// matrices of (2.40)–(2.42).
+  auto prediction_controls() const { return M_.rightCols(N_ * nu_); }
+  auto prediction_initial_state() const { return M_.leftCols(nx_); }
+  auto prediction_offset() const { return M_.col(nx_); }
+  /// The full (unreduced) condensed Hessian and gradient, for tests [N·nu].
+  const Eigen::MatrixXd& full_hessian() const { return H_; }
+  const Eigen::VectorXd& full_gradient() const { return g_; }
+
+ private:
+  struct Row {
+    int stage, index;
+    bool path;  // a path constraint (else a state bound)
+  };
+  int N_, nx_, nu_, nh_;
+  const ocp::OcpQp* source_ = nullptr;
+  std::vector<Row> rows_;
+  std::vector<int> free_, fixed_;    // control indices 0..N·nu−1
+  std::vector<int> next_free_, next_row_;  // the free variable / row one stage later, or −1
+  void build_shift_maps();
+  void condense_matrices(const ocp::OcpQp& qp);  // everything: O(N² nx² nu)
+  void condense_vectors(const ocp::OcpQp& qp);   // only what b, q, r and bounds change: O(N nx²)
+  bool same_matrices(const ocp::OcpQp& qp) const;
+  void save_matrices(const ocp::OcpQp& qp);
+  ocp::OcpQp saved_;                 // the matrices of the last full condense
+  bool matrices_valid_ = false, reused_ = false;
+  // Row block k: M_k = [Φ_k γ_k G_{k,0} … G_{k,N−1}] [(N+1)nx × (nx + 1 + N·nu)], and W_k
+  // = Q_k M_k + A_kᵀ W_{k+1} on the same columns (only the first nx + 1 + k·nu are used).
+  Eigen::MatrixXd M_, W_;
+  Eigen::MatrixXd T_;                // one control block row of [∂g/∂Δx_0, g, H] [nu × (nx+1+N·nu)]
+  Eigen::VectorXd v_;                // v_k = q_k + A_kᵀ v_{k+1} [(N+1)nx]
+  // Full condensed QP: g(Δx_0) = g_ + Gx0_ Δx_0; rows A_ U, bounds lbA_ − Ax0_ Δx_0.
+  Eigen::MatrixXd H_, Gx0_, A_, Ax0_;
+  Eigen::VectorXd g_, lb_, ub_, lbA_, ubA_, u_fixed_;
+  // Reduced (free controls): g = gr_ + Grx0_ Δx_0, bounds lbAr_ − Ax0_ Δx_0.
+  Eigen::MatrixXd Grx0_;
+  Eigen::VectorXd gr_, lbAr_, ubAr_;
+  qp::QpProblem reduced_;
+  Eigen::VectorXd dx0_;                       // of the last embed [nx]
+  mutable Eigen::VectorXd U_, stationarity_;  // scratch [N·nu]
+  mutable Eigen::VectorXd lambda_next_;       // scratch [nx]
+};
+
+}  // namespace stride::solvers

@@ -1,0 +1,191 @@
+// Condensing (solvers/condensing/condenser.hpp): the condensed QP solved by the dense QP solver
+// gives the same step and the same multipliers as the uncondensed multiple-shooting QP solved
+// directly (states as variables, dynamics as equality rows), on random structured QPs with
+// state bounds, path constraints and fixed controls; and the LTI prediction matrices.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "integrators/exact_lti.hpp"
+#include "models/jerk_point_mass.hpp"
+#include "solvers/condensing/condenser.hpp"
+#include "solvers/qp/dense_qp.hpp"
+
+namespace stride::solvers {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct RandomOcpQp {
+  ocp::OcpQp qp;
+  VectorXd dx0;
+};
+
+// Random stable-ish dynamics, positive definite stage blocks, and bounds around a feasible
+// trajectory (some infinite, some controls fixed).
+RandomOcpQp random_ocp_qp(std::mt19937& rng, int N, int nx, int nu, int nh, double fixed_probability) {
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform;
+  RandomOcpQp r{ocp::OcpQp(N, nx, nu, nh), VectorXd::NullaryExpr(nx, [&] { return normal(rng); })};
+  const auto random = [&](int rows, int cols, double scale) {
+    return MatrixXd(MatrixXd::NullaryExpr(rows, cols, [&] { return scale * normal(rng); }));
+  };
+  VectorXd x = r.dx0;  // a feasible trajectory
+  const auto sides = [&](double v, double& lo, double& hi) {
+    lo = uniform(rng) < 0.3 ? -kInf : v - std::abs(normal(rng));
+    hi = uniform(rng) < 0.3 ? kInf : v + std::abs(normal(rng));
+  };
+  for (int k = 0; k <= N; ++k) {
+    ocp::OcpQpStage& s = r.qp[k];
+    const int n = k < N ? nx + nu : nx;
+    const MatrixXd M = random(n, n, 1.0);
+    const MatrixXd block = M.transpose() * M + 0.1 * MatrixXd::Identity(n, n);
+    s.Q = block.topLeftCorner(nx, nx);
+    s.q = random(nx, 1, 1.0);
+    if (k > 0)
+      for (int i = 0; i < nx; ++i) sides(x(i), s.lbx(i), s.ubx(i));
+    else
+      s.lbx.setConstant(-kInf), s.ubx.setConstant(kInf);
+    if (k == N) break;
+    s.S = block.bottomLeftCorner(nu, nx);
+    s.R = block.bottomRightCorner(nu, nu);
+    s.r = random(nu, 1, 1.0);
+    s.A = MatrixXd::Identity(nx, nx) + random(nx, nx, 0.2);
+    s.B = random(nx, nu, 1.0);
+    s.b = random(nx, 1, 0.1);
+    s.C = random(nh, nx, 1.0);
+    s.D = random(nh, nu, 1.0);
+    const VectorXd u = random(nu, 1, 1.0);
+    for (int i = 0; i < nu; ++i) {
+      if (uniform(rng) < fixed_probability)
+        s.lbu(i) = s.ubu(i) = u(i);
+      else
+        sides(u(i), s.lbu(i), s.ubu(i));
+    }
+    const VectorXd h = s.C * x + s.D * u;
+    for (int i = 0; i < nh; ++i) sides(h(i), s.lg(i), s.ug(i));
+    x = s.A * x + s.B * u + s.b;
+  }
+  return r;
+}
+
+// The uncondensed QP: w = (Δx_0, Δu_0, …, Δx_N); rows: Δx_0 = dx0, A Δx_k + B Δu_k − Δx_{k+1} = −b_k,
+// path constraints.
+qp::QpProblem uncondensed(const RandomOcpQp& r) {
+  const ocp::OcpQp& qp = r.qp;
+  const int N = qp.horizon, nx = qp.nx, nu = qp.nu, nh = qp.nh, nz = nx + nu;
+  const int n = N * nz + nx, m = nx + N * (nx + nh);
+  qp::QpProblem p;
+  p.H.setZero(n, n);
+  p.g.setZero(n);
+  p.A.setZero(m, n);
+  p.lbA.setZero(m);
+  p.ubA.setZero(m);
+  p.lb.setConstant(n, -kInf);
+  p.ub.setConstant(n, kInf);
+  p.A.topLeftCorner(nx, nx).setIdentity();
+  p.lbA.head(nx) = p.ubA.head(nx) = r.dx0;
+  for (int k = 0; k <= N; ++k) {
+    const ocp::OcpQpStage& s = qp[k];
+    const int o = k * nz;
+    p.H.block(o, o, nx, nx) = s.Q;
+    p.g.segment(o, nx) = s.q;
+    if (k > 0) p.lb.segment(o, nx) = s.lbx, p.ub.segment(o, nx) = s.ubx;
+    if (k == N) break;
+    p.H.block(o + nx, o, nu, nx) = s.S;
+    p.H.block(o, o + nx, nx, nu) = s.S.transpose();
+    p.H.block(o + nx, o + nx, nu, nu) = s.R;
+    p.g.segment(o + nx, nu) = s.r;
+    p.lb.segment(o + nx, nu) = s.lbu;
+    p.ub.segment(o + nx, nu) = s.ubu;
+    const int row = nx + k * (nx + nh);
+    p.A.block(row, o, nx, nx) = s.A;
+    p.A.block(row, o + nx, nx, nu) = s.B;
+    p.A.block(row, o + nz, nx, nx) = -MatrixXd::Identity(nx, nx);
+    p.lbA.segment(row, nx) = p.ubA.segment(row, nx) = -s.b;
+    p.A.block(row + nx, o, nh, nx) = s.C;
+    p.A.block(row + nx, o + nx, nh, nu) = s.D;
+    p.lbA.segment(row + nx, nh) = s.lg;
+    p.ubA.segment(row + nx, nh) = s.ug;
+  }
+  return p;
+}
+
+TEST(Condensing, CondensedQpEqualsTheUncondensedQp) {
+  std::mt19937 rng(7);
+  int solved = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int N = 2 + trial % 6, nx = 1 + trial % 4, nu = 1 + trial % 3, nh = trial % 3;
+    const RandomOcpQp r = random_ocp_qp(rng, N, nx, nu, nh, trial % 2 ? 0.25 : 0.0);
+    const qp::QpProblem full = uncondensed(r);
+    qp::DenseQpSolver full_solver(static_cast<int>(full.g.size()), static_cast<int>(full.lbA.size()));
+    const qp::QpResult& reference = full_solver.solve(full);
+    Condenser condenser(N, nx, nu, nh);
+    condenser.condense(r.qp);
+    condenser.embed(r.dx0);
+    qp::DenseQpSolver solver(condenser.n_free(), condenser.n_rows());
+    const qp::QpResult& result = solver.solve(condenser.qp());
+    ASSERT_EQ(result.status == qp::QpStatus::Solved, reference.status == qp::QpStatus::Solved)
+        << "trial " << trial << ": condensed " << result.message << ", uncondensed " << reference.message;
+    if (reference.status != qp::QpStatus::Solved) continue;  // random bounds can be infeasible
+    ++solved;
+    const int n = static_cast<int>(full.g.size()), m = static_cast<int>(full.lbA.size());
+    VectorXd dw(n), lambda(m), nu_bounds(n);
+    condenser.expand_primal(result, dw);
+    condenser.expand_dual(result, dw, lambda, nu_bounds);
+    const double scale = 1.0 + reference.x.cwiseAbs().maxCoeff();
+    EXPECT_LT((dw - reference.x).cwiseAbs().maxCoeff() / scale, 1e-8) << "trial " << trial;
+    // Multipliers: λ (Ipopt's sign) = −y_constraints, ν = y_bounds of the uncondensed QP.
+    const double dual_scale = 1.0 + reference.y_constraints.cwiseAbs().maxCoeff();
+    EXPECT_LT((lambda + reference.y_constraints).cwiseAbs().maxCoeff() / dual_scale, 1e-7) << "trial " << trial;
+    EXPECT_LT((nu_bounds - reference.y_bounds).cwiseAbs().maxCoeff() / dual_scale, 1e-7) << "trial " << trial;
+    VectorXd du0(nu);
+    condenser.first_control(result, du0);
+    EXPECT_EQ(du0, dw.segment(nx, nu));
+  }
+  EXPECT_GE(solved, 30);
+}
+
+TEST(Condensing, FixedControlsAreEliminated) {
+  std::mt19937 rng(1);
+  const RandomOcpQp r = random_ocp_qp(rng, 5, 3, 2, 0, 0.0);
+  ocp::OcpQp qp = r.qp;
+  qp[2].lbu(1) = qp[2].ubu(1) = 0.3;
+  qp[4].lbu(0) = qp[4].ubu(0) = -0.2;
+  Condenser condenser(5, 3, 2, 0);
+  condenser.condense(qp);
+  EXPECT_EQ(condenser.n_free(), 8);
+}
+
+// For the LTI jerk model the condensed state prediction is (2.40)–(2.42): Φ_k = Āᵏ and
+// G_{k,j} = Āᵏ⁻¹⁻ʲ B̄, γ = 0 on a trajectory without defects.
+TEST(Condensing, LtiPredictionEqualsTheClosedForm) {
+  const models::JerkPointMass model;
+  auto lti = integrators::make_exact_lti(model);
+  const double T = 0.1;
+  const int N = 16, nx = 6, nu = 2;
+  ocp::OcpQp qp(N, nx, nu, 0);
+  const integrators::ZeroOrderHold& zoh = lti->discretisation(T);
+  for (int k = 0; k <= N; ++k) {
+    qp[k].Q.setIdentity();
+    qp[k].lbx.setConstant(-kInf);
+    qp[k].ubx.setConstant(kInf);
+    if (k == N) break;
+    qp[k].A = zoh.A;
+    qp[k].B = zoh.B;
+    qp[k].R.setIdentity();
+    qp[k].lbu.setConstant(-kInf);
+    qp[k].ubu.setConstant(kInf);
+  }
+  Condenser condenser(N, nx, nu, 0);
+  condenser.condense(qp);
+  const integrators::Prediction prediction = integrators::lti_prediction(zoh, MatrixXd::Identity(nx, nx), N);
+  EXPECT_LT((condenser.prediction_initial_state().bottomRows(N * nx) - prediction.S).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((condenser.prediction_controls().bottomRows(N * nx) - prediction.U).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(condenser.prediction_offset().cwiseAbs().maxCoeff(), 0.0);
+}
+
+}  // namespace
+}  // namespace stride::solvers

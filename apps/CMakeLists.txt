@@ -1,3 +1,5 @@
 # The stride command-line tool, at build/stride.
-add_executable(stride stride.cpp qp_command.cpp)
-target_link_libraries(stride PRIVATE stride_models stride_solvers CLI11::CLI11)
+find_package(nlohmann_json 3.11 REQUIRED)
+add_executable(stride stride.cpp qp_command.cpp solve_command.cpp)
+target_link_libraries(stride PRIVATE stride_models stride_solvers stride_sqp stride_standard_problems
+  CLI11::CLI11 nlohmann_json::nlohmann_json)

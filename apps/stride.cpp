@@ -3,12 +3,14 @@
 //   stride codegen --model NAME [--model NAME...] --out DIR
 //   stride codegen --all --out DIR
 //   stride qp solve FILE... [--warm-sequence] [--out DIR]
+//   stride solve --list | PROBLEM [--solver ipopt|sqp|rti] [--integrator erk|cvodes] [...]
 #include <CLI/CLI.hpp>
 
 #include <iomanip>
 #include <iostream>
 
 #include "apps/qp_command.hpp"
+#include "apps/solve_command.hpp"
 #include "models/registry.hpp"
 
 namespace {
@@ -60,6 +62,21 @@ int main(int argc, char** argv) {
                      "warm-start each QP from the previous one's working set (same sizes)");
   qp_solve->add_option("--out", qp_out, "write DIR/qp_results.csv instead of standard output");
 
+  auto* solve = app.add_subcommand("solve", "solve a standard problem (cart-pole, hanging chain) by Ipopt, SQP or RTI");
+  stride::apps::SolveCommand sc;
+  solve->add_flag("--list", sc.list, "list the standard problems");
+  solve->add_option("problem", sc.problem, "problem name (see --list)");
+  solve->add_option("--solver", sc.solver, "ipopt, sqp or rti")->capture_default_str();
+  solve->add_option("--integrator", sc.integrator, "erk (the problem's RK4) or cvodes")->capture_default_str();
+  solve->add_option("--hessian", sc.hessian, "sqp/rti: gauss-newton or exact")->capture_default_str();
+  solve->add_option("--backend", sc.backend, "jit (compiled C) or interpreter")->capture_default_str();
+  solve->add_option("--max-iterations", sc.max_iterations, "iteration limit (default: the solver's)");
+  solve->add_option("--closed-loop", sc.closed_loop, "run SAMPLES closed-loop samples on the plant instead of one solve");
+  solve->add_option("--rti-iterations", sc.rti_iterations, "rti: SQP iterations per closed-loop sample")->capture_default_str();
+  solve->add_option("--dump-qps", sc.dump_qps, "write every condensed QP to DIR (stride-dense-qp JSON)");
+  solve->add_option("--out", sc.out, "output folder (default results/solve_PROBLEM)");
+  solve->add_flag("--verbose", sc.verbose, "print the solver's iterations");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -68,6 +85,7 @@ int main(int argc, char** argv) {
   try {
     if (*codegen) return run_codegen(list, all, models, out);
     if (*qp_solve) return stride::apps::run_qp_solve(qp_files, warm_sequence, qp_out);
+    if (*solve) return stride::apps::run_solve(sc);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const std::invalid_argument& e) {

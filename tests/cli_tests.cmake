@@ -57,3 +57,32 @@ add_test(NAME cli.qp_solve_malformed
 add_test(NAME cli.qp_solve_missing_file
   COMMAND ${expect} 105 "File does not exist"
           $<TARGET_FILE:stride> qp solve ${qp_data}/no_such_file.json)
+
+# stride solve: the standard problems by SQP, RTI (open and closed loop) and Ipopt; bad options.
+set(solve_out ${CMAKE_CURRENT_BINARY_DIR}/solve-out)
+add_test(NAME cli.solve_list COMMAND ${expect} 0 "hanging_chain_8 .*nx = 48" $<TARGET_FILE:stride> solve --list)
+add_test(NAME cli.solve_unknown_problem
+  COMMAND ${expect} 2 "unknown problem 'no_such_problem'; known: cart_pole, hanging_chain_1"
+          $<TARGET_FILE:stride> solve no_such_problem)
+add_test(NAME cli.solve_unknown_solver
+  COMMAND ${expect} 2 "--solver 'simplex' is not one of: ipopt, sqp, rti"
+          $<TARGET_FILE:stride> solve cart_pole --solver simplex)
+add_test(NAME cli.solve_dump_qps_with_ipopt
+  COMMAND ${expect} 2 "ipopt solves no QPs" $<TARGET_FILE:stride> solve cart_pole --solver ipopt --dump-qps ${solve_out}/qps)
+add_test(NAME cli.solve_chain_sqp
+  COMMAND ${expect} 0 "hanging_chain_2 by sqp: solved, objective 0\\.[0-9]+, [0-9]+ iterations"
+          $<TARGET_FILE:stride> solve hanging_chain_2 --solver sqp --backend interpreter --out ${solve_out}/sqp)
+add_test(NAME cli.solve_cart_pole_ipopt
+  COMMAND ${expect} 0 "cart_pole by ipopt: solved, objective 44847"
+          $<TARGET_FILE:stride> solve cart_pole --solver ipopt --backend interpreter --out ${solve_out}/ipopt)
+add_test(NAME cli.solve_chain_rti_closed_loop
+  COMMAND ${expect} 0 "hanging_chain_1 closed loop by rti: 20 samples, 0 failed"
+          $<TARGET_FILE:stride> solve hanging_chain_1 --solver rti --closed-loop 20 --backend interpreter
+          --dump-qps ${solve_out}/qps --out ${solve_out}/rti)
+add_test(NAME cli.solve_dumped_qp_solves
+  COMMAND ${expect} 0 "sample_00019_iteration_000,solved,"
+          $<TARGET_FILE:stride> qp solve ${solve_out}/qps/sample_00019_iteration_000.json)
+set_tests_properties(cli.solve_dumped_qp_solves PROPERTIES DEPENDS cli.solve_chain_rti_closed_loop)
+add_test(NAME cli.solve_outputs_written
+  COMMAND sh -c "grep -q '\"kkt_inf\"' ${solve_out}/sqp/summary.json && grep -q '^stage,t,x0' ${solve_out}/sqp/solution.csv && grep -q '\"feedback_us\"' ${solve_out}/rti/summary.json")
+set_tests_properties(cli.solve_outputs_written PROPERTIES DEPENDS "cli.solve_chain_sqp;cli.solve_chain_rti_closed_loop")

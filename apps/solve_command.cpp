@@ -1,0 +1,340 @@
+#include "apps/solve_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <stdexcept>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "models/standard_problems.hpp"
+#include "solvers/ipopt/ipopt_solver.hpp"
+#include "solvers/qp/qp_file.hpp"
+#include "solvers/sqp/real_time_iteration.hpp"
+#include "solvers/sqp/sqp_solver.hpp"
+
+namespace stride::apps {
+
+namespace {
+
+using Eigen::VectorXd;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+struct Percentiles {
+  double median = 0.0, p95 = 0.0, max = 0.0;
+};
+
+Percentiles percentiles(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)]; };
+  return {at(0.5), at(0.95), v.back()};
+}
+
+json to_json(const Percentiles& p) { return {{"median", p.median}, {"p95", p.p95}, {"max", p.max}}; }
+
+void check_choice(const std::string& what, const std::string& value, const std::vector<std::string>& allowed) {
+  if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return;
+  std::string list;
+  for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  throw std::invalid_argument(what + " '" + value + "' is not one of: " + list);
+}
+
+std::ofstream open_output(const fs::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << std::setprecision(17);
+  return out;
+}
+
+void write_solution(const fs::path& path, const ocp::MultipleShooting& nlp, const VectorXd& w) {
+  std::ofstream out = open_output(path);
+  const int nx = nlp.dims().nx, nu = nlp.dims().nu;
+  out << "stage,t";
+  for (int i = 0; i < nx; ++i) out << ",x" << i;
+  for (int i = 0; i < nu; ++i) out << ",u" << i;
+  out << '\n';
+  double t = 0.0;
+  for (int k = 0; k <= nlp.horizon(); ++k) {
+    out << k << ',' << t;
+    for (int i = 0; i < nx; ++i) out << ',' << w(nlp.x_offset(k) + i);
+    for (int i = 0; i < nu; ++i) {
+      out << ',';
+      if (k < nlp.horizon()) out << w(nlp.u_offset(k) + i);
+    }
+    out << '\n';
+    if (k < nlp.horizon()) t += nlp.problem().durations(k);
+  }
+}
+
+// One solver behind a common face for open and closed loop.
+class Runner {
+ public:
+  Runner(const SolveCommand& c, ocp::MultipleShooting& nlp) : c_(c), nlp_(nlp) {
+    const ocp::HessianKind hessian = c.hessian == "exact" ? ocp::HessianKind::Exact : ocp::HessianKind::GaussNewton;
+    if (c.solver == "ipopt") {
+      solvers::IpoptOptions o;
+      if (c.max_iterations >= 0) o.set("max_iter", c.max_iterations);
+      if (c.verbose) o.set("print_level", 5);
+      // Ipopt has no Gauss-Newton mode: its exact Hessian when the integrator provides second
+      // derivatives (erk), else limited memory (cvodes).
+      ipopt_ = std::make_unique<solvers::IpoptSolver>(o);
+    } else if (c.solver == "sqp") {
+      solvers::SqpOptions o;
+      o.step.hessian = hessian;
+      o.verbose = c.verbose;
+      if (c.max_iterations >= 0) o.max_iterations = c.max_iterations;
+      sqp_ = std::make_unique<solvers::SqpSolver>(nlp, o);
+      observe(sqp_step());
+    } else {
+      solvers::RtiOptions o;
+      o.step.hessian = hessian;
+      o.iterations_per_sample = c.rti_iterations;
+      rti_ = std::make_unique<solvers::RealTimeIteration>(nlp, o);
+      observe(rti_->step());
+    }
+  }
+
+  // Open loop: one solve.
+  solvers::NlpResult solve_open_loop() {
+    if (ipopt_) return ipopt_->solve(nlp_);
+    if (sqp_) return sqp_->solve();
+    return rti_open_loop();
+  }
+
+  // Closed loop: the sample's control for the measured x0.
+  VectorXd sample(const VectorXd& x0, int sample_index, double& preparation_us, double& feedback_us,
+                  solvers::SolveStatus& status, std::string& message, int& iterations) {
+    sample_ = sample_index;
+    iteration_ = 0;
+    const int nu = nlp_.dims().nu;
+    if (rti_) {
+      rti_->prepare();
+      const VectorXd u = rti_->feedback(x0);
+      const solvers::RtiSample& s = rti_->last_sample();
+      preparation_us = s.preparation_us;
+      feedback_us = s.feedback_us;
+      status = s.status;
+      message = s.message;
+      iterations = s.qp_iterations;
+      return u;
+    }
+    nlp_.set_initial_state(x0);
+    solvers::NlpResult r;
+    if (have_previous_) {
+      nlp_.shift(previous_.w);
+      nlp_.shift_multipliers(previous_.lambda);
+      nlp_.shift_bound_multipliers(previous_.z_lower);
+      nlp_.shift_bound_multipliers(previous_.z_upper);
+      r = ipopt_ ? ipopt_->solve(nlp_, &previous_) : sqp_->solve(&previous_);
+    } else {
+      r = ipopt_ ? ipopt_->solve(nlp_) : sqp_->solve();
+    }
+    preparation_us = 0.0;
+    feedback_us = r.time_ms * 1e3;
+    status = r.status;
+    message = r.message;
+    iterations = r.iterations;
+    if (solvers::succeeded(r.status)) {
+      previous_ = {r.w, r.lambda, r.z_lower, r.z_upper};
+      have_previous_ = true;
+      return r.w.segment(nlp_.u_offset(0), nu);
+    }
+    // A failed sample: apply the previous plan, shifted (or zero at the first sample).
+    return have_previous_ ? VectorXd(previous_.w.segment(nlp_.u_offset(0), nu)) : VectorXd::Zero(nu);
+  }
+
+  std::vector<double> preparation_us, feedback_us;  // rti open loop
+
+ private:
+  solvers::SqpStep& sqp_step();
+  void observe(solvers::SqpStep& step) {
+    if (c_.dump_qps.empty()) return;
+    fs::create_directories(c_.dump_qps);
+    step.qp_observer = [this](const solvers::qp::QpProblem& qp) {
+      char name[64];
+      std::snprintf(name, sizeof name, "sample_%05d_iteration_%03d", sample_, iteration_++);
+      solvers::qp::write_qp_file(fs::path(c_.dump_qps) / (std::string(name) + ".json"), qp, name);
+    };
+  }
+
+  // RTI iterations at the fixed x0 until the KKT tolerance (no shift).
+  solvers::NlpResult rti_open_loop() {
+    solvers::RtiOptions o = rti_->options();
+    o.shift = false;
+    o.iterations_per_sample = 1;
+    solvers::RealTimeIteration rti(nlp_, o);
+    observe(rti.step());
+    const int max_iterations = c_.max_iterations >= 0 ? c_.max_iterations : 100;
+    const double tolerance = 1e-8;
+    solvers::NlpResult r;
+    r.solver_status = "rti";
+    const auto start = std::chrono::steady_clock::now();
+    for (int it = 0;; ++it) {
+      rti.prepare();
+      preparation_us.push_back(rti.last_sample().preparation_us);
+      const solvers::KktMeasures kkt = rti.step().kkt(rti.trajectory(), rti.multipliers(), rti.bound_multipliers());
+      r.iterations = it;
+      r.primal_infeasibility = kkt.feasibility;
+      r.dual_infeasibility = kkt.stationarity;
+      r.kkt_inf = kkt.max();
+      if (kkt.scaled_max() <= tolerance) {
+        r.status = solvers::SolveStatus::Solved;
+        break;
+      }
+      if (it == max_iterations) {
+        r.status = solvers::SolveStatus::IterationLimit;
+        r.message = "rti: " + std::to_string(it) + " iterations without reaching the KKT tolerance";
+        break;
+      }
+      iteration_ = it;
+      rti.feedback(nlp_.initial_state());
+      feedback_us.push_back(rti.last_sample().feedback_us);
+      if (rti.last_sample().status != solvers::SolveStatus::Solved) {
+        r.status = rti.last_sample().status;
+        r.message = rti.last_sample().message;
+        break;
+      }
+    }
+    preparation_us.pop_back();  // the last preparation only measured the KKT conditions
+    r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    r.w = rti.trajectory();
+    r.lambda = rti.multipliers();
+    r.z_lower = rti.bound_multipliers().cwiseMax(0.0);
+    r.z_upper = (-rti.bound_multipliers()).cwiseMax(0.0);
+    r.objective = nlp_.objective(r.w.data());
+    return r;
+  }
+
+  const SolveCommand& c_;
+  ocp::MultipleShooting& nlp_;
+  std::unique_ptr<solvers::IpoptSolver> ipopt_;
+  std::unique_ptr<solvers::SqpSolver> sqp_;
+  std::unique_ptr<solvers::RealTimeIteration> rti_;
+  solvers::NlpWarmStart previous_;
+  bool have_previous_ = false;
+  int sample_ = 0, iteration_ = 0;
+};
+
+solvers::SqpStep& Runner::sqp_step() { return sqp_->step(); }
+
+json result_json(const solvers::NlpResult& r) {
+  return {{"status", std::string(solvers::to_string(r.status))},
+          {"solver_status", r.solver_status},
+          {"message", r.message},
+          {"objective", r.objective},
+          {"iterations", r.iterations},
+          {"kkt_inf", r.kkt_inf},
+          {"primal_infeasibility", r.primal_infeasibility},
+          {"dual_infeasibility", r.dual_infeasibility},
+          {"time_ms", r.time_ms}};
+}
+
+}  // namespace
+
+int run_solve(const SolveCommand& c) {
+  if (c.list) {
+    for (const models::StandardProblemInfo& p : models::standard_problems())
+      std::cout << std::left << std::setw(18) << p.name << "  " << p.description << '\n';
+    return 0;
+  }
+  if (c.problem.empty()) throw std::invalid_argument("solve: give a PROBLEM (see stride solve --list)");
+  check_choice("--solver", c.solver, {"ipopt", "sqp", "rti"});
+  check_choice("--integrator", c.integrator, {"erk", "cvodes"});
+  check_choice("--hessian", c.hessian, {"gauss-newton", "exact"});
+  check_choice("--backend", c.backend, {"jit", "interpreter"});
+  if (c.closed_loop < 0) throw std::invalid_argument("--closed-loop must be >= 0");
+  if (c.rti_iterations < 1) throw std::invalid_argument("--rti-iterations must be >= 1");
+  if (!c.dump_qps.empty() && c.solver == "ipopt")
+    throw std::invalid_argument("--dump-qps: ipopt solves no QPs; use --solver sqp or rti");
+
+  models::StandardProblemOptions po;
+  po.integrator = c.integrator;
+  po.backend = c.backend == "jit" ? codegen::Backend::Jit : codegen::Backend::Interpreter;
+  models::StandardProblem p = models::make_standard_problem(c.problem, po);
+  ocp::MultipleShooting& nlp = *p.nlp;
+  Runner runner(c, nlp);
+
+  const fs::path out = c.out.empty() ? fs::path("results") / ("solve_" + c.problem) : fs::path(c.out);
+  fs::create_directories(out);
+  json summary = {{"problem", p.name}, {"description", p.description}, {"solver", c.solver},
+                  {"integrator", c.integrator}, {"hessian", c.hessian},
+                  {"n_variables", nlp.n_variables()}, {"n_constraints", nlp.n_constraints()}};
+  int exit_status = 0;
+  if (c.closed_loop == 0) {
+    const solvers::NlpResult r = runner.solve_open_loop();
+    summary.update(result_json(r));
+    if (c.solver == "rti") {
+      summary["preparation_us"] = to_json(percentiles(runner.preparation_us));
+      summary["feedback_us"] = to_json(percentiles(runner.feedback_us));
+    }
+    write_solution(out / "solution.csv", nlp, r.w);
+    std::cout << p.name << " by " << c.solver << ": " << solvers::to_string(r.status) << ", objective "
+              << r.objective << ", " << r.iterations << " iterations, kkt_inf " << r.kkt_inf << ", "
+              << r.time_ms << " ms\n";
+    if (!solvers::succeeded(r.status)) {
+      std::cerr << "stride solve: " << p.name << ": " << solvers::to_string(r.status) << ": " << r.message << '\n';
+      exit_status = 1;
+    }
+  } else {
+    std::ofstream csv = open_output(out / "closed_loop.csv");
+    const int nx = nlp.dims().nx, nu = nlp.dims().nu;
+    csv << "sample,t";
+    for (int i = 0; i < nx; ++i) csv << ",x" << i;
+    for (int i = 0; i < nu; ++i) csv << ",u" << i;
+    csv << ",status,iterations,preparation_us,feedback_us" << (p.x_ref.size() ? ",distance_to_ref" : "") << '\n';
+    VectorXd x = nlp.initial_state(), next(nx);
+    const VectorXd parameters = nlp.problem().parameters.col(0);
+    std::vector<double> preparation, feedback;
+    std::map<std::string, int> statuses;
+    int failed = 0;
+    for (int k = 0; k < c.closed_loop; ++k) {
+      double prep = 0, fb = 0;
+      solvers::SolveStatus status{};
+      std::string message;
+      int iterations = 0;
+      const VectorXd u = runner.sample(x, k, prep, fb, status, message, iterations);
+      ++statuses[std::string(solvers::to_string(status))];
+      if (!solvers::succeeded(status) && status != solvers::SolveStatus::IterationLimit) {
+        ++failed;
+        std::cerr << "stride solve: sample " << k << ": " << solvers::to_string(status) << ": " << message << '\n';
+      }
+      preparation.push_back(prep);
+      feedback.push_back(fb);
+      csv << k << ',' << k * p.sample_time;
+      for (int i = 0; i < nx; ++i) csv << ',' << x(i);
+      for (int i = 0; i < nu; ++i) csv << ',' << u(i);
+      csv << ',' << solvers::to_string(status) << ',' << iterations << ',' << prep << ',' << fb;
+      if (p.x_ref.size()) csv << ',' << (x - p.x_ref).norm();
+      csv << '\n';
+      p.plant->integrate(k, p.sample_time, x.data(), u.data(), parameters.data(), next.data());
+      x = next;
+      if (c.closed_loop >= 20 && (k + 1) % (c.closed_loop / 10) == 0)
+        std::cerr << "\rclosed loop: sample " << (k + 1) << "/" << c.closed_loop << std::flush;
+    }
+    if (c.closed_loop >= 20) std::cerr << '\n';
+    json loop = {{"samples", c.closed_loop}, {"status_counts", statuses}, {"failed_samples", failed},
+                 {"preparation_us", to_json(percentiles(preparation))}, {"feedback_us", to_json(percentiles(feedback))}};
+    if (p.x_ref.size()) {
+      loop["initial_distance_to_ref"] = (nlp.problem().x0 - p.x_ref).norm();
+      loop["final_distance_to_ref"] = (x - p.x_ref).norm();
+    }
+    summary["closed_loop"] = loop;
+    summary["status"] = failed == 0 ? "solved" : "failed_samples";
+    std::cout << p.name << " closed loop by " << c.solver << ": " << c.closed_loop << " samples, " << failed
+              << " failed, feedback median " << percentiles(feedback).median << " us\n";
+    exit_status = failed == 0 ? 0 : 1;
+  }
+  open_output(out / "summary.json") << summary.dump(2) << '\n';
+  std::cout << "wrote " << (out / "summary.json").string() << '\n';
+  return exit_status;
+}
+
+}  // namespace stride::apps

@@ -24,3 +24,12 @@ add_executable(bench_qp bench_qp.cpp)
 target_link_libraries(bench_qp PRIVATE stride_solvers stride_integrators benchmark::benchmark)
 set_target_properties(bench_qp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
 add_test(NAME benchmarks.qp_smoke COMMAND bench_qp --benchmark_min_time=0.001 --benchmark_repetitions=1)
+
+# bench_rti: real-time iteration per closed-loop sample, preparation and feedback phases.
+add_executable(bench_rti bench_rti.cpp)
+target_link_libraries(bench_rti PRIVATE stride_sqp stride_standard_problems benchmark::benchmark)
+set_target_properties(bench_rti PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+add_test(NAME benchmarks.rti_smoke COMMAND bench_rti --benchmark_min_time=0.001 --benchmark_repetitions=1
+  --benchmark_filter=hanging_chain/1|point_mass)
+set_tests_properties(benchmarks.rti_smoke PROPERTIES
+  ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache;STRIDE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

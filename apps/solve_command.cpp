@@ -74,6 +74,29 @@ void write_solution(const fs::path& path, const ocp::MultipleShooting& nlp, cons
   }
 }
 
+// NAME=VALUE: an int if the value is an integer literal, a double if a number, else a string.
+void set_ipopt_option(solvers::IpoptOptions& options, const std::string& option) {
+  const std::size_t eq = option.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == option.size())
+    throw std::invalid_argument("--ipopt '" + option + "': expected NAME=VALUE");
+  const std::string name = option.substr(0, eq), value = option.substr(eq + 1);
+  std::size_t used = 0;
+  try {
+    const long integer = std::stol(value, &used);
+    if (used == value.size()) {
+      options.set(name, static_cast<int>(integer));
+      return;
+    }
+    const double real = std::stod(value, &used);
+    if (used == value.size()) {
+      options.set(name, real);
+      return;
+    }
+  } catch (const std::logic_error&) {  // not a number
+  }
+  options.set(name, value);
+}
+
 // One solver behind a common face for open and closed loop.
 class Runner {
  public:
@@ -83,6 +106,7 @@ class Runner {
       solvers::IpoptOptions o;
       if (c.max_iterations >= 0) o.set("max_iter", c.max_iterations);
       if (c.verbose) o.set("print_level", 5);
+      for (const std::string& option : c.ipopt_options) set_ipopt_option(o, option);
       // Ipopt has no Gauss-Newton mode: its exact Hessian when the integrator provides second
       // derivatives (erk), else limited memory (cvodes).
       ipopt_ = std::make_unique<solvers::IpoptSolver>(o);
@@ -252,6 +276,8 @@ int run_solve(const SolveCommand& c) {
   check_choice("--backend", c.backend, {"jit", "interpreter"});
   if (c.closed_loop < 0) throw std::invalid_argument("--closed-loop must be >= 0");
   if (c.rti_iterations < 1) throw std::invalid_argument("--rti-iterations must be >= 1");
+  if (!c.ipopt_options.empty() && c.solver != "ipopt")
+    throw std::invalid_argument("--ipopt options need --solver ipopt");
   if (!c.dump_qps.empty() && c.solver == "ipopt")
     throw std::invalid_argument("--dump-qps: ipopt solves no QPs; use --solver sqp or rti");
 

@@ -3,7 +3,8 @@
 //
 //   stride solve --list
 //   stride solve PROBLEM [--solver ipopt|sqp|rti] [--integrator erk|cvodes] [--hessian gauss-newton|exact]
-//                [--max-iterations N] [--closed-loop SAMPLES] [--dump-qps DIR] [--out DIR]
+//                [--max-iterations N] [--closed-loop SAMPLES] [--dump-qps DIR] [--ipopt NAME=VALUE]...
+//                [--out DIR]
 //
 // Open loop: one solve from the problem's initial guess; DIR/solution.csv (stage, t, x…, u…) and
 // DIR/summary.json (status, objective, iterations, kkt_inf, time_ms, …). `--solver rti` iterates
@@ -13,6 +14,7 @@
 // DIR/closed_loop.csv and a closed_loop section in summary.json. --dump-qps writes every
 // condensed QP (sqp, rti) in stride's QP exchange format.
 #include <string>
+#include <vector>
 
 namespace stride::apps {
 
@@ -27,6 +29,7 @@ struct SolveCommand {
   int rti_iterations = 1;   // SQP iterations per closed-loop sample for rti
   int closed_loop = 0;      // samples; 0: open loop
   std::string dump_qps;
+  std::vector<std::string> ipopt_options;  // NAME=VALUE, e.g. mu_strategy=adaptive
   std::string out;
   bool verbose = false;
 };

@@ -86,3 +86,7 @@ set_tests_properties(cli.solve_dumped_qp_solves PROPERTIES DEPENDS cli.solve_cha
 add_test(NAME cli.solve_outputs_written
   COMMAND sh -c "grep -q '\"kkt_inf\"' ${solve_out}/sqp/summary.json && grep -q '^stage,t,x0' ${solve_out}/sqp/solution.csv && grep -q '\"feedback_us\"' ${solve_out}/rti/summary.json")
 set_tests_properties(cli.solve_outputs_written PROPERTIES DEPENDS "cli.solve_chain_sqp;cli.solve_chain_rti_closed_loop")
+add_test(NAME cli.solve_ipopt_unknown_option
+  COMMAND ${expect} 1 "unknown Ipopt option \"no_such_option\""
+          $<TARGET_FILE:stride> solve cart_pole --solver ipopt --ipopt no_such_option=1 --backend interpreter
+          --out ${solve_out}/ipopt-bad)

@@ -11,6 +11,8 @@
 
 #include "integrators/factory.hpp"
 #include "model_samples.hpp"
+#include "models/standard_problems.hpp"
+#include "solvers/sqp/real_time_iteration.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -54,6 +56,28 @@ TEST(Allocations, NonePerStageAfterTheFirst) {
   EXPECT_EQ(allocations_over_a_horizon(models::PointMass3d{}, "cvodes"), 0);
   EXPECT_EQ(allocations_over_a_horizon(models::HangingChain<3>{}, "cvodes"), 0);
   EXPECT_EQ(allocations_over_a_horizon(models::JerkPointMass{}, "exact-lti"), 0);
+}
+
+// A closed-loop RTI sample (prepare + feedback + plant) allocates nothing once the loop runs:
+// the chain with its wall constraints becoming active and inactive along the way.
+TEST(Allocations, NonePerRealTimeIterationSample) {
+  models::StandardProblemOptions o;
+  o.backend = codegen::Backend::Interpreter;
+  models::StandardProblem p = models::make_standard_problem("hanging_chain_2", o);
+  solvers::RealTimeIteration rti(*p.nlp);
+  Eigen::VectorXd x = p.nlp->initial_state(), next = x;
+  const Eigen::VectorXd parameters = p.nlp->problem().parameters.col(0);
+  const auto sample = [&](int k) {
+    rti.prepare();
+    const Eigen::VectorXd& u = rti.feedback(x);
+    p.plant->integrate(k, p.sample_time, x.data(), u.data(), parameters.data(), next.data());
+    x = next;
+  };
+  for (int k = 0; k < 3; ++k) sample(k);  // warm-up: the first QP sizes the solver
+  const long before = g_allocations.load();
+  for (int k = 3; k < 60; ++k) sample(k);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(rti.last_sample().status, solvers::SolveStatus::Solved);
 }
 
 TEST(Allocations, TheCounterSeesAllocations) {

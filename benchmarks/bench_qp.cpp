@@ -4,15 +4,22 @@
 // (from the previous sample's working set, shifted by one sample).
 //   n = 2N variables, m = 4N + 8 constraints: N = 18 gives 36 x 80 (the target size),
 //   N = 32 gives 64 x 136.
+// The same sequences through SoftConstraintQpSolver (every row soft, ρ = 1e4 above all
+// multipliers, so the solutions are the hard ones), and with two coupling rows made to
+// contradict (x₀ + y₀ ≤ −1 and ≥ 1) in every sample: infeasible, solved softened.
 //   build/benchmarks/bench_qp [--benchmark_repetitions=N]
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <map>
 #include <vector>
 
 #include "integrators/exact_lti.hpp"
 #include "median_reporter.hpp"
 #include "solvers/qp/dense_qp.hpp"
+#include "solvers/qp/soft_constraints.hpp"
 
 namespace {
 
@@ -20,6 +27,8 @@ using namespace stride;
 using solvers::qp::ActiveSide;
 using solvers::qp::DenseQpSolver;
 using solvers::qp::QpProblem;
+using solvers::qp::SoftConstraintQpSolver;
+using solvers::qp::SoftWorkingSet;
 using solvers::qp::WorkingSet;
 
 constexpr double kT = 0.1, kHeightOverG = 0.814 / 9.81;
@@ -28,14 +37,32 @@ struct Sequence {
   std::vector<QpProblem> qps;
   std::vector<WorkingSet> warm;  // warm[i]: the solution of qps[i − 1], shifted by one sample
   double mean_cold_iterations = 0, mean_warm_iterations = 0;
+  std::vector<QpProblem> infeasible;        // qps with contradicting coupling rows
+  std::vector<SoftWorkingSet> soft_warm;    // as warm, of the softened solves of `infeasible`
+  double mean_soft_warm_iterations = 0;
 };
 
 // The shift of a working set by one sample: per block of N rows, row k takes row k + 1.
-std::vector<ActiveSide> shifted(const std::vector<ActiveSide>& sides, int N) {
-  std::vector<ActiveSide> out(sides.size(), ActiveSide::Inactive);
+template <class T>
+std::vector<T> shifted(const std::vector<T>& sides, int N) {
+  std::vector<T> out(sides.size(), T{});
   for (std::size_t block = 0; block + N <= sides.size(); block += static_cast<std::size_t>(N))
     for (int k = 0; k + 1 < N; ++k) out[block + static_cast<std::size_t>(k)] = sides[block + static_cast<std::size_t>(k) + 1];
   return out;
+}
+
+constexpr double kSoftPenalty = 1e4;
+
+// Coupling rows 0 and 1 on the first jerks contradict: x₀ + y₀ ≤ −1 and x₀ + y₀ ≥ 1 (their
+// violations add up to 2 wherever x₀ + y₀ lies in [−1, 1], so the rest of the trajectory stays
+// close to the hard solution).
+QpProblem with_contradiction(QpProblem qp, int N) {
+  qp.A.row(4 * N + 1) = qp.A.row(4 * N);
+  qp.lbA(4 * N) = -std::numeric_limits<double>::infinity();
+  qp.ubA(4 * N) = -1.0;
+  qp.lbA(4 * N + 1) = 1.0;
+  qp.ubA(4 * N + 1) = std::numeric_limits<double>::infinity();
+  return qp;
 }
 
 Sequence receding_horizon(int N, int samples) {
@@ -51,7 +78,11 @@ Sequence receding_horizon(int N, int samples) {
   Sequence seq;
   Eigen::Vector3d state[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0)};
   DenseQpSolver cold(2 * N, 4 * N + 8), warm(2 * N, 4 * N + 8);
+  solvers::qp::SoftConstraintSettings soft_settings;
+  soft_settings.penalty = kSoftPenalty;
+  SoftConstraintQpSolver soft(2 * N, 4 * N + 8, soft_settings);
   WorkingSet previous;
+  SoftWorkingSet soft_previous;
   for (int i = 0; i < samples; ++i) {
     QpProblem qp;
     const int n = 2 * N, m = 4 * N + 8;
@@ -101,11 +132,25 @@ Sequence receding_horizon(int N, int samples) {
     previous = w.working_set;
     seq.warm.push_back(start);
     seq.qps.push_back(qp);
+    seq.infeasible.push_back(with_contradiction(qp, N));
+    SoftWorkingSet soft_start;
+    if (i > 0)
+      soft_start = {{shifted(soft_previous.active.bounds, N), shifted(soft_previous.active.constraints, N)},
+                    shifted(soft_previous.softened, N)};
+    const auto& s = soft.solve(seq.infeasible.back(), i > 0 ? &soft_start : nullptr);
+    if (s.status != solvers::qp::QpStatus::Solved || !s.softened) {
+      std::fprintf(stderr, "bench_qp: softened sample %d: %s: %s\n", i, solvers::qp::to_string(s.status), s.message.c_str());
+      std::exit(1);
+    }
+    seq.mean_soft_warm_iterations += s.iterations;
+    soft_previous = s.working_set;
+    seq.soft_warm.push_back(soft_start);
     // Apply the first jerk of each axis to the exact plant.
     for (int axis = 0; axis < 2; ++axis) state[axis] = zoh.A * state[axis] + zoh.B * c.x(axis * N);
   }
   seq.mean_cold_iterations /= samples;
   seq.mean_warm_iterations /= samples;
+  seq.mean_soft_warm_iterations /= samples;
   return seq;
 }
 
@@ -127,6 +172,22 @@ void Solve(benchmark::State& state, int N, bool warm_start) {
   }
 }
 
+// Softened: the feasible sequence (warm from the hard sets) or the contradicting one (warm from
+// the softened sets).
+void SolveSoft(benchmark::State& state, int N, bool infeasible, bool warm_start) {
+  const Sequence& seq = sequence(N);
+  solvers::qp::SoftConstraintSettings settings;
+  settings.penalty = kSoftPenalty;
+  SoftConstraintQpSolver solver(2 * N, 4 * N + 8, settings);
+  std::size_t i = 1;
+  for (auto _ : state) {
+    const auto& r = infeasible ? solver.solve(seq.infeasible[i], warm_start ? &seq.soft_warm[i] : nullptr)
+                               : solver.solve(seq.qps[i], warm_start ? &seq.warm[i] : nullptr);
+    benchmark::DoNotOptimize(r.x.data());
+    if (++i == seq.qps.size()) i = 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -134,6 +195,15 @@ int main(int argc, char** argv) {
     const std::string size = std::to_string(2 * N) + "x" + std::to_string(4 * N + 8);
     benchmark::RegisterBenchmark(("walking_qp_" + size + "/cold").c_str(), Solve, N, false)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("walking_qp_" + size + "/warm").c_str(), Solve, N, true)->Unit(benchmark::kMicrosecond);
+  }
+  for (int N : {18, 32}) {
+    const std::string size = std::to_string(2 * N) + "x" + std::to_string(4 * N + 8);
+    for (const bool infeasible : {false, true})
+      for (const bool warm : {false, true})
+        benchmark::RegisterBenchmark(("walking_qp_" + size + (infeasible ? "/soft_infeasible/" : "/soft/") +
+                                      (warm ? "warm" : "cold")).c_str(),
+                                     SolveSoft, N, infeasible, warm)
+            ->Unit(benchmark::kMicrosecond);
   }
   bench::MedianCollector reporter;
   bench::run_benchmarks(argc, argv, reporter);
@@ -145,6 +215,16 @@ int main(int argc, char** argv) {
     if (c <= 0) continue;
     std::printf("%-22s %10.2f %10.2f %8.2f %7.1f/%-6.1f\n", size.c_str(), c, w, w / c,
                 sequence(N).mean_cold_iterations, sequence(N).mean_warm_iterations);
+  }
+  std::printf("\nsoftened (SoftConstraintQpSolver, rho = %g), median µs per solve\n%-22s %10s %10s %12s %12s %8s\n",
+              kSoftPenalty, "size (n x m)", "cold", "warm", "infeas. cold", "infeas. warm", "it. warm");
+  for (int N : {18, 32}) {
+    const std::string size = std::to_string(2 * N) + "x" + std::to_string(4 * N + 8);
+    const std::string prefix = "walking_qp_" + size;
+    const double c = reporter.median(prefix + "/soft/cold"), w = reporter.median(prefix + "/soft/warm");
+    const double ic = reporter.median(prefix + "/soft_infeasible/cold"), iw = reporter.median(prefix + "/soft_infeasible/warm");
+    if (c <= 0) continue;
+    std::printf("%-22s %10.2f %10.2f %12.2f %12.2f %8.1f\n", size.c_str(), c, w, ic, iw, sequence(N).mean_soft_warm_iterations);
   }
   benchmark::Shutdown();
   return 0;

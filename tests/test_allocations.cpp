@@ -1,17 +1,22 @@
-// After the first stage, integrating a horizon allocates nothing (STYLE.md: no allocation in a
-// solver's per-sample loop). Counts every C++ heap allocation of this test binary; SUNDIALS
-// allocates with malloc, which this does not see (checked once by hand with an LD_PRELOAD
-// malloc counter: zero calls after construction).
+// After the first stage, integrating a horizon allocates nothing, and neither does a QP solve
+// after the first (STYLE.md: no allocation in a solver's per-sample loop). Counts every C++
+// heap allocation of this test binary; SUNDIALS allocates with malloc, which this does not see
+// (checked once by hand with an LD_PRELOAD malloc counter: zero calls after construction).
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
+#include <limits>
 #include <new>
 #include <random>
+#include <vector>
 
 #include "integrators/factory.hpp"
 #include "model_samples.hpp"
 #include "models/standard_problems.hpp"
+#include "random_qp.hpp"
+#include "solvers/qp/dense_qp.hpp"
+#include "solvers/qp/soft_constraints.hpp"
 #include "solvers/sqp/real_time_iteration.hpp"
 
 namespace {
@@ -90,3 +95,46 @@ TEST(Allocations, TheCounterSeesAllocations) {
 
 }  // namespace
 }  // namespace stride::integrators
+
+namespace stride::solvers::qp {
+namespace {
+
+// After a first solve, the dense QP solver allocates nothing: cold and warm solves, new H and A
+// each time (refactorisation, new transformed normals), and softened solves with slacks released.
+TEST(Allocations, NonePerQpSolveAfterTheFirst) {
+  constexpr int n = 20, m = 40;
+  std::mt19937 rng(5);
+  std::vector<QpProblem> qps;
+  for (int i = 0; i < 12; ++i) qps.push_back(stride::testing::random_qp(rng, n, m, {0.05, 0.2, i % 3 ? 0 : 2}));
+  QpProblem infeasible = qps[0];  // rows 0 and 1 contradict: x₀ ≥ 1 and x₀ ≤ 0
+  infeasible.A.topRows(2).setZero();
+  infeasible.A(0, 0) = infeasible.A(1, 0) = 1.0;
+  infeasible.lbA(0) = 1.0;
+  infeasible.ubA(0) = std::numeric_limits<double>::infinity();
+  infeasible.lbA(1) = -std::numeric_limits<double>::infinity();
+  infeasible.ubA(1) = 0.0;
+  infeasible.lb(0) = -std::numeric_limits<double>::infinity();
+  infeasible.ub(0) = std::numeric_limits<double>::infinity();
+  DenseQpSolver solver(n, m);
+  SoftConstraintQpSolver soft(n, m);
+  const WorkingSet warm = solver.solve(qps[1]).working_set;  // first solves: warm-up
+  const SoftWorkingSet soft_warm = soft.solve(infeasible).working_set;
+  ASSERT_TRUE(soft.solve(infeasible).softened);
+  const long before = g_allocations.load();
+  int solved = 0;
+  for (const QpProblem& p : qps) {
+    solved += solver.solve(p).status == QpStatus::Solved;
+    solved += solver.solve(p, &warm).status == QpStatus::Solved;
+    solved += solver.solve(p, &solver.solve(p).working_set).status == QpStatus::Solved;  // same H, A: cached path
+    solved += soft.solve(p).status == QpStatus::Solved;
+  }
+  for (int i = 0; i < 5; ++i) {
+    solved += soft.solve(infeasible).status == QpStatus::Solved;
+    solved += soft.solve(infeasible, &soft_warm).status == QpStatus::Solved;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(solved, 4 * 12 + 10);
+}
+
+}  // namespace
+}  // namespace stride::solvers::qp

@@ -373,7 +373,7 @@ TEST(DenseQp, InvalidInputNamesTheField) {
   expect_invalid(p, "QpProblem.g");
   p = good;
   p.A = Eigen::MatrixXd::Ones(1, 3);
-  expect_invalid(p, "QpProblem.A");
+  expect_invalid(p, "QpProblem.A is 1×3, expected 1×2");
   p = good;
   p.lb = Eigen::VectorXd::Zero(1);
   expect_invalid(p, "QpProblem.lb");
@@ -518,7 +518,7 @@ TEST(DenseQp, WarmStartFromARandomWorkingSetStillSolves) {
 
 TEST(DenseQp, RepeatedSolvesReuseTheWorkspace) {
   // Solves of one size on one solver give the same answers as fresh solvers (no state leaks
-  // between solves). That no solve allocates is checked by hand (see the report of issue 4).
+  // between solves). That no solve allocates: test_allocations.cpp.
   std::mt19937 rng(31);
   DenseQpSolver shared(12, 25);
   for (int trial = 0; trial < 30; ++trial) {
@@ -530,6 +530,79 @@ TEST(DenseQp, RepeatedSolvesReuseTheWorkspace) {
     EXPECT_EQ((a.x - b.x).lpNorm<Eigen::Infinity>(), 0.0);
     EXPECT_EQ(a.iterations, b.iterations);
   }
+}
+
+TEST(DenseQp, CachesFollowChangesOfHAndA) {
+  // One solver over problems that change only g and the bounds, only H, only A, or both (the
+  // factorisation, the transformed normals and their inner products are cached per H and A),
+  // warm-started from the previous solve: every answer equals a fresh solver's.
+  std::mt19937 rng(37);
+  std::normal_distribution<double> normal;
+  constexpr int n = 15, m = 30;
+  DenseQpSolver shared(n, m);
+  QpProblem p = random_qp(rng, n, m, {0.05, 0.2, 2});
+  WorkingSet previous = shared.solve(p).working_set;
+  for (int trial = 0; trial < 60; ++trial) {
+    const QpProblem other = random_qp(rng, n, m, {0.05, 0.2, 2});
+    switch (trial % 4) {
+      case 0:  // vectors only: the cached path (inner products, Cholesky start)
+        for (int i = 0; i < n; ++i) p.g(i) += 0.5 * normal(rng);
+        break;
+      case 1:  // H only
+        p.H = other.H;
+        break;
+      case 2:  // A only, with bounds that keep the problem feasible
+        p.A = other.A;
+        p.lbA = other.lbA;
+        p.ubA = other.ubA;
+        p.lb = other.lb;
+        p.ub = other.ub;
+        break;
+      default:
+        p = other;
+    }
+    const QpResult& warm = shared.solve(p, &previous);
+    DenseQpSolver fresh(n, m);
+    const QpResult& reference = fresh.solve(p);
+    const std::string what = "trial " + std::to_string(trial);
+    expect_kkt(warm, what);
+    ASSERT_EQ(reference.status, QpStatus::Solved) << what;
+    EXPECT_LE((warm.x - reference.x).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + reference.x.lpNorm<Eigen::Infinity>()))
+        << what;
+    previous = warm.working_set;
+  }
+}
+
+TEST(DenseQp, WarmStartsOfIllConditionedQpsWithRepeatedMatrices) {
+  // The warm start by Cholesky of cached inner products (H and A unchanged) on ill-conditioned,
+  // degenerate QPs: its pivot test hands the near-dependent sets to the Householder QR.
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> uniform;
+  std::normal_distribution<double> normal;
+  double worst = 0.0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const int n = 2 + static_cast<int>(rng() % 30), m = static_cast<int>(rng() % 90);
+    RandomQpOptions o;
+    o.tight_probability = 0.6;
+    o.equality_probability = trial % 3 == 0 ? 0.05 : 0.0;
+    o.duplicate_rows = trial % 2 ? m / 3 : 0;
+    QpProblem p = random_qp(rng, n, m, o);
+    const Eigen::VectorXd D = Eigen::VectorXd::NullaryExpr(n, [&] { return std::pow(1e3, uniform(rng)); });
+    p.H = D.asDiagonal() * (p.H - 0.01 * Eigen::MatrixXd::Identity(n, n)) * D.asDiagonal();
+    p.H += 1e-6 * Eigen::MatrixXd::Identity(n, n);
+    DenseQpSolver solver(n, m);
+    const QpResult first = solver.solve(p);
+    ASSERT_EQ(first.status, QpStatus::Solved) << "trial " << trial << ": " << first.message;
+    for (int i = 0; i < n; ++i) p.g(i) += normal(rng);  // same H and A, new gradient
+    const QpResult cold = DenseQpSolver(n, m).solve(p);
+    const QpResult& warm = solver.solve(p, &first.working_set);
+    ASSERT_EQ(warm.status, QpStatus::Solved) << "trial " << trial << ": " << warm.message;
+    EXPECT_LE(warm.kkt.max_scaled(), 1e-6) << "trial " << trial;
+    EXPECT_LE((warm.x - cold.x).lpNorm<Eigen::Infinity>(), 1e-6 * (1.0 + cold.x.lpNorm<Eigen::Infinity>()))
+        << "trial " << trial;
+    worst = std::max(worst, warm.kkt.max_scaled());
+  }
+  std::cout << "[ info     ] worst scaled KKT residual over 150 warm-started ill-conditioned QPs: " << worst << "\n";
 }
 
 }  // namespace

@@ -2,14 +2,34 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <new>
 #include <stdexcept>
 
+#include <Eigen/Householder>
+
 // Goldfarb & Idnani, "A numerically stable dual method for solving strictly convex quadratic
-// programs", Math. Programming 27 (1983). Notation as there: constraints nᵀx ≥ b, active set
-// normals N [n × q], J = L⁻ᵀQ with JᵀN = [R; 0], J = [J₁ J₂] split after column q, and for the
-// constraint p being added, d = Jᵀn_p, z = J₂d₂ (primal step direction), r = R⁻¹d₁ (the
-// negative of the dual step direction).
+// programs", Math. Programming 27 (1983), with constraints nᵀx ≥ b and, for the constraint p
+// being added, the primal step direction z = H⁻¹(n_p − N r) and the (negated) dual step
+// direction r, N r being the part of n_p the active normals N account for in the H⁻¹ metric.
+//
+// Here in range-space form, in the variables v = Lᵀx (H = LLᵀ) where the metric is Euclidean:
+// with b = L⁻¹n_p and B = L⁻¹N, r is the least-squares solution of B r ≈ b, w = b − B r ⊥ B,
+// z = L⁻ᵀw, and the primal step to make p active is t = −slack / ‖w‖² (G&I: d₂ = J₂ᵀn_p, ‖d₂‖ =
+// ‖w‖). Only R with BᵀB = RᵀR is kept (no orthogonal factor): r comes from the seminormal
+// equations RᵀR r = Bᵀb with iterative refinement, the corrected seminormal equations of
+// Björck, "Stability analysis of the method of seminormal equations for linear least squares
+// problems", Linear Algebra Appl. 88/89 (1987), as accurate as a QR solve while cond(B)² ε < 1.
+// An add appends the column [R r; ‖w‖] to R; a drop deletes a column and rotates the rows
+// (Givens) back to triangular form; no n × n matrix is updated (Rᵀ is kept beside R only
+// because a column-major lower solve is ~3× faster than a transposed one).
+//
+// Warm start (and equalities): the whole set is factorised at once, by Cholesky of the cached
+// inner products of its transformed normals while H and A repeat (O(q³/6) from a cache lookup
+// per pair), else by one Householder QR (which also leaves out dependent normals); its
+// multipliers and x come from RᵀR u = b' − Bᵀv₀, refined on the slacks at the first violation
+// scan. Before: one add per warm-start constraint, O(q n²) each.
 
 namespace stride::solvers::qp {
 namespace {
@@ -17,19 +37,30 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kRedundant = 2;  // state_ of an equality implied by the active ones: never added
 constexpr int kSkipped = 3;    // state_ of an inequality found dependent and satisfied: rechecked at the end
+constexpr int kMaxRefinements = 3;  // corrected seminormal steps after the first solve, at most
+constexpr double kGramPivot = 1e-4;  // factor_by_gram: smallest accepted relative pivot
+constexpr int kGramCacheLimit = 512; // n + m up to which the inner products are cached ((n + m)² doubles)
 
 std::string dims(Eigen::Index rows, Eigen::Index cols) {
   return std::to_string(rows) + "×" + std::to_string(cols);
 }
 
-// Columns i, j of M ← (c·M_i + s·M_j, −s·M_i + c·M_j): the Givens rotation that maps (a, b) to
-// (√(a² + b²), 0) for c = a/√(a² + b²), s = b/√(a² + b²).
-void rotate_columns(Eigen::MatrixXd& M, Eigen::Index i, Eigen::Index j, double c, double s) {
-  for (Eigen::Index k = 0; k < M.rows(); ++k) {
-    const double a = M(k, i), b = M(k, j);
-    M(k, i) = c * a + s * b;
-    M(k, j) = -s * a + c * b;
-  }
+// Bitwise equality: cheap, and a cached matrix never holds NaN (it was validated), so "equal"
+// is never wrong; a −0.0 vs 0.0 difference only costs a refactorisation.
+bool same_matrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0);
+}
+
+// The Givens rotation (c, s) with c·a + s·b = h = √(a² + b²) and −s·a + c·b = 0.
+struct Rotation {
+  double c, s, h;
+};
+Rotation givens(double a, double b) {
+  const double scale = std::max(std::abs(a), std::abs(b));
+  if (scale == 0.0) return {1.0, 0.0, 0.0};
+  const double h = scale > 1e-150 && scale < 1e150 ? std::sqrt(a * a + b * b) : std::hypot(a, b);
+  return {a / h, b / h, h};
 }
 
 }  // namespace
@@ -63,30 +94,68 @@ DenseQpSolver::DenseQpSolver(int n, int m, QpSettings settings)
   check("convexity_tolerance", settings.convexity_tolerance, 0.0, 1.0, false);
   check("symmetry_tolerance", settings.symmetry_tolerance, 0.0, kInf, false);
 
-  J0_.resize(n, n);
+  const auto size = [](int k) { return static_cast<std::size_t>(k); };
+  L_inverse_.resize(n, n);
   factored_H_.resize(n, n);
-  J_.resize(n, n);
-  R_.resize(n, n);
+  cached_A_.resize(m, n);
   At_.resize(n, m);
+  normals_.resize(n, n + m);
+  normal_valid_.assign(size(n + m), 0);
+  normal_norm_.resize(n + m);
+  row_norm_.resize(m);
+  v_unconstrained_.resize(n);
   x_unconstrained_.resize(n);
   x_.resize(n);
-  d_.resize(n);
+  Ax_.setZero(m);
+  b_.resize(n);
+  w_.resize(n);
   z_.resize(n);
-  r_.resize(n);
-  u_.resize(n);
-  row_norm_.resize(m);
-  scratch_.resize(n);
-  active_.resize(static_cast<std::size_t>(n));
-  active_side_.resize(static_cast<std::size_t>(n));
-  active_equality_.resize(static_cast<std::size_t>(n));
-  state_.resize(static_cast<std::size_t>(n + m));
-  warm_.resize(static_cast<std::size_t>(n + m));
+  state_.assign(size(n + 2 * m), 0);
+  equality_.assign(size(n + m), 0);
+  block_norm_.resize(n + m);
+  householder_work_.resize(n + m);
+  candidate_.resize(size(n + m));
+  candidate_side_.resize(size(n + m));
+  candidate_equality_.resize(size(n + m));
+  dependent_equalities_.resize(size(n + m));
+  soft_row_.assign(size(m), 0);
+  slack_free_.assign(size(m), 0);
+  slack_position_.assign(size(m), -1);
+  slack_.setZero(m);
+  slack_beta_.setZero(m);
+  kkt_workspace_ = KktWorkspace(n, m);
+  if (n + m <= kGramCacheLimit) {
+    gram_size_ = size(n + m) * size(n + m);
+    gram_.reset(new double[gram_size_]);
+    gram_epoch_.reset(static_cast<std::uint32_t*>(std::calloc(gram_size_, sizeof(std::uint32_t))));
+    if (!gram_epoch_) throw std::bad_alloc();
+  }
+  reserve_active(n);
   result_.x = Eigen::VectorXd::Zero(n);
   result_.y_bounds = Eigen::VectorXd::Zero(n);
   result_.y_constraints = Eigen::VectorXd::Zero(m);
-  result_.working_set.bounds.assign(static_cast<std::size_t>(n), ActiveSide::Inactive);
-  result_.working_set.constraints.assign(static_cast<std::size_t>(m), ActiveSide::Inactive);
+  result_.working_set.bounds.assign(size(n), ActiveSide::Inactive);
+  result_.working_set.constraints.assign(size(m), ActiveSide::Inactive);
   result_.message.reserve(256);
+}
+
+void DenseQpSolver::reserve_active(int capacity) {
+  const auto size = static_cast<std::size_t>(capacity);
+  capacity_ = capacity;
+  B_.resize(n_, capacity);
+  R_.resize(capacity, capacity);   // only the leading triangle is read, always written first
+  Rt_.resize(capacity, capacity);
+  active_bound_.resize(capacity);
+  r_.resize(capacity);
+  d1_.resize(capacity);
+  u_.resize(capacity);
+  correction_.resize(capacity);
+  slack_residual_.setZero(capacity);
+  active_.resize(size);
+  active_side_.resize(size);
+  active_equality_.resize(size);
+  active_slack_.assign(size, -1);
+  block_.resize(capacity, n_ + m_);  // n dense rows + one per free slack among the candidates
 }
 
 void DenseQpSolver::fail(QpStatus status, std::string message) {
@@ -112,7 +181,12 @@ bool DenseQpSolver::validate(const QpProblem& p, const WorkingSet* warm) {
     fail(QpStatus::InvalidInput, "QpProblem.A is " + dims(p.A.rows(), p.A.cols()) + ", expected " + dims(m_, n_));
     return false;
   }
+  // An H or A equal to the cached one was validated when it was cached.
+  same_H_ = factored_ && same_matrix(p.H, factored_H_);
+  same_A_ = m_ == 0 || (A_cached_ && same_matrix(p.A, cached_A_));
+  const bool known_H = same_H_, known_A = same_A_;
   const auto finite = [&](const char* name, const Eigen::MatrixXd& M) {
+    if (M.allFinite()) return true;
     for (Eigen::Index j = 0; j < M.cols(); ++j)
       for (Eigen::Index i = 0; i < M.rows(); ++i)
         if (!std::isfinite(M(i, j))) {
@@ -123,38 +197,48 @@ bool DenseQpSolver::validate(const QpProblem& p, const WorkingSet* warm) {
         }
     return true;
   };
-  if (!finite("H", p.H) || !finite("g", p.g) || !finite("A", p.A)) return false;
-  const double h_max = p.H.cwiseAbs().maxCoeff();
-  for (int j = 0; j < n_; ++j)
-    for (int i = j + 1; i < n_; ++i)
-      if (std::abs(p.H(i, j) - p.H(j, i)) > settings_.symmetry_tolerance * h_max) {
-        fail(QpStatus::InvalidInput, "QpProblem.H is not symmetric: H(" + std::to_string(i) + ", " +
-                                         std::to_string(j) + ") = " + std::to_string(p.H(i, j)) + " but H(" +
-                                         std::to_string(j) + ", " + std::to_string(i) + ") = " +
-                                         std::to_string(p.H(j, i)));
-        return false;
-      }
+  if ((!known_H && !finite("H", p.H)) || !finite("g", p.g) || (!known_A && !finite("A", p.A))) return false;
+  if (!known_H) {
+    const double h_max = p.H.cwiseAbs().maxCoeff();
+    for (int j = 0; j < n_; ++j)
+      for (int i = j + 1; i < n_; ++i)
+        if (std::abs(p.H(i, j) - p.H(j, i)) > settings_.symmetry_tolerance * h_max) {
+          fail(QpStatus::InvalidInput, "QpProblem.H is not symmetric: H(" + std::to_string(i) + ", " +
+                                           std::to_string(j) + ") = " + std::to_string(p.H(i, j)) + " but H(" +
+                                           std::to_string(j) + ", " + std::to_string(i) + ") = " +
+                                           std::to_string(p.H(j, i)));
+          return false;
+        }
+  }
+  // The bounds, and on the way which are equalities (the first candidates of start()).
+  candidates_ = 0;
   const auto bounds = [&](const char* lo_name, const char* hi_name, const Eigen::VectorXd& lo,
-                          const Eigen::VectorXd& hi) {
+                          const Eigen::VectorXd& hi, int offset) {
     for (Eigen::Index i = 0; i < lo.size(); ++i) {
+      const bool nan = std::isnan(lo(i)) || std::isnan(hi(i));
+      if (!nan && lo(i) <= hi(i) && lo(i) != kInf && hi(i) != -kInf) {
+        const int c = offset + static_cast<int>(i);
+        const bool equality = lo(i) == hi(i) && !(offset > 0 && soft_row(static_cast<int>(i)));
+        equality_[static_cast<std::size_t>(c)] = equality;
+        if (equality) push_candidate(c, +1, true);
+        continue;
+      }
       std::string at = std::to_string(i);  // "[i]"; built in steps (GCC 12 -Wrestrict false positive)
       at.insert(at.begin(), '[');
       at.push_back(']');
-      if (std::isnan(lo(i)) || std::isnan(hi(i))) {
+      if (nan) {
         fail(QpStatus::InvalidInput, std::string("QpProblem.") + (std::isnan(lo(i)) ? lo_name : hi_name) + at + " is NaN");
-        return false;
-      }
-      if (lo(i) > hi(i) || lo(i) == kInf || hi(i) == -kInf) {
+      } else {
         fail(QpStatus::InvalidInput, std::string("QpProblem.") + lo_name + at + " = " + std::to_string(lo(i)) +
                                          " and " + hi_name + at + " = " + std::to_string(hi(i)) +
                                          ": needs " + lo_name + " <= " + hi_name + ", " + lo_name + " < +inf, " +
                                          hi_name + " > -inf");
-        return false;
       }
+      return false;
     }
     return true;
   };
-  if (!bounds("lb", "ub", p.lb, p.ub) || !bounds("lbA", "ubA", p.lbA, p.ubA)) return false;
+  if (!bounds("lb", "ub", p.lb, p.ub, 0) || !bounds("lbA", "ubA", p.lbA, p.ubA, n_)) return false;
   if (warm) {
     if (warm->bounds.size() != static_cast<std::size_t>(n_) ||
         warm->constraints.size() != static_cast<std::size_t>(m_)) {
@@ -167,16 +251,86 @@ bool DenseQpSolver::validate(const QpProblem& p, const WorkingSet* warm) {
   return true;
 }
 
-double DenseQpSolver::value(int c) const {
-  return c < n_ ? x_(c) : At_.col(c - n_).dot(x_);
+void DenseQpSolver::new_gram_epoch() {
+  if (++epoch_ == 0) {  // wrapped around: forget every entry
+    std::fill(gram_epoch_.get(), gram_epoch_.get() + gram_size_, 0u);
+    epoch_ = 1;
+  }
+}
+
+bool DenseQpSolver::factorize(const QpProblem& p) {
+  // H = LLᵀ, kept while H does not change (in MPC of an LTI model it never does: an O(n²)
+  // comparison instead of an O(n³) factorisation per solve); the transformed normals likewise.
+  caches_current_ = false;
+  if (!same_H_) {
+    factored_ = false;
+    std::fill(normal_valid_.begin(), normal_valid_.end(), 0);
+    new_gram_epoch();
+    llt_.compute(p.H);
+    const double h_diagonal = p.H.diagonal().maxCoeff();
+    if (llt_.info() != Eigen::Success ||
+        llt_.matrixLLT().diagonal().cwiseAbs2().minCoeff() < settings_.convexity_tolerance * h_diagonal) {
+      fail(QpStatus::NotConvex, "the Cholesky factorisation of H failed: H is not (numerically) positive definite");
+      return false;
+    }
+    // L⁻¹ explicitly (as G&I's J₀ = L⁻ᵀ): every product with it is then a GEMV, several times
+    // faster than a triangular solve at these sizes.
+    L_inverse_.setIdentity();
+    llt_.matrixL().solveInPlace(L_inverse_);
+    factored_H_ = p.H;
+    factored_ = true;
+  }
+  if (!same_A_) {
+    cached_A_ = p.A;
+    At_ = cached_A_.transpose();
+    row_norm_ = cached_A_.rowwise().norm();
+    A_cached_ = true;
+    std::fill(normal_valid_.begin() + n_, normal_valid_.end(), 0);
+    new_gram_epoch();
+  }
+  caches_current_ = true;
+  v_unconstrained_.noalias() = -(L_inverse_ * p.g);  // v₀ = −L⁻¹g: the unconstrained minimiser in v
+  x0_current_ = false;
+  return true;
+}
+
+const Eigen::VectorXd& DenseQpSolver::unconstrained_x() {
+  if (!x0_current_) {
+    x_unconstrained_.noalias() = L_inverse_.transpose() * v_unconstrained_;
+    x0_current_ = true;
+  }
+  return x_unconstrained_;
+}
+
+Eigen::Ref<const Eigen::VectorXd> DenseQpSolver::transformed_normal(int c) {
+  auto column = normals_.col(c);
+  if (!normal_valid_[static_cast<std::size_t>(c)]) {
+    if (c < n_)
+      column = L_inverse_.col(c);
+    else
+      column.noalias() = L_inverse_ * At_.col(c - n_);
+    normal_norm_(c) = column.norm();
+    normal_valid_[static_cast<std::size_t>(c)] = 1;
+  }
+  return column;
 }
 
 double DenseQpSolver::bound(int c, int side) const {
   if (c < n_) return side > 0 ? problem_->lb(c) : problem_->ub(c);
-  return side > 0 ? problem_->lbA(c - n_) : problem_->ubA(c - n_);
+  if (c < n_ + m_) return side > 0 ? problem_->lbA(c - n_) : problem_->ubA(c - n_);
+  return 0.0;  // s ≥ 0
 }
 
-double DenseQpSolver::normal_norm(int c) const { return c < n_ ? 1.0 : row_norm_(c - n_); }
+double DenseQpSolver::slack(int c, int side) const {
+  if (c < n_) return side * (x_(c) - bound(c, side));
+  if (c < n_ + m_) {
+    const int k = c - n_;
+    return side * (At_.col(k).dot(x_) - bound(c, side)) + slack_(k);
+  }
+  return slack_(c - n_ - m_);
+}
+
+double DenseQpSolver::normal_norm(int c) const { return c >= n_ && c < n_ + m_ ? row_norm_(c - n_) : 1.0; }
 
 double DenseQpSolver::violation_tolerance(int c, double b) const {
   return settings_.tolerance * (1.0 + std::abs(b) + normal_norm(c) * x_norm_);
@@ -193,162 +347,479 @@ double DenseQpSolver::dependent_tolerance(int c, double b) const {
   return tolerance;
 }
 
-void DenseQpSolver::transformed_normal(int c, int side) {
-  if (c < n_) {
-    d_ = J_.row(c).transpose();  // Jᵀe_c: a row of J, no dense normal
-  } else {
-    d_.noalias() = J_.transpose() * At_.col(c - n_);
-  }
-  if (side < 0) d_ = -d_;
+std::string DenseQpSolver::name(int c) const {
+  if (c < n_) return "bound x[" + std::to_string(c) + "]";
+  if (c < n_ + m_) return "constraint A[" + std::to_string(c - n_) + "] x";
+  return "slack s[" + std::to_string(c - n_ - m_) + "] >= 0";
 }
 
-void DenseQpSolver::step_directions() {
-  const int free = n_ - q_;
-  if (free > 0)
-    z_.noalias() = J_.rightCols(free) * d_.tail(free);
-  else
-    z_.setZero();
-  auto r = r_.head(q_);
-  r = d_.head(q_);
-  R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>().solveInPlace(r);
+void DenseQpSolver::load_normal(int c, int side) {
+  candidate_constraint_ = c;
+  candidate_sign_ = side;
+  candidate_slack_ = -1;
+  candidate_extra_ = 0.0;
+  double dense_norm = 0.0;
+  if (c < n_ + m_) {
+    b_.noalias() = static_cast<double>(side) * transformed_normal(c);
+    dense_norm = normal_norm_(c);
+    const int k = c - n_;
+    if (k >= 0 && soft_row(k) && slack_free_[static_cast<std::size_t>(k)]) candidate_slack_ = k;
+  } else {
+    b_.setZero();
+    candidate_slack_ = c - n_ - m_;
+  }
+  if (candidate_slack_ >= 0) candidate_extra_ = slack_beta_(candidate_slack_);
+  candidate_norm_ = std::sqrt(dense_norm * dense_norm + candidate_extra_ * candidate_extra_);
+}
+
+void DenseQpSolver::directions() {
+  const int q = q_;
+  w_ = b_;
+  candidate_shared_ = candidate_slack_ >= 0 ? slack_position_[static_cast<std::size_t>(candidate_slack_)] : -1;
+  own_residual_ = candidate_shared_ < 0 ? candidate_extra_ : 0.0;
+  if (q == 0) {
+    w_norm2_ = w_.squaredNorm() + own_residual_ * own_residual_;
+    return;
+  }
+  const bool slacks = released_active_ > 0;
+  if (slacks)
+    for (int j = 0; j < q; ++j)
+      if (active_slack_[static_cast<std::size_t>(j)] >= 0) slack_residual_(j) = j == candidate_shared_ ? candidate_extra_ : 0.0;
+  // Corrected seminormal equations: r += (RᵀR)⁻¹ Bᵀw, w −= B·that, starting from r = 0, w = b.
+  auto r = r_.head(q);
+  auto d1 = d1_.head(q);
+  r.setZero();
+  d1.setZero();
+  const auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
+  const auto Rt = Rt_.topLeftCorner(q, q).triangularView<Eigen::Lower>();
+  const auto B = B_.leftCols(q);
+  double B_frobenius2 = 0.0;  // ‖B‖_F², of the dense part
+  for (int j = 0; j < q; ++j) {
+    const double norm = normal_norm_(active_[static_cast<std::size_t>(j)]);
+    B_frobenius2 += norm * norm;
+  }
+  // While H and A are those of the last solve, the cached inner products give Bᵀb (the first
+  // pass) without a product.
+  const bool cached_inner_products = gram_ && same_H_ && same_A_ && candidate_constraint_ < n_ + m_;
+  for (int pass = 0; pass <= kMaxRefinements; ++pass) {
+    auto step = correction_.head(q);
+    if (pass == 0 && cached_inner_products) {
+      for (int j = 0; j < q; ++j)
+        step(j) = active_side_[static_cast<std::size_t>(j)] * candidate_sign_ *
+                  gram(candidate_constraint_, active_[static_cast<std::size_t>(j)]);
+    } else if (pass == 0 && candidate_constraint_ >= n_ + m_) {
+      step.setZero();  // a slack bound: no dense part
+    } else {
+      step.noalias() = B.transpose() * w_;
+    }
+    if (slacks)
+      for (int j = 0; j < q; ++j)
+        if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0) step(j) += slack_beta_(k) * slack_residual_(j);
+    Rt.solveInPlace(step);
+    d1 += step;  // R r accumulates the R⁻ᵀB'ᵀw of each pass
+    R.solveInPlace(step);
+    r += step;
+    // A refinement's correction of w, B δ, is at most ‖B‖_F ‖δ‖: below 1e-13 ‖w‖ it is rounding,
+    // and the product is skipped (most refinements, in well-conditioned problems).
+    if (pass == 0 || std::sqrt(B_frobenius2) * step.norm() > 1e-13 * w_.norm()) w_.noalias() -= B * step;
+    if (slacks)
+      for (int j = 0; j < q; ++j)
+        if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0) slack_residual_(j) -= slack_beta_(k) * step(j);
+    // The first refinement (pass 1) always; more while it still corrects beyond rounding (the
+    // correction shrinks by about cond(B)² ε per pass).
+    if (pass >= 1 && step.cwiseAbs().maxCoeff() <= 1e-8 * r.cwiseAbs().maxCoeff()) break;
+  }
+  if (q == n_ && !slacks) {
+    w_.setZero();  // a vertex: nothing is left orthogonal to n independent normals
+  }
+  w_norm2_ = w_.squaredNorm() + own_residual_ * own_residual_;
+  if (slacks)
+    for (int j = 0; j < q; ++j)
+      if (active_slack_[static_cast<std::size_t>(j)] >= 0) w_norm2_ += slack_residual_(j) * slack_residual_(j);
 }
 
 bool DenseQpSolver::dependent() const {
-  return d_.tail(n_ - q_).norm() <= settings_.dependency_tolerance * d_.norm();
+  return std::sqrt(w_norm2_) <= settings_.dependency_tolerance * candidate_norm_;
+}
+
+void DenseQpSolver::take_step(double t) {
+  z_.noalias() = L_inverse_.transpose() * w_;  // z = L⁻ᵀw
+  x_ += t * z_;
+  Ax_current_ = false;
+  // A slack coordinate of v is √(ηρ) s: s moves by t · w_s / √(ηρ) = t · β w_s.
+  if (released_active_ > 0)
+    for (int j = 0; j < q_; ++j)
+      if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0)
+        slack_(k) += t * slack_beta_(k) * slack_residual_(j);
+  if (candidate_slack_ >= 0 && candidate_shared_ < 0) slack_(candidate_slack_) += t * candidate_extra_ * own_residual_;
 }
 
 void DenseQpSolver::add_active(int c, int side, bool equality, double multiplier) {
-  // Rotate d₂ onto its first entry, bottom up; J follows, so that JᵀN = [R; 0] keeps holding.
-  for (int j = n_ - 1; j > q_; --j) {
-    const double a = d_(j - 1), b = d_(j);
-    if (b == 0.0) continue;
-    const double h = std::hypot(a, b);
-    rotate_columns(J_, j - 1, j, a / h, b / h);
-    d_(j - 1) = h;
-    d_(j) = 0.0;
+  // [B b] = Q' [R d₁; 0 ‖w‖] with d₁ = R r (from directions()), since b = B r + w and w ⊥ B.
+  const int q = q_;
+  if (q > 0) {
+    R_.col(q).head(q) = d1_.head(q);
+    Rt_.row(q).head(q) = d1_.head(q).transpose();
   }
-  R_.col(q_).head(q_ + 1) = d_.head(q_ + 1);
-  const auto k = static_cast<std::size_t>(q_);
+  R_(q, q) = Rt_(q, q) = std::sqrt(w_norm2_);
+  B_.col(q) = b_;
+  set_active_bound(q, c, side);
+  const auto k = static_cast<std::size_t>(q);
   active_[k] = c;
   active_side_[k] = side;
   active_equality_[k] = equality;
-  u_(q_) = multiplier;
+  active_slack_[k] = c >= n_ && c < n_ + m_ ? candidate_slack_ : -1;
+  if (active_slack_[k] >= 0) {
+    slack_position_[static_cast<std::size_t>(active_slack_[k])] = q;
+    ++released_active_;
+  }
+  u_(q) = multiplier;
   state_[static_cast<std::size_t>(c)] = side;
   ++q_;
 }
 
+void DenseQpSolver::set_active_bound(int position, int c, int side) { active_bound_(position) = side * bound(c, side); }
+
 void DenseQpSolver::drop_active(int position) {
-  state_[static_cast<std::size_t>(active_[static_cast<std::size_t>(position)])] = 0;
+  const auto at = static_cast<std::size_t>(position);
+  state_[static_cast<std::size_t>(active_[at])] = 0;
+  if (active_slack_[at] >= 0) {
+    slack_position_[static_cast<std::size_t>(active_slack_[at])] = -1;
+    --released_active_;
+  }
   for (int k = position; k + 1 < q_; ++k) {
     R_.col(k).head(k + 2) = R_.col(k + 1).head(k + 2);
+    B_.col(k) = B_.col(k + 1);
+    active_bound_(k) = active_bound_(k + 1);
     const auto i = static_cast<std::size_t>(k);
     active_[i] = active_[i + 1];
     active_side_[i] = active_side_[i + 1];
     active_equality_[i] = active_equality_[i + 1];
+    active_slack_[i] = active_slack_[i + 1];
+    if (active_slack_[i] >= 0) slack_position_[static_cast<std::size_t>(active_slack_[i])] = k;
     u_(k) = u_(k + 1);
   }
   --q_;
   // R is now upper Hessenberg from column `position` on: rotate its subdiagonal away.
   for (int j = position; j < q_; ++j) {
-    const double a = R_(j, j), b = R_(j + 1, j);
-    if (b == 0.0) continue;
-    const double h = std::hypot(a, b), c = a / h, s = b / h;
-    for (int k = j; k < q_; ++k) {
-      const double top = R_(j, k), bottom = R_(j + 1, k);
-      R_(j, k) = c * top + s * bottom;
-      R_(j + 1, k) = -s * top + c * bottom;
-    }
+    const Rotation g = givens(R_(j, j), R_(j + 1, j));
+    if (R_(j + 1, j) == 0.0) continue;
+    R_(j, j) = g.h;
     R_(j + 1, j) = 0.0;
-    rotate_columns(J_, j, j + 1, c, s);
-  }
-}
-
-void DenseQpSolver::restart() {
-  x_ = x_unconstrained_;
-  x_norm_ = x_.lpNorm<Eigen::Infinity>();
-  J_ = J0_;
-  q_ = 0;
-  std::fill(state_.begin(), state_.end(), 0);
-}
-
-bool DenseQpSolver::is_equality(int c) const {
-  return c < n_ ? problem_->lb(c) == problem_->ub(c) : problem_->lbA(c - n_) == problem_->ubA(c - n_);
-}
-
-// Adds constraint c at `side` as an equality from the current x, whatever the sign of the step
-// (the minimiser over the enlarged active set, multipliers of any sign). d holds Jᵀn, z, r its
-// directions.
-void DenseQpSolver::add_as_equality(int c, int side, bool equality) {
-  const double t = -slack(c, side) / d_.tail(n_ - q_).squaredNorm();
-  x_ += t * z_;
-  u_.head(q_) -= t * r_.head(q_);
-  add_active(c, side, equality, t);
-}
-
-bool DenseQpSolver::add_equalities() {
-  for (int c = 0; c < n_ + m_; ++c) {
-    if (!is_equality(c)) continue;
-    x_norm_ = x_.lpNorm<Eigen::Infinity>();
-    transformed_normal(c, +1);
-    step_directions();
-    if (dependent()) {
-      const double b = bound(c, +1);
-      if (std::abs(slack(c, +1)) <= dependent_tolerance(c, b)) {
-        state_[static_cast<std::size_t>(c)] = kRedundant;  // implied by the active equalities
-        continue;
-      }
-      fail(QpStatus::Infeasible, name(c) + " = " + std::to_string(b) +
-                                     " contradicts the other equalities (its normal is a combination of theirs)");
-      return false;
+    for (int k = j + 1; k < q_; ++k) {
+      const double top = R_(j, k), bottom = R_(j + 1, k);
+      R_(j, k) = g.c * top + g.s * bottom;
+      R_(j + 1, k) = -g.s * top + g.c * bottom;
     }
-    add_as_equality(c, +1, true);
+  }
+  R_.col(q_).head(q_ + 1).setZero();
+  transpose_factor(position);
+}
+
+void DenseQpSolver::transpose_factor(int from) {
+  for (int j = from; j < q_; ++j) Rt_.row(j).head(j + 1) = R_.col(j).head(j + 1).transpose();
+}
+
+void DenseQpSolver::replace_active(int position) {
+  const auto at = static_cast<std::size_t>(position);
+  const int c = active_[at], side = active_side_[at];
+  const bool equality = active_equality_[at];
+  const double multiplier = u_(position);
+  drop_active(position);
+  load_normal(c, side);
+  directions();
+  add_active(c, side, equality, multiplier);
+}
+
+void DenseQpSolver::solve_active_set() {
+  // The minimiser with the active set as equalities, in v: v = v₀ + B u with Bᵀv = b', i.e.
+  // RᵀR u = b' − Bᵀv₀ (the seminormal equations); x = L⁻ᵀv. Checked, and refined if need be, on
+  // the slacks at x at the first violation scan (or by refine_until_accurate).
+  for (int k = 0; k < m_; ++k) slack_(k) = 0.0;
+  const int q = q_;
+  verify_active_ = q > 0;
+  refinements_ = 0;
+  Ax_current_ = false;
+  if (q == 0) {
+    x_ = unconstrained_x();
+    x_norm_ = x_.lpNorm<Eigen::Infinity>();
+    return;
+  }
+  const double free_slack = soft_ ? -1.0 / soft_->regularization : 0.0;  // the minimiser of ρ(s + ½ηs²)
+  auto u = u_.head(q);
+  u.noalias() = -(B_.leftCols(q).transpose() * v_unconstrained_);
+  u += active_bound_.head(q);
+  for (int j = 0; j < q; ++j)
+    if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0) {
+      u(j) -= free_slack;
+      slack_(k) = free_slack;
+    }
+  Rt_.topLeftCorner(q, q).triangularView<Eigen::Lower>().solveInPlace(u);
+  R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(u);
+  w_ = v_unconstrained_;
+  w_.noalias() += B_.leftCols(q) * u;
+  x_.noalias() = L_inverse_.transpose() * w_;
+  for (int j = 0; j < q; ++j)  // s = s₀ + β (β u): a free slack's coordinate of v is s / β
+    if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0) slack_(k) += slack_beta_(k) * slack_beta_(k) * u(j);
+  x_norm_ = x_.lpNorm<Eigen::Infinity>();
+}
+
+void DenseQpSolver::refine_active_set(Eigen::Ref<Eigen::VectorXd> step) {
+  // Iterative refinement of the active set's solution: RᵀR δ = −(slacks), u += δ, x += L⁻ᵀBδ.
+  const int q = q_;
+  Rt_.topLeftCorner(q, q).triangularView<Eigen::Lower>().solveInPlace(step);
+  R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(step);
+  u_.head(q) += step;
+  w_.noalias() = B_.leftCols(q) * step;
+  z_.noalias() = L_inverse_.transpose() * w_;
+  x_ += z_;
+  Ax_current_ = false;
+  for (int j = 0; j < q; ++j)
+    if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0)
+      slack_(k) += slack_beta_(k) * slack_beta_(k) * step(j);
+  x_norm_ = x_.lpNorm<Eigen::Infinity>();
+}
+
+bool DenseQpSolver::refine_until_accurate() {
+  auto step = correction_.head(q_);
+  for (int pass = 0; pass <= kMaxRefinements; ++pass) {
+    bool accurate = true;
+    for (int j = 0; j < q_; ++j) {
+      const auto k = static_cast<std::size_t>(j);
+      step(j) = -slack(active_[k], active_side_[k]);
+      accurate = accurate && std::abs(step(j)) <= 1e-3 * violation_tolerance(active_[k], active_side_[k] * active_bound_(j));
+    }
+    if (accurate) return true;
+    if (pass == kMaxRefinements) break;
+    refine_active_set(step);
+  }
+  return false;
+}
+
+bool DenseQpSolver::start() {
+  Ax_current_ = false;
+  verify_active_ = false;
+  q_ = 0;
+  released_active_ = 0;
+  std::fill(slack_position_.begin(), slack_position_.end(), -1);
+  // Candidates (validate() and the warm start listed them): the equalities, then the warm
+  // start's inequalities.
+  int count = candidates_;
+  if (count == 0) {
+    x_ = unconstrained_x();
+    return true;
+  }
+
+  int dependent_count = 0;
+  const int accepted = factor_by_gram(count) ? count : factor_by_householder(count, dependent_count);
+  // The accepted candidates become the active set (B from the cached normals).
+  for (int j = 0; j < accepted; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    const int c = candidate_[k];
+    B_.col(j).noalias() = static_cast<double>(candidate_side_[k]) * transformed_normal(c);
+    set_active_bound(j, c, candidate_side_[k]);
+    active_[k] = c;
+    active_side_[k] = candidate_side_[k];
+    active_equality_[k] = candidate_equality_[k];
+    active_slack_[k] = c >= n_ && soft_row(c - n_) && slack_free_[static_cast<std::size_t>(c - n_)] ? c - n_ : -1;
+    if (active_slack_[k] >= 0) {
+      slack_position_[static_cast<std::size_t>(active_slack_[k])] = j;
+      ++released_active_;
+    }
+    state_[static_cast<std::size_t>(c)] = candidate_side_[k];
+  }
+  q_ = accepted;
+  solve_active_set();
+
+  // An equality dependent on the ones before it is either implied by them or contradicts them
+  // (judged at an x solved to rounding).
+  if (dependent_count > 0) refine_until_accurate();
+  for (int i = 0; i < dependent_count; ++i) {
+    const int c = dependent_equalities_[static_cast<std::size_t>(i)];
+    load_normal(c, +1);
+    directions();
+    const double b = bound(c, +1);
+    if (std::abs(slack(c, +1)) <= dependent_tolerance(c, b)) {
+      state_[static_cast<std::size_t>(c)] = kRedundant;
+      continue;
+    }
+    fail(QpStatus::Infeasible, name(c) + " = " + std::to_string(b) +
+                                   " contradicts the other equalities (its normal is a combination of theirs)");
+    return false;
+  }
+
+  // Dual feasibility of the start: an inequality with a negative multiplier is left out; a held
+  // slack whose row's multiplier exceeds its penalty is released (its bound's multiplier
+  // ρ − |y| would be negative). Then the set is solved again.
+  for (;;) {
+    const double u_tolerance = settings_.tolerance * (1.0 + (q_ ? u_.head(q_).cwiseAbs().maxCoeff() : 0.0));
+    bool changed = false;
+    for (int j = q_ - 1; j >= 0; --j) {
+      const auto k = static_cast<std::size_t>(j);
+      if (active_equality_[k]) continue;
+      const int c = active_[k];
+      if (u_(j) < -u_tolerance) {
+        ++result_.warm_start_dropped;
+        if (active_slack_[k] >= 0) slack_free_[static_cast<std::size_t>(active_slack_[k])] = 0;  // held again
+        drop_active(j);
+        changed = true;
+      } else if (c >= n_ && soft_row(c - n_) && active_slack_[k] < 0 && u_(j) > penalty(c - n_) + u_tolerance) {
+        slack_free_[static_cast<std::size_t>(c - n_)] = 1;
+        replace_active(j);
+        changed = true;
+      }
+    }
+    if (!changed) break;
+    solve_active_set();
+  }
+  for (int j = 0; j < q_; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    if (active_equality_[k]) continue;
+    u_(j) = std::max(u_(j), 0.0);
+    const int c = active_[k];
+    if (c >= n_ && soft_row(c - n_) && active_slack_[k] < 0) u_(j) = std::min(u_(j), penalty(c - n_));
   }
   return true;
 }
 
-bool DenseQpSolver::add_warm_start() {
-  for (int c = 0; c < n_ + m_; ++c) {
-    const int side = warm_[static_cast<std::size_t>(c)];
-    if (side == 0 || state_[static_cast<std::size_t>(c)] != 0) continue;
-    transformed_normal(c, side);
-    step_directions();
-    if (dependent()) {
-      warm_[static_cast<std::size_t>(c)] = 0;
-      ++result_.warm_start_dropped;
-      continue;
-    }
-    add_as_equality(c, side, false);
-  }
-  // Dual feasibility: an inequality with a negative multiplier is left out, and the set rebuilt.
-  const double u_tolerance = settings_.tolerance * (1.0 + (q_ ? u_.head(q_).cwiseAbs().maxCoeff() : 0.0));
-  bool all_signs_right = true;
-  for (int j = 0; j < q_; ++j) {
-    const auto k = static_cast<std::size_t>(j);
-    if (active_equality_[k]) continue;
-    if (u_(j) < -u_tolerance) {
-      warm_[static_cast<std::size_t>(active_[k])] = 0;
-      ++result_.warm_start_dropped;
-      all_signs_right = false;
-    } else {
-      u_(j) = std::max(u_(j), 0.0);
-    }
-  }
-  return all_signs_right;
+double DenseQpSolver::compute_gram(int c, int d) {
+  const auto size = static_cast<std::size_t>(n_ + m_);
+  const auto at = static_cast<std::size_t>(c) * size + static_cast<std::size_t>(d);
+  const auto mirror = static_cast<std::size_t>(d) * size + static_cast<std::size_t>(c);
+  gram_[at] = gram_[mirror] = transformed_normal(c).dot(transformed_normal(d));
+  gram_epoch_[at] = gram_epoch_[mirror] = epoch_;
+  return gram_[at];
 }
 
-std::string DenseQpSolver::name(int c) const {
-  return c < n_ ? "bound x[" + std::to_string(c) + "]" : "constraint A[" + std::to_string(c - n_) + "] x";
+bool DenseQpSolver::factor_by_gram(int count) {
+  // BᵀB = RᵀR by Cholesky, from the cached inner products of the transformed normals (plus the
+  // slack coordinates of free slacks, each its own): O(q³/6) instead of a QR of B. Accepted only
+  // if every pivot, the part of a column orthogonal to the ones before it, is at least
+  // kGramPivot of the column (then the Gram matrix' squared condition costs no accuracy that
+  // the refinement of the solves does not recover); otherwise the Householder QR decides.
+  // Only while H and A are those of the last solve: otherwise every inner product is new, and
+  // computing them costs as much as the QR that also decides dependence exactly.
+  if (!gram_ || count > capacity_ || !same_H_ || !same_A_) return false;
+  // The lower triangle of Rt_'s leading block: the signed inner products (row c_j of the cache,
+  // read along increasing c_i).
+  const auto size = static_cast<std::size_t>(n_ + m_);
+  auto L = Rt_.topLeftCorner(count, count);
+  for (int j = 0; j < count; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    const int c = candidate_[k];
+    const double side = candidate_side_[k];
+    const std::size_t row = static_cast<std::size_t>(c) * size;
+    auto column = L.col(j);
+    for (int i = j; i < count; ++i) {
+      const auto at = static_cast<std::size_t>(i);
+      const int d = candidate_[at];
+      const double value = gram_epoch_[row + static_cast<std::size_t>(d)] == epoch_ ? gram_[row + static_cast<std::size_t>(d)]
+                                                                                  : compute_gram(c, d);
+      column(i) = side * candidate_side_[at] * value;
+    }
+    if (c >= n_ && soft_row(c - n_) && slack_free_[static_cast<std::size_t>(c - n_)])
+      column(j) += slack_beta_(c - n_) * slack_beta_(c - n_);
+  }
+  // Left-looking Cholesky LLᵀ in place, one GEMV per column: L(k+1:, k) = (G(k+1:, k) −
+  // L(k+1:, :k) L(k, :k)ᵀ) / L(k, k). Each column of L is written to R = Lᵀ's row as well, so
+  // that L(k, :k)ᵀ is R's column k, contiguous, when step k needs it.
+  for (int k = 0; k < count; ++k) {
+    const int below = count - k - 1;
+    const double squared_norm = L(k, k);
+    const auto row_k = R_.col(k).head(k);  // L(k, :k)ᵀ
+    const double pivot = squared_norm - row_k.squaredNorm();
+    if (!(pivot > kGramPivot * kGramPivot * squared_norm)) return false;
+    const double diagonal = std::sqrt(pivot);
+    L(k, k) = R_(k, k) = diagonal;
+    if (below == 0) continue;
+    auto column = L.col(k).tail(below);
+    if (k > 0) column.noalias() -= L.bottomLeftCorner(below, k) * row_k;
+    column /= diagonal;
+    R_.row(k).segment(k + 1, below) = column.transpose();
+  }
+  return true;
+}
+
+int DenseQpSolver::factor_by_householder(int count, int& dependent_count) {
+  // The candidates' transformed normals, one row more per free slack, into block_; Householder
+  // QR column by column, leaving out a column whose part orthogonal to the columns before it is
+  // numerically zero (the same test as dependent() for a one-by-one add).
+  int rows = n_;
+  for (int i = 0; i < count; ++i) {
+    const int c = candidate_[static_cast<std::size_t>(i)];
+    if (c >= n_ && soft_row(c - n_) && slack_free_[static_cast<std::size_t>(c - n_)]) ++rows;
+  }
+  if (rows > n_) block_.block(n_, 0, rows - n_, count).setZero();
+  for (int i = 0, extra = n_; i < count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    load_normal(candidate_[k], candidate_side_[k]);
+    block_.col(i).head(n_) = b_;
+    if (candidate_slack_ >= 0) block_(extra++, i) = candidate_extra_;
+    block_norm_(i) = candidate_norm_;
+  }
+  int accepted = 0;
+  while (accepted < count) {
+    const int i = accepted, left = rows - accepted;
+    auto column = block_.col(i);
+    const double orthogonal = left > 0 ? column.segment(accepted, left).norm() : 0.0;
+    if (orthogonal <= settings_.dependency_tolerance * block_norm_(i)) {
+      const auto k = static_cast<std::size_t>(i);
+      if (candidate_equality_[k]) {
+        dependent_equalities_[static_cast<std::size_t>(dependent_count++)] = candidate_[k];
+      } else {
+        ++result_.warm_start_dropped;
+      }
+      for (int j = i; j + 1 < count; ++j) {
+        const auto at = static_cast<std::size_t>(j);
+        block_.col(j).head(rows) = block_.col(j + 1).head(rows);
+        block_norm_(j) = block_norm_(j + 1);
+        candidate_[at] = candidate_[at + 1];
+        candidate_side_[at] = candidate_side_[at + 1];
+        candidate_equality_[at] = candidate_equality_[at + 1];
+      }
+      --count;
+      continue;
+    }
+    double tau = 0.0, beta = 0.0;
+    column.segment(accepted, left).makeHouseholderInPlace(tau, beta);
+    if (i + 1 < count)
+      block_.block(accepted, i + 1, left, count - i - 1)
+          .applyHouseholderOnTheLeft(column.segment(accepted + 1, left - 1), tau, householder_work_.data());
+    R_.col(accepted).head(accepted) = column.head(accepted);
+    R_(accepted, accepted) = beta;
+    ++accepted;
+  }
+  for (int j = 0; j < accepted; ++j) Rt_.row(j).head(j + 1) = R_.col(j).head(j + 1).transpose();
+  return accepted;
 }
 
 const QpResult& DenseQpSolver::solve(const QpProblem& p, const WorkingSet* warm_start) {
+  return solve_impl(p, warm_start, nullptr);
+}
+
+const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* warm_start, const Softening* soft) {
   result_.iterations = 0;
   result_.warm_start_dropped = 0;
   result_.message.clear();
   problem_ = &p;
+  soft_ = nullptr;
+  Ax_current_ = false;
   q_ = 0;
-  x_.setZero();
-  std::fill(state_.begin(), state_.end(), 0);
+  released_active_ = 0;
+  x_.setZero();  // the result of an invalid or non-convex problem
+  slack_.setZero();
+  std::fill(state_.begin(), state_.end(), 0);  // (finish() reads it on every path)
+  std::fill(slack_free_.begin(), slack_free_.end(), 0);
+  soft_ = soft;
+  if (soft) {
+    for (int k = 0; k < m_; ++k) {
+      const double rho = penalty(k);
+      soft_row_[static_cast<std::size_t>(k)] = std::isfinite(rho);
+      slack_beta_(k) = std::isfinite(rho) ? 1.0 / std::sqrt(soft->regularization * rho) : 0.0;
+    }
+  }
   if (!validate(p, warm_start)) {
+    soft_ = nullptr;
     result_.x.setZero();
     result_.y_bounds.setZero();
     result_.y_constraints.setZero();
@@ -359,34 +830,13 @@ const QpResult& DenseQpSolver::solve(const QpProblem& p, const WorkingSet* warm_
     problem_ = nullptr;
     return result_;
   }
-
-  // H = LLᵀ and J₀ = L⁻ᵀ, kept while H does not change (in MPC of an LTI model it never does:
-  // an O(n²) comparison instead of an O(n³) factorisation per solve).
-  if (!factored_ || p.H != factored_H_) {
-    factored_ = false;
-    llt_.compute(p.H);
-    const double h_diagonal = p.H.diagonal().maxCoeff();
-    if (llt_.info() != Eigen::Success ||
-        llt_.matrixLLT().diagonal().cwiseAbs2().minCoeff() < settings_.convexity_tolerance * h_diagonal) {
-      fail(QpStatus::NotConvex, "the Cholesky factorisation of H failed: H is not (numerically) positive definite");
-      finish();
-      return result_;
-    }
-    J0_.setIdentity();
-    llt_.matrixU().solveInPlace(J0_);
-    factored_H_ = p.H;
-    factored_ = true;
-  }
-  x_unconstrained_ = llt_.solve(p.g);  // −H⁻¹g, the unconstrained minimiser
-  x_unconstrained_ = -x_unconstrained_;
-  if (m_ > 0 && (!transposed_ || p.A != At_.transpose())) {
-    At_ = p.A.transpose();
-    row_norm_ = At_.colwise().norm().transpose();
-    transposed_ = true;
+  if (!factorize(p)) {
+    finish();
+    return result_;
   }
 
-  // Warm start: the sides a previous solve reported, where that side has a finite bound.
-  std::fill(warm_.begin(), warm_.end(), 0);
+  // Warm start: the sides a previous solve reported, where that side has a finite bound; the
+  // candidates of start() after the equalities.
   if (warm_start) {
     for (int c = 0; c < n_ + m_; ++c) {
       const ActiveSide s = c < n_ ? warm_start->bounds[static_cast<std::size_t>(c)]
@@ -397,50 +847,99 @@ const QpResult& DenseQpSolver::solve(const QpProblem& p, const WorkingSet* warm_
         ++result_.warm_start_dropped;
         continue;
       }
-      warm_[static_cast<std::size_t>(c)] = side;
+      push_candidate(c, side, false);
+      // A soft row that was active with its slack free starts so (its slack is solved for).
+      if (c >= n_ && soft_row(c - n_) && soft->released && (*soft->released)[static_cast<std::size_t>(c - n_)])
+        slack_free_[static_cast<std::size_t>(c - n_)] = 1;
     }
   }
-  for (;;) {
-    restart();
-    if (!add_equalities()) {
-      finish();
-      return result_;
-    }
-    if (!warm_start || add_warm_start()) break;
+  if (!start()) {
+    finish();
+    return result_;
   }
 
   // The dual method: add the most violated constraint p, taking partial steps that drop the
-  // active constraints whose multipliers reach zero first.
+  // active constraints whose multipliers reach zero first (and, for soft rows, release the slack
+  // of a row whose multiplier reaches its penalty).
   int rechecks = 0;
+  const int constraints = soft ? n_ + 2 * m_ : n_ + m_;
   for (;;) {
     int p_index = -1, p_side = 0;
     double worst = 0.0;
     x_norm_ = x_.lpNorm<Eigen::Infinity>();
-    for (int c = 0; c < n_ + m_; ++c) {
-      if (state_[static_cast<std::size_t>(c)] != 0) continue;
-      const double v = value(c), scale = std::max(normal_norm(c), 1e-300);
-      const double lo = bound(c, +1), hi = bound(c, -1);
-      if (lo - v > violation_tolerance(c, lo) && (lo - v) / scale > worst) {
-        worst = (lo - v) / scale;
-        p_index = c;
-        p_side = +1;
-      } else if (v - hi > violation_tolerance(c, hi) && (v - hi) / scale > worst) {
-        worst = (v - hi) / scale;
-        p_index = c;
-        p_side = -1;
+    if (soft && m_ > 0) x_norm_ = std::max(x_norm_, slack_.lpNorm<Eigen::Infinity>());
+    if (m_ > 0) Ax_.noalias() = cached_A_ * x_;
+    Ax_current_ = true;
+    if (verify_active_) {
+      // The start's active set was solved by the seminormal equations: its slacks at x (from the
+      // product just made), refined until far below the violation tolerance.
+      auto step = correction_.head(q_);
+      bool accurate = true;
+      for (int j = 0; j < q_; ++j) {
+        const auto at = static_cast<std::size_t>(j);
+        const int c = active_[at];
+        const double value = c < n_ ? x_(c) : Ax_(c - n_) + (active_slack_[at] >= 0 ? active_side_[at] * slack_(c - n_) : 0.0);
+        step(j) = active_bound_(j) - active_side_[at] * value;
+        accurate = accurate && std::abs(step(j)) <= 1e-3 * settings_.tolerance *
+                                                     (1.0 + std::abs(active_bound_(j)) + normal_norm(c) * x_norm_);
       }
+      if (!accurate && refinements_ < kMaxRefinements) {
+        ++refinements_;
+        refine_active_set(step);
+        for (int j = 0; j < q_; ++j) {
+          const auto at = static_cast<std::size_t>(j);
+          if (active_equality_[at]) continue;
+          u_(j) = std::max(u_(j), 0.0);
+          const int c = active_[at];
+          if (c >= n_ && soft_row(c - n_) && active_slack_[at] < 0) u_(j) = std::min(u_(j), penalty(c - n_));
+        }
+        continue;
+      }
+      verify_active_ = false;
     }
+    const auto consider = [&](int c, double violation, double b, int side) {
+      if (violation <= 0.0 || violation <= violation_tolerance(c, b)) return;
+      const double scaled = violation / std::max(normal_norm(c), 1e-300);
+      if (scaled > worst) {
+        worst = scaled;
+        p_index = c;
+        p_side = side;
+      }
+    };
+    for (int c = 0; c < n_; ++c) {
+      if (state_[static_cast<std::size_t>(c)] != 0) continue;
+      const double lo = p.lb(c), hi = p.ub(c), v = x_(c);
+      consider(c, lo - v, lo, +1);
+      consider(c, v - hi, hi, -1);
+    }
+    for (int k = 0; k < m_; ++k) {
+      const int c = n_ + k;
+      if (state_[static_cast<std::size_t>(c)] != 0) continue;
+      const double lo = p.lbA(k), hi = p.ubA(k), v = Ax_(k), s = slack_(k);
+      consider(c, lo - v - s, lo, +1);
+      consider(c, v - s - hi, hi, -1);
+    }
+    if (soft)
+      for (int k = 0; k < m_; ++k) {
+        const int c = n_ + m_ + k;
+        if (!soft_row_[static_cast<std::size_t>(k)] || !slack_free_[static_cast<std::size_t>(k)] ||
+            state_[static_cast<std::size_t>(c)] != 0)
+          continue;
+        consider(c, -slack_(k), 0.0, +1);
+      }
     if (p_index < 0) {
       // Primal feasible: optimal, unless a constraint skipped as dependent-and-satisfied (below)
       // is no longer that for the final active set; then it is reconsidered, a few times at most.
       bool skipped_violated = false;
-      for (int c = 0; c < n_ + m_; ++c) {
+      for (int c = 0; c < constraints; ++c) {
         if (state_[static_cast<std::size_t>(c)] != kSkipped) continue;
-        const double v = value(c), lo = bound(c, +1), hi = bound(c, -1);
-        const int side = lo - v > violation_tolerance(c, lo) ? +1 : v - hi > violation_tolerance(c, hi) ? -1 : 0;
+        const double lo = bound(c, +1), hi = bound(c, -1);
+        const int side = -slack(c, +1) > violation_tolerance(c, lo)                     ? +1
+                         : c < n_ + m_ && -slack(c, -1) > violation_tolerance(c, hi) ? -1
+                                                                                      : 0;
         if (side == 0) continue;
-        transformed_normal(c, side);
-        step_directions();
+        load_normal(c, side);
+        directions();
         if (dependent() && -slack(c, side) <= dependent_tolerance(c, bound(c, side))) continue;
         state_[static_cast<std::size_t>(c)] = 0;
         skipped_violated = true;
@@ -454,6 +953,7 @@ const QpResult& DenseQpSolver::solve(const QpProblem& p, const WorkingSet* warm_
       continue;
     }
 
+    const bool p_soft_row = p_index >= n_ && p_index < n_ + m_ && soft_row(p_index - n_);
     double u_new = 0.0;  // multiplier of p as it enters
     for (;;) {
       if (result_.iterations >= settings_.max_iterations) {
@@ -463,24 +963,42 @@ const QpResult& DenseQpSolver::solve(const QpProblem& p, const WorkingSet* warm_
         return result_;
       }
       ++result_.iterations;
-      transformed_normal(p_index, p_side);
-      step_directions();
-      // Partial (dual) step: the largest t keeping the inequality multipliers u − t r ≥ 0.
+      load_normal(p_index, p_side);
+      directions();
+      // Partial (dual) step: the largest t keeping the inequality multipliers u − t r ≥ 0 (and
+      // the multipliers of held slack bounds, ρ − u, ≥ 0).
+      enum class Blocking { None, Drop, Release, ReleaseCandidate } blocking = Blocking::None;
       double t_dual = kInf;
-      int drop = -1;
+      int blocking_position = -1;
       const double r_tolerance = 1e-12 * (q_ ? r_.head(q_).cwiseAbs().maxCoeff() : 0.0);
       for (int j = 0; j < q_; ++j) {
-        if (active_equality_[static_cast<std::size_t>(j)] || r_(j) <= r_tolerance) continue;
-        if (const double t = u_(j) / r_(j); t < t_dual) {
+        const auto k = static_cast<std::size_t>(j);
+        if (active_equality_[k]) continue;
+        if (r_(j) > r_tolerance) {
+          if (const double t = u_(j) / r_(j); t < t_dual) {
+            t_dual = t;
+            blocking = Blocking::Drop;
+            blocking_position = j;
+          }
+        } else if (soft && r_(j) < -r_tolerance && active_slack_[k] < 0 && active_[k] >= n_ &&
+                   soft_row(active_[k] - n_)) {
+          if (const double t = std::max(0.0, (penalty(active_[k] - n_) - u_(j)) / -r_(j)); t < t_dual) {
+            t_dual = t;
+            blocking = Blocking::Release;
+            blocking_position = j;
+          }
+        }
+      }
+      if (p_soft_row && !slack_free_[static_cast<std::size_t>(p_index - n_)]) {
+        if (const double t = std::max(0.0, penalty(p_index - n_) - u_new); t < t_dual) {
           t_dual = t;
-          drop = j;
+          blocking = Blocking::ReleaseCandidate;
         }
       }
       // Full (primal) step: the t making p active, if n_p is independent of the active normals.
       const bool no_primal_step = dependent();
-      const double t_primal =
-          no_primal_step ? kInf : std::max(0.0, -slack(p_index, p_side) / d_.tail(n_ - q_).squaredNorm());
-      if (no_primal_step && drop < 0 && u_new == 0.0 &&
+      const double t_primal = no_primal_step ? kInf : std::max(0.0, -slack(p_index, p_side) / w_norm2_);
+      if (no_primal_step && blocking == Blocking::None && u_new == 0.0 &&
           -slack(p_index, p_side) <= dependent_tolerance(p_index, bound(p_index, p_side))) {
         // n_p = N r with its residual at the rounding level of the active constraints': satisfied
         // as far as can be told; left out for the rest of this solve (the KKT residuals show it).
@@ -488,7 +1006,7 @@ const QpResult& DenseQpSolver::solve(const QpProblem& p, const WorkingSet* warm_
         --result_.iterations;
         break;
       }
-      if (no_primal_step && drop < 0) {
+      if (no_primal_step && blocking == Blocking::None) {
         fail(QpStatus::Infeasible, name(p_index) + (p_side > 0 ? " >= " : " <= ") +
                                        std::to_string(bound(p_index, p_side)) +
                                        " cannot be satisfied together with the active constraints");
@@ -496,17 +1014,42 @@ const QpResult& DenseQpSolver::solve(const QpProblem& p, const WorkingSet* warm_
         return result_;
       }
       const double t = std::min(t_dual, t_primal);
-      if (!no_primal_step) x_ += t * z_;
+      if (!no_primal_step) take_step(t);
       u_.head(q_) -= t * r_.head(q_);
       u_new += t;
-      for (int j = 0; j < q_; ++j)
-        if (!active_equality_[static_cast<std::size_t>(j)]) u_(j) = std::max(u_(j), 0.0);
+      for (int j = 0; j < q_; ++j) {
+        const auto k = static_cast<std::size_t>(j);
+        if (active_equality_[k]) continue;
+        u_(j) = std::max(u_(j), 0.0);
+        if (soft && active_slack_[k] < 0 && active_[k] >= n_ && soft_row(active_[k] - n_))
+          u_(j) = std::min(u_(j), penalty(active_[k] - n_));
+      }
       if (t_primal <= t_dual) {
-        add_active(p_index, p_side, false, u_new);
+        if (p_index >= n_ + m_) {
+          // s_k reached 0: its bound becomes active again, held implicitly (its multiplier is
+          // ρ − |y_k|); the row, if active, loses its slack coordinate.
+          const int k = p_index - n_ - m_;
+          slack_free_[static_cast<std::size_t>(k)] = 0;
+          slack_(k) = 0.0;
+          if (const int position = slack_position_[static_cast<std::size_t>(k)]; position >= 0) replace_active(position);
+        } else {
+          add_active(p_index, p_side, false, u_new);
+        }
         break;
       }
-      u_(drop) = 0.0;
-      drop_active(drop);
+      if (blocking == Blocking::Drop) {
+        u_(blocking_position) = 0.0;
+        drop_active(blocking_position);
+      } else if (blocking == Blocking::Release) {
+        const int k = active_[static_cast<std::size_t>(blocking_position)] - n_;
+        u_(blocking_position) = penalty(k);
+        slack_free_[static_cast<std::size_t>(k)] = 1;
+        replace_active(blocking_position);
+      } else {  // ReleaseCandidate
+        const int k = p_index - n_;
+        u_new = penalty(k);
+        slack_free_[static_cast<std::size_t>(k)] = 1;
+      }
     }
   }
   result_.status = QpStatus::Solved;
@@ -516,6 +1059,13 @@ const QpResult& DenseQpSolver::solve(const QpProblem& p, const WorkingSet* warm_
 
 void DenseQpSolver::finish() {
   const QpProblem& p = *problem_;
+  // A free slack of an active row is what makes the row active (exactly, not as accumulated).
+  if (soft_)
+    for (int j = 0; j < q_; ++j)
+      if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0) {
+        const int side = active_side_[static_cast<std::size_t>(j)];
+        slack_(k) = side * (bound(n_ + k, side) - At_.col(k).dot(x_));
+      }
   result_.x = x_;
   result_.y_bounds.setZero();
   result_.y_constraints.setZero();
@@ -528,20 +1078,35 @@ void DenseQpSolver::finish() {
     else
       result_.y_constraints(c - n_) = y;
   }
-  for (int c = 0; c < n_ + m_; ++c) {
+  const auto side_of = [&](int c) {
     const int side = state_[static_cast<std::size_t>(c)];
-    const ActiveSide s = is_equality(c) ? ActiveSide::Equality
-                         : side == +1   ? ActiveSide::Lower
-                         : side == -1   ? ActiveSide::Upper
-                                        : ActiveSide::Inactive;
-    if (c < n_)
-      result_.working_set.bounds[static_cast<std::size_t>(c)] = s;
-    else
-      result_.working_set.constraints[static_cast<std::size_t>(c - n_)] = s;
+    return is_equality(c) ? ActiveSide::Equality
+           : side == +1   ? ActiveSide::Lower
+           : side == -1   ? ActiveSide::Upper
+                          : ActiveSide::Inactive;
+  };
+  for (int i = 0; i < n_; ++i) result_.working_set.bounds[static_cast<std::size_t>(i)] = side_of(i);
+  for (int k = 0; k < m_; ++k) result_.working_set.constraints[static_cast<std::size_t>(k)] = side_of(n_ + k);
+  KktWorkspace& products = kkt_workspace_;
+  if (caches_current_) {
+    // From the cached copies of H and A (bitwise equal, and in cache); Aᵀy over the active rows.
+    products.Hx.noalias() = factored_H_ * x_;
+    products.Aty.setZero();
+    for (int j = 0; j < q_; ++j)
+      if (const int c = active_[static_cast<std::size_t>(j)]; c >= n_)
+        products.Aty += result_.y_constraints(c - n_) * At_.col(c - n_);
+    if (m_ > 0) {
+      if (Ax_current_)
+        products.Ax = Ax_;  // the last violation scan's, at this x
+      else
+        products.Ax.noalias() = cached_A_ * x_;
+    }
+    result_.kkt = kkt_residuals_from_products(p, result_.x, result_.y_bounds, result_.y_constraints, products.Hx,
+                                              products.Aty, products.Ax);
+  } else {
+    result_.kkt = kkt_residuals(p, result_.x, result_.y_bounds, result_.y_constraints, products);
   }
-  scratch_.noalias() = p.H * x_;
-  result_.objective = 0.5 * x_.dot(scratch_) + p.g.dot(x_);
-  result_.kkt = kkt_residuals(p, result_.x, result_.y_bounds, result_.y_constraints, scratch_);
+  result_.objective = 0.5 * x_.dot(products.Hx) + p.g.dot(x_);
   problem_ = nullptr;
 }
 

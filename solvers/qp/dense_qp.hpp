@@ -3,17 +3,24 @@
 //
 //   min ½ xᵀHx + gᵀx   s.t.   lb ≤ x ≤ ub,   lbA ≤ A x ≤ ubA        (H ≻ 0)
 //
-// H = LLᵀ once per distinct H (reused while H is unchanged); the active constraints' normals N are kept as Jᵀ N = [R; 0] with
-// J = L⁻ᵀ Q, updated by Givens rotations when a constraint is added or dropped (no
-// refactorisation per working-set change). Bounds are constraints with unit normals: their
-// transformed normal is a row of J, no dense row is formed. A two-sided constraint is one
-// constraint, active at its lower or upper side; lb == ub makes it an equality, always active.
+// in range-space form. With H = LLᵀ (factorised once per distinct H) and v = Lᵀx the problem
+// is the projection of v₀ = −L⁻¹g onto the constraints L⁻¹n ᵀ v ≥ b; the transformed normals
+// L⁻¹n are computed once per constraint while H and A are unchanged. The active set keeps only
+// the upper triangular R of its transformed normals B = [L⁻¹n_j] (BᵀB = RᵀR): adding a
+// constraint appends a column (seminormal equations with iterative refinement), dropping one
+// restores R by Givens rotations of its rows, and a warm start factorises all of its normals at
+// once (Cholesky of cached inner products while H and A repeat, else one Householder QR).
+// Bounds are constraints with unit normals. A two-sided constraint is one constraint, active at
+// its lower or upper side; lb == ub makes it an equality, always active. Soft rows (ℓ1 penalty,
+// SoftConstraintQpSolver in soft_constraints.hpp) are handled by the same method.
 //
 // Multiplier convention (one signed vector per kind, used by kkt.hpp as well):
 //   H x + g − y_bounds − Aᵀ y_constraints = 0,
 //   y ≥ 0 when active at the lower side, y ≤ 0 at the upper side, 0 when inactive,
 //   any sign for an equality (lb == ub).
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,7 +59,8 @@ struct QpSettings {
   double tolerance = 1e-10;           // a constraint nᵀx ≥ b is violated when its residual exceeds
                                       // tolerance · (1 + |b| + ‖n‖₂ ‖x‖∞); in (0, 1)
   double dependency_tolerance = 1e-10;  // a normal n is linearly dependent on the active ones
-                                        // when ‖J₂ᵀn‖ ≤ this · ‖Jᵀn‖; in (0, 1)
+                                        // when the part of L⁻¹n orthogonal to theirs is
+                                        // ≤ this · ‖L⁻¹n‖; in (0, 1)
   double convexity_tolerance = 1e-14;   // NotConvex when min L_ii² < this · max H_ii; in [0, 1)
   double symmetry_tolerance = 1e-12;    // InvalidInput when |H_ij − H_ji| > this · max |H|; >= 0
 };
@@ -75,7 +83,8 @@ struct QpResult {
 
 /// Solves QPs of one size (n variables, m general constraints). The workspaces are sized in the
 /// constructor; a solve of a valid problem of that size does not allocate. Not thread-safe: one
-/// solver per thread.
+/// solver per thread. Keep one solver per QP sequence: it caches, per H and A, the factorisation,
+/// the transformed normals and (for n + m ≤ 512, (n + m)² doubles) their inner products.
 class DenseQpSolver {
  public:
   DenseQpSolver(int n, int m, QpSettings settings = {});
@@ -89,59 +98,154 @@ class DenseQpSolver {
   const QpSettings& settings() const { return settings_; }
 
  private:
+  friend class SoftConstraintQpSolver;
+
+  // The soft rows of a softened solve (soft_constraints.hpp): row k with a finite penalty ρ_k is
+  // lbA_k − s_k ≤ A_k x ≤ ubA_k + s_k, s_k ≥ 0, at the cost ρ_k (s_k + ½ η s_k²). The slack
+  // enters v-space as one more coordinate √(ηρ_k) s_k, used only while the slack is free; while
+  // s_k = 0 is held (its bound active) the row acts as a hard row whose multiplier must stay
+  // ≤ ρ_k (the multiplier of s_k ≥ 0 is ρ_k − |y_k|), so R never holds slack bounds.
+  struct Softening {
+    const Eigen::VectorXd* penalty = nullptr;             // ρ [m], +inf for a hard row
+    double regularization = 1e-6;                         // η > 0
+    const std::vector<std::uint8_t>* released = nullptr;  // warm start [m]: slack free, or null
+  };
+  const QpResult& solve_impl(const QpProblem& problem, const WorkingSet* warm_start, const Softening* soft);
+  void reserve_active(int capacity);  // sizes the active-set workspace for `capacity` constraints
+
   bool validate(const QpProblem& problem, const WorkingSet* warm_start);
   void fail(QpStatus status, std::string message);
-  // Constraint c: 0..n−1 the bounds x_c, n..n+m−1 the rows A_(c−n). side: +1 lower, −1 upper;
-  // the constraint in the method's form is side · (value − bound) ≥ 0.
-  double value(int c) const;
+  bool factorize(const QpProblem& problem);  // H = LLᵀ, caches; false: NotConvex
+  // Constraint c: 0..n−1 the bounds x_c, n..n+m−1 the rows A_(c−n), n+m..n+2m−1 the slack
+  // bounds s_k ≥ 0 of soft rows. side: +1 lower, −1 upper; the constraint in the method's form
+  // is side · (value − bound) + s ≥ 0 (s: the row's slack, 0 for hard rows and held slacks).
   double bound(int c, int side) const;
-  double slack(int c, int side) const { return side * (value(c) - bound(c, side)); }
-  double normal_norm(int c) const;
+  double slack(int c, int side) const;  // from x_ (and the slacks), fresh
+  double normal_norm(int c) const;      // ‖n_c‖₂ in x-space
   // The residual above which constraint c is violated: tolerance · (1 + |b| + ‖n_c‖ ‖x‖∞), the
   // size of the rounding error in n_cᵀx − b.
   double violation_tolerance(int c, double b) const;
-  // The same for a c whose normal is Σ r_j n_j over the active set (r from step_directions).
+  // The same for a c whose normal is Σ r_j n_j over the active set (r from directions()).
   double dependent_tolerance(int c, double b) const;
-  void transformed_normal(int c, int side);    // d = Jᵀ n
-  void step_directions();                      // z = J₂ d₂, r = R⁻¹ d₁ from d
-  bool dependent() const;                      // n is (numerically) a combination of N's columns
-  bool is_equality(int c) const;
-  std::string name(int c) const;               // "bound x[i]" / "constraint A[k] x", for messages
-  void add_as_equality(int c, int side, bool equality);  // full step of either sign, then add
-  void add_active(int c, int side, bool equality, double multiplier);  // QR update from d
-  void drop_active(int position);              // QR downdate
-  void restart();                              // x = −H⁻¹g, J = L⁻ᵀ, empty active set
-  bool add_equalities();                       // false: Infeasible set
-  bool add_warm_start();                       // false: the warm set had wrong-sign entries
+  bool is_equality(int c) const { return c < n_ + m_ && equality_[static_cast<std::size_t>(c)]; }
+  bool soft_row(int k) const { return soft_ != nullptr && soft_row_[static_cast<std::size_t>(k)]; }
+  double penalty(int k) const { return (*soft_->penalty)(k); }
+  std::string name(int c) const;  // "bound x[i]" / "constraint A[k] x", for messages
+
+  Eigen::Ref<const Eigen::VectorXd> transformed_normal(int c);  // L⁻¹n_c, computed on first use
+  void load_normal(int c, int side);  // candidate b = side · L⁻¹n_c (+ its slack coordinate)
+  void directions();                  // r, w = b − B r (w ⊥ B) for the candidate
+  bool dependent() const;             // w ≈ 0: the candidate is a combination of the active normals
+  void take_step(double t);           // x += t L⁻ᵀw (and the slacks)
+  void add_active(int c, int side, bool equality, double multiplier);  // R ← [R, R r; 0, ‖w‖]
+  void set_active_bound(int position, int c, int side);  // active_bound_ at a position
+  void drop_active(int position);     // R without a column, Givens rotations of its rows
+  void transpose_factor(int from);    // Rt_ rows from.. ← R_ columns from..
+  void replace_active(int position);  // the same constraint with its normal for the current slack state
+  bool start();                       // equalities and the warm set; false: Infeasible
+  void push_candidate(int c, int side, bool equality) {
+    const auto i = static_cast<std::size_t>(candidates_++);
+    candidate_[i] = c;
+    candidate_side_[i] = side;
+    candidate_equality_[i] = equality;
+  }
+  double gram(int c, int d) {         // (L⁻¹n_c)ᵀ(L⁻¹n_d), cached
+    const auto at = static_cast<std::size_t>(c) * static_cast<std::size_t>(n_ + m_) + static_cast<std::size_t>(d);
+    return gram_epoch_[at] == epoch_ ? gram_[at] : compute_gram(c, d);
+  }
+  double compute_gram(int c, int d);
+  void new_gram_epoch();              // forget the cached inner products (H or A changed)
+  bool factor_by_gram(int count);     // R of the candidates by Cholesky of their inner products
+  int factor_by_householder(int count, int& dependent_count);  // R by Householder QR; accepted count
+  void solve_active_set();            // x, u (and slacks) for the active set as equalities, from v₀
+  void refine_active_set(Eigen::Ref<Eigen::VectorXd> minus_slacks);  // one refinement step from the slacks
+  bool refine_until_accurate();       // refine on fresh slacks; false: still inaccurate
+  const Eigen::VectorXd& unconstrained_x();  // x₀ = L⁻ᵀv₀, computed when first needed
   void finish();
 
   int n_, m_;
   QpSettings settings_;
   const QpProblem* problem_ = nullptr;
+  const Softening* soft_ = nullptr;
+  int capacity_ = 0;                     // most active constraints: n, or n + m for soft rows
 
-  Eigen::LLT<Eigen::MatrixXd> llt_;  // H = LLᵀ [n × n]
-  Eigen::MatrixXd J0_;               // L⁻ᵀ [n × n]
-  Eigen::MatrixXd factored_H_;       // the H that llt_ and J0_ belong to [n × n]
-  bool factored_ = false;            // llt_, J0_ valid for factored_H_
-  bool transposed_ = false;          // At_, row_norm_ valid for the last A
-  Eigen::MatrixXd J_;                // L⁻ᵀ Q [n × n]
-  Eigen::MatrixXd R_;                // leading q × q block upper triangular [n × n]
-  Eigen::MatrixXd At_;               // Aᵀ, for contiguous rows of A [n × m]
-  Eigen::VectorXd x_unconstrained_;  // −H⁻¹g [n]
-  Eigen::VectorXd x_;                // iterate [n]
-  Eigen::VectorXd d_;                // Jᵀ n⁺ [n]
-  Eigen::VectorXd z_;                // primal direction J₂ J₂ᵀ n⁺ [n]
-  Eigen::VectorXd r_;                // dual direction R⁻¹ J₁ᵀ n⁺, leading q [n]
-  Eigen::VectorXd u_;                // multipliers of the active set, leading q [n]
-  Eigen::VectorXd row_norm_;         // ‖A_k‖ [m]
-  Eigen::VectorXd scratch_;          // [n] for the KKT residuals
-  std::vector<int> active_;          // constraint index per active position [n]
-  std::vector<int> active_side_;     // +1 / −1 per active position [n]
-  std::vector<char> active_equality_;  // per active position: an equality, never dropped [n]
-  std::vector<int> state_;           // per constraint: side if active, 2 if a redundant equality, 0 [n + m]
-  std::vector<int> warm_;            // per constraint: warm-start side still to add, 0 if none [n + m]
-  int q_ = 0;                        // number of active constraints
-  double x_norm_ = 0.0;              // ‖x‖∞ at the last violation check
+  Eigen::LLT<Eigen::MatrixXd> llt_;      // H = LLᵀ [n × n]
+  Eigen::MatrixXd L_inverse_;            // L⁻¹, stored full (zero above the diagonal) for GEMV [n × n]
+  Eigen::MatrixXd factored_H_;           // the H that llt_ belongs to [n × n]
+  bool factored_ = false;                // llt_ valid for factored_H_
+  Eigen::MatrixXd cached_A_;             // the A that row_norm_, At_ belong to [m × n]
+  Eigen::MatrixXd At_;                   // Aᵀ: the rows of A contiguous [n × m]
+  bool A_cached_ = false;
+  bool same_H_ = false, same_A_ = false; // this solve's H, A equal the cached ones (validate)
+  bool caches_current_ = false;          // llt_, L_inverse_, At_ belong to this solve's H, A
+  Eigen::MatrixXd normals_;              // L⁻¹n_c per column c [n × (n + m)], valid where normal_valid_
+  std::vector<char> normal_valid_;       // [n + m], reset when H or A changes
+  Eigen::VectorXd normal_norm_;          // ‖L⁻¹n_c‖ [n + m]
+  Eigen::VectorXd row_norm_;             // ‖A_k‖ [m]
+  // (L⁻¹n_c)ᵀ(L⁻¹n_d) [(n + m)², row c, column d], null if n + m > 512; an entry is valid where
+  // its epoch is epoch_. The epochs come from calloc (pages the system zeroes on first touch) and
+  // the values are left uninitialised, so that a solver whose cache is never used costs nothing.
+  struct FreeDeleter {
+    void operator()(void* p) const { std::free(p); }
+  };
+  std::unique_ptr<double[]> gram_;
+  std::unique_ptr<std::uint32_t[], FreeDeleter> gram_epoch_;
+  std::size_t gram_size_ = 0;            // (n + m)², 0 without a cache
+  std::uint32_t epoch_ = 1;              // advanced whenever H or A changes
+  Eigen::VectorXd v_unconstrained_;      // v₀ = −L⁻¹g [n]
+  Eigen::VectorXd x_unconstrained_;      // x₀ = −H⁻¹g = L⁻ᵀv₀ [n], valid where x0_current_
+  bool x0_current_ = false;
+  bool verify_active_ = false;           // the start's active set still to be checked at the first scan
+  int refinements_ = 0;                  // refinement steps of the start's solution so far
+  Eigen::VectorXd x_;                    // iterate [n]
+  Eigen::VectorXd Ax_;                   // A x at the last violation scan [m]
+  bool Ax_current_ = false;              // x_ unchanged since Ax_ was computed
+  std::vector<char> equality_;           // per bound and row: an equality in this solve [n + m]
+  Eigen::VectorXd b_;                    // candidate normal, dense part [n]
+  Eigen::VectorXd w_;                    // its part orthogonal to B [n]
+  Eigen::VectorXd z_;                    // primal direction L⁻ᵀw [n]
+  Eigen::MatrixXd B_;                    // active transformed normals, leading q columns [n × capacity]
+  Eigen::MatrixXd R_;                    // leading q × q upper triangular, RᵀR = BᵀB (+ slack part) [capacity²]
+  Eigen::MatrixXd Rt_;                   // Rᵀ, lower: column-major solves with Rᵀ are ~3× faster [capacity²]
+  Eigen::VectorXd active_bound_;         // side · bound per active position [capacity]
+  Eigen::VectorXd r_;                    // coefficients of b on B, leading q [capacity]
+  Eigen::VectorXd d1_;                   // R r = R⁻ᵀB'ᵀb, the new column of R on an add [capacity]
+  Eigen::VectorXd u_;                    // multipliers of the active set, leading q [capacity]
+  Eigen::VectorXd correction_;           // refinement step [capacity]
+  Eigen::VectorXd slack_residual_;       // w's slack coordinate per active position [capacity]
+  std::vector<int> active_;              // constraint index per active position [capacity]
+  std::vector<int> active_side_;         // +1 / −1 per active position [capacity]
+  std::vector<char> active_equality_;    // per active position: an equality, never dropped [capacity]
+  std::vector<int> active_slack_;        // per active position: soft row with a free slack, or −1 [capacity]
+  std::vector<int> state_;               // per constraint: side if active, kRedundant, kSkipped, 0 [n + 2m]
+  int q_ = 0;                            // number of active constraints
+  double x_norm_ = 0.0;                  // ‖x‖∞ (and slacks) at the last violation check
+  // The candidate constraint (load_normal, directions).
+  int candidate_constraint_ = -1;        // its index c
+  int candidate_sign_ = 0;               // its side
+  int candidate_slack_ = -1;             // its slack coordinate, −1 if none
+  double candidate_extra_ = 0.0;         // its entry there, 1/√(ηρ)
+  double candidate_norm_ = 0.0;          // ‖b‖ with the slack entry
+  int candidate_shared_ = -1;            // active position with the same slack coordinate, −1 if none
+  double own_residual_ = 0.0;            // w at the candidate's own slack coordinate
+  double w_norm2_ = 0.0;                 // ‖w‖² with the slack coordinates
+  // Warm start: the candidates and their Householder QR [capacity × (n + m)].
+  Eigen::MatrixXd block_;
+  Eigen::VectorXd block_norm_;           // [n + m]
+  Eigen::VectorXd householder_work_;     // [n + m]
+  int candidates_ = 0;                   // listed for start(): equalities, then the warm set
+  std::vector<int> candidate_;           // [n + m]
+  std::vector<int> candidate_side_;      // [n + m]
+  std::vector<char> candidate_equality_; // [n + m]
+  std::vector<int> dependent_equalities_;  // [n + m]
+  // Soft rows (softened solves only).
+  std::vector<char> soft_row_;           // [m]
+  std::vector<char> slack_free_;         // [m] slack released (its bound s ≥ 0 inactive)
+  std::vector<int> slack_position_;      // [m] active position of the row with that free slack, −1
+  Eigen::VectorXd slack_;                // s [m], 0 where held
+  Eigen::VectorXd slack_beta_;           // 1/√(ηρ_k) [m]
+  int released_active_ = 0;              // active positions with a free slack
+  KktWorkspace kkt_workspace_;
   QpResult result_;
 };
 

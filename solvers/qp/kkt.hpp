@@ -29,6 +29,30 @@ KktResiduals kkt_residuals(const QpProblem& problem, const Eigen::Ref<const Eige
                            const Eigen::Ref<const Eigen::VectorXd>& y_constraints,
                            Eigen::Ref<Eigen::VectorXd> scratch);
 
+/// Products a residual evaluation needs, sized once, so that a caller need not allocate.
+struct KktWorkspace {
+  Eigen::VectorXd Hx;   // [n]
+  Eigen::VectorXd Aty;  // Aᵀy_constraints [n]
+  Eigen::VectorXd Ax;   // [m]
+  KktWorkspace() = default;
+  KktWorkspace(Eigen::Index n, Eigen::Index m) : Hx(n), Aty(n), Ax(m) {}
+};
+
+/// As above, the products by matrix-vector multiplication into `workspace` (sized n, m); on
+/// return it holds Hx, Aᵀy_constraints and Ax.
+KktResiduals kkt_residuals(const QpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
+                           const Eigen::Ref<const Eigen::VectorXd>& y_bounds,
+                           const Eigen::Ref<const Eigen::VectorXd>& y_constraints, KktWorkspace& workspace);
+
+/// The residuals from the products Hx, Aᵀy_constraints [n] and Ax [m] a caller (a solver)
+/// already has, so that only the residual loops remain.
+KktResiduals kkt_residuals_from_products(const QpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                         const Eigen::Ref<const Eigen::VectorXd>& y_bounds,
+                                         const Eigen::Ref<const Eigen::VectorXd>& y_constraints,
+                                         const Eigen::Ref<const Eigen::VectorXd>& Hx,
+                                         const Eigen::Ref<const Eigen::VectorXd>& Aty,
+                                         const Eigen::Ref<const Eigen::VectorXd>& Ax);
+
 /// As above, with its own scratch (allocates).
 KktResiduals kkt_residuals(const QpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
                            const Eigen::Ref<const Eigen::VectorXd>& y_bounds,

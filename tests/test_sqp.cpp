@@ -103,6 +103,32 @@ TEST(RealTimeIteration, NanInitialStateIsRejectedBeforeAnySolve) {
   EXPECT_NE(message.find("x0[4] is NaN"), std::string::npos) << message;
 }
 
+// A state the wall cannot be kept from: one actuated point 0.3 m behind the wall, moving away
+// at 2 m/s, |u| <= 10 m/s^2 — after 0.25 s it is still 0.49 m behind. Hard constraints: the
+// sample's QP is infeasible and says so; soft constraints: a control anyway, pushing back as
+// hard as allowed, with the violation reported.
+TEST(RealTimeIteration, SoftConstraintsKeepAnInfeasibleSampleAlive) {
+  models::StandardProblem p = problem("hanging_chain_1");
+  VectorXd x = p.nlp->initial_state();
+  x(1) = -0.3;
+  x(4) = -2.0;
+  RealTimeIteration hard(*p.nlp);
+  hard.prepare();
+  hard.feedback(x);
+  EXPECT_EQ(hard.last_sample().status, SolveStatus::Infeasible);
+  EXPECT_NE(hard.last_sample().message.find("infeasible"), std::string::npos) << hard.last_sample().message;
+
+  RtiOptions o;
+  o.step.soft_constraint_penalty = 1e3;
+  RealTimeIteration soft(*p.nlp, o);
+  soft.prepare();
+  const VectorXd u = soft.feedback(x);
+  ASSERT_EQ(soft.last_sample().status, SolveStatus::Solved) << soft.last_sample().message;
+  EXPECT_TRUE(soft.last_sample().softened);
+  EXPECT_GT(soft.last_sample().max_violation, 0.4);
+  EXPECT_NEAR(u(1), 10.0, 1e-9);  // full push towards the wall
+}
+
 TEST(Sqp, InfeasibleProblemGetsAClearStatus) {
   models::StandardProblem p = problem("cart_pole");
   // The cart must stay within 1 cm but the pole must be upright at the end with |F| <= 1 N:

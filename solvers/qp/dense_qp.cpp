@@ -258,6 +258,14 @@ void DenseQpSolver::new_gram_epoch() {
   }
 }
 
+bool DenseQpSolver::prepare(const QpProblem& p) {
+  if (p.H.rows() != n_ || p.H.cols() != n_ || p.A.rows() != m_ || p.A.cols() != n_) return false;
+  if (!p.H.allFinite() || !p.A.allFinite()) return false;
+  same_H_ = factored_ && same_matrix(p.H, factored_H_);
+  same_A_ = m_ == 0 || (A_cached_ && same_matrix(p.A, cached_A_));
+  return factorize(p);
+}
+
 bool DenseQpSolver::factorize(const QpProblem& p) {
   // H = LLᵀ, kept while H does not change (in MPC of an LTI model it never does: an O(n²)
   // comparison instead of an O(n³) factorisation per solve); the transformed normals likewise.

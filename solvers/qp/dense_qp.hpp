@@ -93,6 +93,12 @@ class DenseQpSolver {
   /// result lives in the solver and is overwritten by the next solve.
   const QpResult& solve(const QpProblem& problem, const WorkingSet* warm_start = nullptr);
 
+  /// Factorises H and caches A ahead of solves of problems with this H and A (the RTI
+  /// preparation phase: only g and the bounds change at feedback time, and the solve then finds
+  /// its factors ready). False if the sizes are wrong, H or A is not finite, or H is not
+  /// positive definite — the solve reports why.
+  bool prepare(const QpProblem& problem);
+
   int n() const { return n_; }
   int m() const { return m_; }
   const QpSettings& settings() const { return settings_; }

@@ -80,6 +80,8 @@ class SoftConstraintQpSolver {
   /// The same from a hard solve's working set (all slacks start held at 0).
   const SoftQpResult& solve(const QpProblem& problem, const WorkingSet* warm_start);
 
+  /// DenseQpSolver::prepare for the softened problem's H and A.
+  bool prepare(const QpProblem& problem) { return solver_.prepare(problem); }
   const Eigen::VectorXd& penalties() const { return penalty_; }
   int n() const { return solver_.n(); }
   int m() const { return solver_.m(); }

@@ -74,6 +74,8 @@ const Eigen::VectorXd& RealTimeIteration::feedback(const Eigen::VectorXd& x0) {
     if (iteration > 0) step_.linearize(w_, lambda_);
     const qp::QpResult& qp = step_.solve_qp(w_, iteration == 0 && shifted_);
     sample_.qp_iterations += qp.iterations;
+    sample_.softened = step_.softened();
+    sample_.max_violation = step_.max_violation();
     if (qp.status != qp::QpStatus::Solved) {
       sample_.status = qp.status == qp::QpStatus::Infeasible ? SolveStatus::Infeasible : SolveStatus::NumericalFailure;
       sample_.message = "RTI: the QP is " + std::string(qp::to_string(qp.status)) + ": " + qp.message;

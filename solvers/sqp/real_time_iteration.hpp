@@ -26,6 +26,8 @@ struct RtiSample {
   double preparation_us = 0.0;
   double feedback_us = 0.0;
   int qp_iterations = 0;
+  bool softened = false;       // soft constraints (RtiOptions::step.soft_constraint_penalty) were violated
+  double max_violation = 0.0;  // by this much
 };
 
 class RealTimeIteration {

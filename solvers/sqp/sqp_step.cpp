@@ -51,6 +51,18 @@ void SqpStep::linearize(const VectorXd& w, const VectorXd& lambda) {
   nlp_.linearize(w, options_.hessian, &lambda, qp_);
   apply_levenberg();
   condenser_.condense(qp_);
+  // Factorise the QP's Hessian now: it does not depend on x̄0, so the feedback phase need not.
+  ensure_qp_solver();
+  if (soft_solver_)
+    soft_solver_->prepare(condenser_.qp());
+  else
+    qp_solver_->prepare(condenser_.qp());
+  // Factorise the QP's Hessian now: it does not depend on x̄0, so the feedback phase need not.
+  ensure_qp_solver();
+  if (soft_solver_)
+    soft_solver_->prepare(condenser_.qp());
+  else
+    qp_solver_->prepare(condenser_.qp());
 }
 
 void SqpStep::apply_levenberg() {
@@ -59,9 +71,34 @@ void SqpStep::apply_levenberg() {
 }
 
 void SqpStep::ensure_qp_solver() {
-  if (qp_solver_ && qp_solver_->n() == condenser_.n_free() && qp_solver_->m() == condenser_.n_rows()) return;
-  qp_solver_ = std::make_unique<qp::DenseQpSolver>(condenser_.n_free(), condenser_.n_rows(), options_.qp);
+  const int n = condenser_.n_free(), m = condenser_.n_rows();
+  if (options_.soft_constraint_penalty > 0) {
+    if (soft_solver_ && soft_solver_->n() == n && soft_solver_->m() == m) return;
+    qp::SoftConstraintSettings settings;
+    settings.penalty = options_.soft_constraint_penalty;
+    settings.qp = options_.qp;
+    soft_solver_ = std::make_unique<qp::SoftConstraintQpSolver>(n, m, settings);
+  } else {
+    if (qp_solver_ && qp_solver_->n() == n && qp_solver_->m() == m) return;
+    qp_solver_ = std::make_unique<qp::DenseQpSolver>(n, m, options_.qp);
+  }
   have_working_set_ = false;
+}
+
+const qp::QpResult& SqpStep::run_qp(const qp::WorkingSet* warm) {
+  if (!soft_solver_) return qp_solver_->solve(condenser_.qp(), warm);
+  const qp::SoftQpResult& s = soft_solver_->solve(condenser_.qp(), warm);
+  soft_view_.status = s.status;
+  soft_view_.message = s.message;
+  soft_view_.x = s.x;
+  soft_view_.y_bounds = s.y_bounds;
+  soft_view_.y_constraints = s.y_constraints;
+  soft_view_.working_set = s.working_set.active;
+  soft_view_.objective = s.objective;
+  soft_view_.iterations = s.iterations;
+  softened_ = s.softened;
+  max_violation_ = s.max_violation;
+  return soft_view_;
 }
 
 const qp::QpResult& SqpStep::solve_qp(const VectorXd& w, bool shifted) {
@@ -79,14 +116,14 @@ const qp::QpResult& SqpStep::solve_qp(const VectorXd& w, bool shifted) {
     }
   }
   if (qp_observer) qp_observer(condenser_.qp());
-  last_ = &qp_solver_->solve(condenser_.qp(), warm);
+  last_ = &run_qp(warm);
   // An indefinite reduced Hessian (exact Hessian away from a minimum): shift its diagonal.
   double delta = options_.hessian_regularization;
   for (int attempt = 0; last_->status == qp::QpStatus::NotConvex &&
                         options_.hessian == ocp::HessianKind::Exact && attempt < 12;
        ++attempt, delta *= 10) {
     condenser_.add_to_hessian_diagonal(delta * (1.0 + condenser_.qp().H.diagonal().cwiseAbs().maxCoeff()));
-    last_ = &qp_solver_->solve(condenser_.qp(), nullptr);
+    last_ = &run_qp(nullptr);
   }
   if (last_->status == qp::QpStatus::Solved) {
     working_set_ = last_->working_set;

@@ -18,6 +18,7 @@
 #include "ocp/multiple_shooting.hpp"
 #include "solvers/condensing/condenser.hpp"
 #include "solvers/qp/dense_qp.hpp"
+#include "solvers/qp/soft_constraints.hpp"
 
 namespace stride::solvers {
 
@@ -30,6 +31,10 @@ struct SqpStepOptions {
   /// Added to the diagonal of every control block R (Levenberg–Marquardt), both Hessians.
   double levenberg = 0.0;
   qp::QpSettings qp;
+  /// ℓ1 soft constraints (solvers/qp/soft_constraints.hpp): > 0 lets the rows of the condensed
+  /// QP (state bounds of stages 1..N, path constraints) be violated at this price per unit, so
+  /// that an infeasible sample still gets a control; 0 keeps them hard. Control bounds stay hard.
+  double soft_constraint_penalty = 0.0;
 };
 
 struct KktMeasures {
@@ -63,6 +68,9 @@ class SqpStep {
   /// Embeds x̄0 (the NLP's initial state) and solves the QP; on success dw, λ⁺, ν⁺ are set.
   /// Warm-started from the previous solve's working set (shifted by a stage if `shifted`).
   const qp::QpResult& solve_qp(const Eigen::VectorXd& w, bool shifted = false);
+  /// Whether the last QP violated softened rows, and by how much (0 with hard constraints).
+  bool softened() const { return softened_; }
+  double max_violation() const { return max_violation_; }
   /// Only the first control step (RTI feedback): valid after solve_qp.
   void first_control(Eigen::Ref<Eigen::VectorXd> du0) const;
   /// The step and its multipliers (call after a successful solve_qp).
@@ -93,6 +101,11 @@ class SqpStep {
   ocp::OcpQp qp_;
   Condenser condenser_;
   std::unique_ptr<qp::DenseQpSolver> qp_solver_;
+  std::unique_ptr<qp::SoftConstraintQpSolver> soft_solver_;
+  qp::QpResult soft_view_;  // the soft solver's result in the hard solver's shape
+  bool softened_ = false;
+  double max_violation_ = 0.0;
+  const qp::QpResult& run_qp(const qp::WorkingSet* warm);
   qp::WorkingSet working_set_, shifted_set_;
   bool have_working_set_ = false;
   const qp::QpResult* last_ = nullptr;

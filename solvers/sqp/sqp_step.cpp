@@ -57,12 +57,6 @@ void SqpStep::linearize(const VectorXd& w, const VectorXd& lambda) {
     soft_solver_->prepare(condenser_.qp());
   else
     qp_solver_->prepare(condenser_.qp());
-  // Factorise the QP's Hessian now: it does not depend on x̄0, so the feedback phase need not.
-  ensure_qp_solver();
-  if (soft_solver_)
-    soft_solver_->prepare(condenser_.qp());
-  else
-    qp_solver_->prepare(condenser_.qp());
 }
 
 void SqpStep::apply_levenberg() {

@@ -605,5 +605,118 @@ TEST(DenseQp, WarmStartsOfIllConditionedQpsWithRepeatedMatrices) {
   std::cout << "[ info     ] worst scaled KKT residual over 150 warm-started ill-conditioned QPs: " << worst << "\n";
 }
 
+// The multipliers of the active set of `solution`, from its KKT system solved in long double.
+Eigen::VectorXd reference_multipliers(const QpProblem& p, const QpResult& solution, std::vector<int>& active) {
+  using Real = long double;
+  const int n = p.n();
+  active.clear();
+  for (int i = 0; i < n; ++i)
+    if (solution.working_set.bounds[static_cast<std::size_t>(i)] != ActiveSide::Inactive) active.push_back(i);
+  for (int k = 0; k < p.m(); ++k)
+    if (solution.working_set.constraints[static_cast<std::size_t>(k)] != ActiveSide::Inactive) active.push_back(n + k);
+  const int q = static_cast<int>(active.size());
+  Eigen::Matrix<Real, -1, -1> K = Eigen::Matrix<Real, -1, -1>::Zero(n + q, n + q);
+  Eigen::Matrix<Real, -1, 1> rhs(n + q);
+  K.topLeftCorner(n, n) = p.H.cast<Real>();
+  rhs.head(n) = -p.g.cast<Real>();
+  for (int j = 0; j < q; ++j) {
+    const int c = active[static_cast<std::size_t>(j)];
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
+    double b = 0.0;
+    if (c < n) {
+      a(c) = 1.0;
+      b = solution.working_set.bounds[static_cast<std::size_t>(c)] == ActiveSide::Upper ? p.ub(c) : p.lb(c);
+    } else {
+      a = p.A.row(c - n).transpose();
+      b = solution.working_set.constraints[static_cast<std::size_t>(c - n)] == ActiveSide::Upper ? p.ubA(c - n) : p.lbA(c - n);
+    }
+    K.block(0, n + j, n, 1) = -a.cast<Real>();
+    K.block(n + j, 0, 1, n) = a.transpose().cast<Real>();
+    rhs(n + j) = b;
+  }
+  return K.fullPivLu().solve(rhs).tail(q).cast<double>();
+}
+
+TEST(DenseQp, WarmStartMultipliersAreAccurate) {
+  // A warm start solves its set by the seminormal equations; their cond(B)² ε error in the
+  // multipliers hardly shows in the slacks (nor in the KKT residuals, x being computed from u),
+  // and is refined away: an SQP stops on the Lagrangian gradient, i.e. on y (test_sqp's cart
+  // pole needs ~1e-12). H spans six decades, g is large so that the box bounds saturate; the
+  // multipliers of cold and warm solves (Householder start: new solver; Cholesky start: the
+  // same one) against the active set's KKT system solved in long double.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uniform;
+  double worst_cold = 0.0, worst_warm = 0.0;
+  int solved = 0;
+  std::vector<int> active;
+  for (int trial = 0; trial < 150; ++trial) {
+    const int n = 10 + static_cast<int>(rng() % 30), m = static_cast<int>(rng() % 30);
+    QpProblem p = random_qp(rng, n, m);
+    const Eigen::VectorXd D = Eigen::VectorXd::NullaryExpr(n, [&] { return std::pow(1e3, uniform(rng)); });
+    p.H = D.asDiagonal() * p.H * D.asDiagonal();
+    p.g *= 1e3;
+    p.lb = Eigen::VectorXd::Constant(n, -1.0);
+    p.ub = Eigen::VectorXd::Constant(n, 1.0);
+    DenseQpSolver solver(n, m);
+    const QpResult cold = solver.solve(p);
+    if (cold.status == QpStatus::Infeasible) continue;  // the new box can cut the rows' feasible point off
+    ASSERT_EQ(cold.status, QpStatus::Solved) << cold.message;
+    ++solved;
+    const Eigen::VectorXd y = reference_multipliers(p, cold, active);
+    const auto error = [&](const QpResult& r) {
+      double e = 0.0;
+      for (std::size_t j = 0; j < active.size(); ++j) {
+        const int c = active[j];
+        e = std::max(e, std::abs((c < n ? r.y_bounds(c) : r.y_constraints(c - n)) - y(static_cast<Eigen::Index>(j))));
+      }
+      return e / (1.0 + y.lpNorm<Eigen::Infinity>());
+    };
+    DenseQpSolver fresh(n, m);
+    const QpResult warm_householder = fresh.solve(p, &cold.working_set);
+    const QpResult& warm_cholesky = solver.solve(p, &cold.working_set);
+    const std::string what = "trial " + std::to_string(trial);
+    ASSERT_EQ(warm_householder.iterations, 0) << what;
+    ASSERT_EQ(warm_cholesky.iterations, 0) << what;
+    EXPECT_LE(error(cold), 5e-11) << what;
+    EXPECT_LE(error(warm_householder), 5e-11) << what;
+    EXPECT_LE(error(warm_cholesky), 5e-11) << what;
+    worst_cold = std::max(worst_cold, error(cold));
+    worst_warm = std::max({worst_warm, error(warm_householder), error(warm_cholesky)});
+  }
+  EXPECT_GE(solved, 100);
+  std::cout << "[ info     ] worst relative multiplier error against long double over " << solved << " QPs: cold "
+            << worst_cold << ", warm " << worst_warm << "\n";
+}
+
+TEST(DenseQp, PrepareCachesAsValidatedAsASolve) {
+  // prepare() factorises ahead of the solve; the solve then skips the checks of that H and A, so
+  // prepare() must have made them: an asymmetric H is refused, and the results equal unprepared ones.
+  std::mt19937 rng(53);
+  const QpProblem p = random_qp(rng, 8, 12);
+  DenseQpSolver prepared(8, 12), plain(8, 12);
+  ASSERT_TRUE(prepared.prepare(p));
+  const QpResult& a = prepared.solve(p);
+  const QpResult& b = plain.solve(p);
+  ASSERT_EQ(a.status, QpStatus::Solved) << a.message;
+  // (to rounding: with H and A prepared the solve takes cached inner products for some products)
+  EXPECT_LE((a.x - b.x).lpNorm<Eigen::Infinity>(), 1e-12 * (1.0 + b.x.lpNorm<Eigen::Infinity>()));
+  QpProblem asymmetric = p;
+  asymmetric.H(0, 1) += 1.0;
+  EXPECT_FALSE(prepared.prepare(asymmetric));
+  const QpResult& c = prepared.solve(asymmetric);
+  EXPECT_EQ(c.status, QpStatus::InvalidInput);
+  EXPECT_NE(c.message.find("not symmetric"), std::string::npos) << c.message;
+  QpProblem wrong = p;
+  wrong.A = Eigen::MatrixXd::Ones(12, 9);
+  EXPECT_FALSE(prepared.prepare(wrong));
+  // m = 0 with a 0 × 0 A, as QpProblem allows.
+  QpProblem bounds_only = p;
+  bounds_only.A = Eigen::MatrixXd(0, 0);
+  bounds_only.lbA = bounds_only.ubA = Eigen::VectorXd(0);
+  DenseQpSolver no_rows(8, 0);
+  EXPECT_TRUE(no_rows.prepare(bounds_only));
+  EXPECT_EQ(no_rows.solve(bounds_only).status, QpStatus::Solved);
+}
+
 }  // namespace
 }  // namespace stride::solvers::qp

@@ -163,20 +163,11 @@ void DenseQpSolver::fail(QpStatus status, std::string message) {
   result_.message = std::move(message);
 }
 
-bool DenseQpSolver::validate(const QpProblem& p, const WorkingSet* warm) {
-  const auto size = [&](const char* name, Eigen::Index got, int expected, const char* dim) {
-    if (got == expected) return true;
-    fail(QpStatus::InvalidInput, std::string("QpProblem.") + name + " has size " + std::to_string(got) +
-                                     ", expected " + dim + " = " + std::to_string(expected));
-    return false;
-  };
+bool DenseQpSolver::validate_matrices(const QpProblem& p) {
   if (p.H.rows() != n_ || p.H.cols() != n_) {
     fail(QpStatus::InvalidInput, "QpProblem.H is " + dims(p.H.rows(), p.H.cols()) + ", expected " + dims(n_, n_));
     return false;
   }
-  if (!size("g", p.g.size(), n_, "n") || !size("lb", p.lb.size(), n_, "n") || !size("ub", p.ub.size(), n_, "n") ||
-      !size("lbA", p.lbA.size(), m_, "m") || !size("ubA", p.ubA.size(), m_, "m"))
-    return false;
   if (!(p.A.rows() == m_ && p.A.cols() == n_) && !(m_ == 0 && p.A.size() == 0)) {
     fail(QpStatus::InvalidInput, "QpProblem.A is " + dims(p.A.rows(), p.A.cols()) + ", expected " + dims(m_, n_));
     return false;
@@ -184,21 +175,8 @@ bool DenseQpSolver::validate(const QpProblem& p, const WorkingSet* warm) {
   // An H or A equal to the cached one was validated when it was cached.
   same_H_ = factored_ && same_matrix(p.H, factored_H_);
   same_A_ = m_ == 0 || (A_cached_ && same_matrix(p.A, cached_A_));
-  const bool known_H = same_H_, known_A = same_A_;
-  const auto finite = [&](const char* name, const Eigen::MatrixXd& M) {
-    if (M.allFinite()) return true;
-    for (Eigen::Index j = 0; j < M.cols(); ++j)
-      for (Eigen::Index i = 0; i < M.rows(); ++i)
-        if (!std::isfinite(M(i, j))) {
-          fail(QpStatus::InvalidInput, std::string("QpProblem.") + name + "(" + std::to_string(i) +
-                                           (M.cols() > 1 ? ", " + std::to_string(j) : std::string()) + ") = " +
-                                           std::to_string(M(i, j)) + ", needs to be finite");
-          return false;
-        }
-    return true;
-  };
-  if ((!known_H && !finite("H", p.H)) || !finite("g", p.g) || (!known_A && !finite("A", p.A))) return false;
-  if (!known_H) {
+  if ((!same_H_ && !all_finite("H", p.H)) || (!same_A_ && !all_finite("A", p.A))) return false;
+  if (!same_H_) {
     const double h_max = p.H.cwiseAbs().maxCoeff();
     for (int j = 0; j < n_; ++j)
       for (int i = j + 1; i < n_; ++i)
@@ -210,6 +188,34 @@ bool DenseQpSolver::validate(const QpProblem& p, const WorkingSet* warm) {
           return false;
         }
   }
+  return true;
+}
+
+bool DenseQpSolver::all_finite(const char* name, const Eigen::MatrixXd& M) {
+  if (M.allFinite()) return true;
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < M.rows(); ++i)
+      if (!std::isfinite(M(i, j))) {
+        fail(QpStatus::InvalidInput, std::string("QpProblem.") + name + "(" + std::to_string(i) +
+                                         (M.cols() > 1 ? ", " + std::to_string(j) : std::string()) + ") = " +
+                                         std::to_string(M(i, j)) + ", needs to be finite");
+        return false;
+      }
+  return true;
+}
+
+bool DenseQpSolver::validate(const QpProblem& p, const WorkingSet* warm) {
+  const auto size = [&](const char* name, Eigen::Index got, int expected, const char* dim) {
+    if (got == expected) return true;
+    fail(QpStatus::InvalidInput, std::string("QpProblem.") + name + " has size " + std::to_string(got) +
+                                     ", expected " + dim + " = " + std::to_string(expected));
+    return false;
+  };
+  if (p.H.rows() != n_ || p.H.cols() != n_) return validate_matrices(p);  // names H
+  if (!size("g", p.g.size(), n_, "n") || !size("lb", p.lb.size(), n_, "n") || !size("ub", p.ub.size(), n_, "n") ||
+      !size("lbA", p.lbA.size(), m_, "m") || !size("ubA", p.ubA.size(), m_, "m"))
+    return false;
+  if (!validate_matrices(p) || !all_finite("g", p.g)) return false;
   // The bounds, and on the way which are equalities (the first candidates of start()).
   candidates_ = 0;
   const auto bounds = [&](const char* lo_name, const char* hi_name, const Eigen::VectorXd& lo,
@@ -259,11 +265,9 @@ void DenseQpSolver::new_gram_epoch() {
 }
 
 bool DenseQpSolver::prepare(const QpProblem& p) {
-  if (p.H.rows() != n_ || p.H.cols() != n_ || p.A.rows() != m_ || p.A.cols() != n_) return false;
-  if (!p.H.allFinite() || !p.A.allFinite()) return false;
-  same_H_ = factored_ && same_matrix(p.H, factored_H_);
-  same_A_ = m_ == 0 || (A_cached_ && same_matrix(p.A, cached_A_));
-  return factorize(p);
+  // The same checks as a solve's, so that what is cached here is as validated as what a solve
+  // caches (a solve skips the checks of an H or A equal to the cached one).
+  return validate_matrices(p) && factorize(p);
 }
 
 bool DenseQpSolver::factorize(const QpProblem& p) {
@@ -297,8 +301,6 @@ bool DenseQpSolver::factorize(const QpProblem& p) {
     new_gram_epoch();
   }
   caches_current_ = true;
-  v_unconstrained_.noalias() = -(L_inverse_ * p.g);  // v₀ = −L⁻¹g: the unconstrained minimiser in v
-  x0_current_ = false;
   return true;
 }
 
@@ -842,6 +844,8 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
     finish();
     return result_;
   }
+  v_unconstrained_.noalias() = -(L_inverse_ * p.g);  // v₀ = −L⁻¹g: the unconstrained minimiser in v
+  x0_current_ = false;
 
   // Warm start: the sides a previous solve reported, where that side has a finite bound; the
   // candidates of start() after the equalities.

@@ -95,8 +95,8 @@ class DenseQpSolver {
 
   /// Factorises H and caches A ahead of solves of problems with this H and A (the RTI
   /// preparation phase: only g and the bounds change at feedback time, and the solve then finds
-  /// its factors ready). False if the sizes are wrong, H or A is not finite, or H is not
-  /// positive definite — the solve reports why.
+  /// its factors ready). False if the sizes are wrong, H or A is not finite, H is not symmetric
+  /// or not positive definite — the solve reports why.
   bool prepare(const QpProblem& problem);
 
   int n() const { return n_; }
@@ -120,8 +120,10 @@ class DenseQpSolver {
   void reserve_active(int capacity);  // sizes the active-set workspace for `capacity` constraints
 
   bool validate(const QpProblem& problem, const WorkingSet* warm_start);
+  bool validate_matrices(const QpProblem& problem);  // sizes, finiteness, symmetry of H and A; sets same_H_, same_A_
+  bool all_finite(const char* name, const Eigen::MatrixXd& M);  // else fail(), naming the entry
   void fail(QpStatus status, std::string message);
-  bool factorize(const QpProblem& problem);  // H = LLᵀ, caches; false: NotConvex
+  bool factorize(const QpProblem& problem);  // H = LLᵀ and the caches of H and A; false: NotConvex
   // Constraint c: 0..n−1 the bounds x_c, n..n+m−1 the rows A_(c−n), n+m..n+2m−1 the slack
   // bounds s_k ≥ 0 of soft rows. side: +1 lower, −1 upper; the constraint in the method's form
   // is side · (value − bound) + s ≥ 0 (s: the row's slack, 0 for hard rows and held slacks).

@@ -31,6 +31,7 @@ add_subdirectory(ocp)
 add_subdirectory(integrators)
 add_subdirectory(solvers)
 add_subdirectory(models)
+add_subdirectory(walking)
 add_subdirectory(apps)
 
 enable_testing()

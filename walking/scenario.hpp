@@ -1,0 +1,116 @@
+#pragma once
+// A closed-loop walking experiment (issue 5, thesis chapter 2): robot dimensions, gait timing,
+// MPC horizon and weights, piecewise-constant velocity references, pushes and duration, as read
+// from a YAML file in scenarios/ (format documented in scenarios/README.md). Every field has the
+// default of the thesis' §2.3 scenario (HRP-2-like robot), so a file only states what differs.
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace stride::walking {
+
+/// A scenario file is malformed, incomplete or inconsistent. The message starts with
+/// "FILE:LINE:COLUMN: KEY: " (the key as a dotted path, e.g. "references[2].vx") where known.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Robot {
+  double com_height = 0.814;  // h [m], constant (the LIPM plane)
+  double gravity = 9.81;      // g [m/s²], positive magnitude (DESIGN.md: z = c − (h/g) c̈)
+  double sole_length = 0.2172;  // along the foot's x axis [m]
+  double sole_width = 0.138;    // along the foot's y axis [m]
+  double cop_margin = 0.03;     // the CoP stays this far inside the sole's edges [m] (2.57)
+  double feet_distance = 0.2;   // lateral distance of the foot centres at rest [m]
+  // Feasible landing positions of the right foot's centre relative to the left support foot,
+  // in the support foot's frame, a convex polygon listed counter-clockwise (2.62), figure 2.10;
+  // mirrored (y → −y) for the left foot relative to the right one.
+  std::vector<Eigen::Vector2d> foot_polygon = {
+      {-0.28, -0.2}, {-0.2, -0.3}, {0.0, -0.4}, {0.2, -0.3}, {0.28, -0.2}};
+  double max_foot_speed = 1.0;  // v_max of (2.25): Cartesian speed of the foot in the air [m/s]
+  // Orientation limits (2.31)–(2.33): trunk relative to the support foot, and the feet
+  // relative to each other (self-collision).
+  double max_trunk_foot_yaw = 0.5;      // Δθ_max [rad]
+  double max_trunk_foot_yaw_rate = 2.0;  // Δθ̇_max [rad/s]
+  double max_trunk_foot_yaw_accel = 10.0;  // Δθ̈_max [rad/s²]
+  double max_feet_yaw = 0.35;  // |θ_left − θ_right| [rad]
+};
+
+struct Gait {
+  double single_support = 0.7;  // [s]
+  double double_support = 0.1;  // [s]; one sample long in the thesis (T = double_support)
+  bool first_step_right = false;  // which foot leaves the ground first (false: the left one)
+};
+
+struct Horizon {
+  double sample_time = 0.1;  // T [s]
+  int samples = 16;          // N
+};
+
+/// Weights of objective (2.47); a weight of 0 switches its term off.
+struct Weights {
+  double velocity = 1.0;        // instantaneous velocity tracking (2.26)
+  double jerk = 1e-6;           // α (2.27)
+  double cop_centring = 1e-6;   // β (2.28)
+  double mean_velocity = 0.0;   // γ: two-step mean velocity (2.29)
+};
+
+/// The velocity reference from `start` [s] until the next segment's start (or the end).
+struct ReferenceSegment {
+  double start = 0.0;
+  double vx = 0.0, vy = 0.0;  // [m/s], in the trunk frame
+  double wz = 0.0;            // yaw rate [rad/s]
+};
+
+/// An instantaneous change of the CoM velocity at time `time` [s] (world frame).
+struct Push {
+  double time = 0.0;
+  double dvx = 0.0, dvy = 0.0;  // [m/s]
+};
+
+/// How the controller treats the CoP (§2.3.3 compares the two).
+enum class CopMode {
+  Free,         // CoP anywhere in the shrunk sole: (2.26)–(2.29) with constraints (2.57)
+  FootCentres,  // baseline: the CoP tracks the foot centres (β large), as preview control does
+};
+
+struct ControllerOptions {
+  CopMode cop_mode = CopMode::Free;
+  double baseline_cop_weight = 1e2;  // β of the FootCentres baseline
+  bool warm_start = true;            // the previous sample's working set, shifted (§2.5.2)
+  // ℓ1 penalty of softened constraints when a sample is infeasible (0: hard constraints; the
+  // previous plan, shifted, is applied instead and the sample counted as infeasible).
+  double soft_constraint_penalty = 1e4;
+  int max_qp_iterations = 1000;
+};
+
+struct Scenario {
+  std::string name;              // the file's stem unless `name:` is given
+  std::filesystem::path source;  // the file it was read from (empty if built in code)
+  Robot robot;
+  Gait gait;
+  Horizon horizon;
+  Weights weights;
+  ControllerOptions controller;
+  std::vector<ReferenceSegment> references = {ReferenceSegment{}};  // sorted, first start 0
+  std::vector<Push> pushes;  // sorted by time
+  double duration = 20.0;    // [s]
+  // Non-fatal findings of the loader (e.g. a reference beyond what the foot polygon allows),
+  // each "FILE:LINE:COLUMN: KEY: message".
+  std::vector<std::string> warnings;
+
+  /// The reference segment in force at time t.
+  const ReferenceSegment& reference_at(double t) const;
+};
+
+/// Reads and checks a scenario file; throws ScenarioError naming the file, line and key.
+Scenario load_scenario(const std::filesystem::path& file);
+
+/// Checks a scenario's values (also those built in code); throws ScenarioError naming the key.
+void validate(const Scenario& scenario);
+
+}  // namespace stride::walking

@@ -87,6 +87,28 @@ void MultipleShooting::set_parameters(int stage, const Eigen::Ref<const VectorXd
   cached_values_ = cached_sensitivities_ = false;
 }
 
+void MultipleShooting::set_control_bounds(int stage, const Eigen::Ref<const VectorXd>& lower,
+                                          const Eigen::Ref<const VectorXd>& upper) {
+  detail::ProblemChecks checks(problem_.model_name);
+  checks.stage_index("u bounds", stage, horizon() - 1);
+  checks.size("u bounds (lower)", stage, lower.size(), "the model needs nu", dims().nu);
+  checks.size("u bounds (upper)", stage, upper.size(), "the model needs nu", dims().nu);
+  checks.bounds("u bounds", stage, lower, upper);
+  problem_.u_lower.col(stage) = lower;
+  problem_.u_upper.col(stage) = upper;
+}
+
+void MultipleShooting::set_constraint_bounds(int stage, const Eigen::Ref<const VectorXd>& lower,
+                                             const Eigen::Ref<const VectorXd>& upper) {
+  detail::ProblemChecks checks(problem_.model_name);
+  checks.stage_index("h bounds", stage, horizon() - 1);
+  checks.size("h bounds (lower)", stage, lower.size(), "the model needs nh", dims().nh);
+  checks.size("h bounds (upper)", stage, upper.size(), "the model needs nh", dims().nh);
+  checks.bounds("h bounds", stage, lower, upper);
+  problem_.h_lower.col(stage) = lower;
+  problem_.h_upper.col(stage) = upper;
+}
+
 void MultipleShooting::set_initial_guess(const Eigen::Ref<const VectorXd>& w) {
   detail::ProblemChecks checks(problem_.model_name);
   checks.size("initial guess", -1, w.size(), "the transcription needs n_variables", n_variables_);

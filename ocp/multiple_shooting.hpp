@@ -53,6 +53,12 @@ class MultipleShooting : public Nlp {
   const Eigen::VectorXd& initial_state() const { return problem_.x0; }
   /// The parameters of stage k [np].
   void set_parameters(int stage, const Eigen::Ref<const Eigen::VectorXd>& p);
+  /// Bounds of the controls of stage k [nu] and of its path constraints [nh], between solves
+  /// (an MPC whose constraints follow a schedule); checked like Problem's. No rebuild.
+  void set_control_bounds(int stage, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                          const Eigen::Ref<const Eigen::VectorXd>& upper);
+  void set_constraint_bounds(int stage, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                             const Eigen::Ref<const Eigen::VectorXd>& upper);
 
   /// The starting point: default x_k = x̄0 and u_k = 0 clipped to its bounds.
   void set_initial_guess(const Eigen::Ref<const Eigen::VectorXd>& w);

@@ -1,5 +1,6 @@
 #include "solvers/condensing/condenser.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,14 @@ Condenser::Condenser(int horizon, int nx, int nu, int nh) : N_(horizon), nx_(nx)
   U_.setZero(nU);
   stationarity_.setZero(nU);
   lambda_next_.setZero(nx_);
+  // Layout lists and shift maps at their largest, so that a layout change does not allocate them.
+  const std::size_t max_rows = static_cast<std::size_t>((N_ + 1) * (nx_ + nh_));
+  for (auto* rows : {&rows_, &previous_rows_}) rows->reserve(max_rows);
+  for (auto* list : {&free_, &fixed_, &previous_free_, &next_free_})
+    list->reserve(static_cast<std::size_t>(nU));
+  next_row_.reserve(max_rows);
+  previous_free_index_.assign(static_cast<std::size_t>(nU), -1);
+  previous_row_index_.assign(max_rows, -1);
 }
 
 void Condenser::condense(const ocp::OcpQp& qp) {
@@ -39,15 +48,17 @@ void Condenser::condense(const ocp::OcpQp& qp) {
     throw std::invalid_argument("Condenser: the QP has other dimensions than the condenser");
   source_ = &qp;
   const int nU = N_ * nu_;
+  previous_rows_ = rows_;  // the layout the previous solve's working set refers to
+  previous_free_ = free_;
 
   // Which rows and which fixed controls; resized only when that changes.
-  bool layout_changed = false;
+  bool rows_changed = false, free_changed = false;
   std::size_t row = 0;
   const auto keep_row = [&](int stage, int index, bool path) {
     if (row >= rows_.size() || rows_[row].stage != stage || rows_[row].index != index || rows_[row].path != path) {
       rows_.resize(row);
       rows_.push_back({stage, index, path});
-      layout_changed = true;
+      rows_changed = true;
     }
     ++row;
   };
@@ -60,7 +71,7 @@ void Condenser::condense(const ocp::OcpQp& qp) {
       for (int i = 0; i < nh_; ++i)
         if (finite_side(s.lg(i), s.ug(i))) keep_row(k, i, true);
   }
-  if (row != rows_.size()) rows_.resize(row), layout_changed = true;
+  if (row != rows_.size()) rows_.resize(row), rows_changed = true;
   std::size_t free_count = 0, n_fixed = 0;
   for (int k = 0; k < N_; ++k)
     for (int i = 0; i < nu_; ++i) {
@@ -73,21 +84,23 @@ void Condenser::condense(const ocp::OcpQp& qp) {
       if (count >= list.size() || list[count] != c) {
         list.resize(count);
         list.push_back(c);
-        layout_changed = true;
+        free_changed = true;
       }
       ++count;
     }
   if (free_count != free_.size() || n_fixed != fixed_.size()) {
     free_.resize(free_count), fixed_.resize(n_fixed);
-    layout_changed = true;
+    free_changed = true;
   }
   if (free_.empty()) throw std::invalid_argument("Condenser: every control is fixed by equal bounds");
   const int m = n_rows(), nf = n_free();
-  if (layout_changed || A_.rows() != m) {
+  if (rows_changed || A_.rows() != m) {
     A_.setZero(m, nU);
     Ax0_.setZero(m, nx_);
     lbA_.setZero(m);
     ubA_.setZero(m);
+  }
+  if (rows_changed || free_changed || reduced_.A.rows() != m || reduced_.H.rows() != nf) {
     Grx0_.setZero(nf, nx_);
     gr_.setZero(nf);
     lbAr_.setZero(m);
@@ -99,18 +112,25 @@ void Condenser::condense(const ocp::OcpQp& qp) {
     reduced_.ub.setZero(nf);
     reduced_.lbA.setZero(m);
     reduced_.ubA.setZero(m);
-    build_shift_maps();
   }
+  build_shift_maps();
 
-  // The matrices depend only on A, B, Q, S, R, C, D: when none of them changed (an LTI model
-  // with a quadratic cost: the linear special case), only the vectors are recomputed.
-  reused_ = !layout_changed && matrices_valid_ && same_matrices(qp);
-  if (reused_) {
+  // H and the state predictions depend only on A, B, Q, S, R, the rows also on C, D and on
+  // which rows there are; which controls are fixed matters only for the reduction below. When
+  // none of them changed (an LTI model with a quadratic cost: the linear special case; a gait
+  // schedule that only moves which step displacements are free), only vectors are recomputed.
+  const bool same_dynamics = matrices_valid_ && same_matrices(qp, false);
+  const bool same_rows = same_dynamics && !rows_changed && same_matrices(qp, true);
+  if (same_dynamics)
     condense_vectors(qp);
-  } else {
+  else
     condense_matrices(qp);
-    save_matrices(qp);
-  }
+  if (same_rows)
+    condense_row_vectors(qp);
+  else
+    condense_rows(qp);
+  reused_ = same_dynamics && same_rows;
+  if (!reused_) save_matrices(qp);
 
   // Fixed-variable elimination: U = E z + u_fixed.
   u_fixed_.setZero();
@@ -138,7 +158,6 @@ void Condenser::condense(const ocp::OcpQp& qp) {
 }
 
 void Condenser::condense_matrices(const ocp::OcpQp& qp) {
-  const int m = n_rows();
   // Forward: M_k = [Φ_k γ_k G_{k,0} … G_{k,k−1}], the sensitivity of Δx_k to (Δx_0, 1, Δu_0..Δu_{k−1}):
   //   M_{k+1}[:, 0:c_k] = A_k M_k,   γ_{k+1} += b_k,   G_{k+1,k} = B_k   (c_k = nx + 1 + k·nu).
   const int p = nx_ + 1;  // the columns Φ, γ
@@ -181,8 +200,12 @@ void Condenser::condense_matrices(const ocp::OcpQp& qp) {
     H_.block(i * nu_, i * nu_, nu_, nu_) += s.R;
   }
   H_.triangularView<Eigen::StrictlyUpper>() = H_.transpose();
+}
 
+void Condenser::condense_rows(const ocp::OcpQp& qp) {
   // Rows: state bounds read M_k's rows, path constraints C_k M_k + D_k on Δu_k.
+  const int m = n_rows(), p = nx_ + 1;
+  const auto width = [&](int k) { return p + k * nu_; };
   for (int c = 0; c < m; ++c) {
     const Row& rw = rows_[static_cast<std::size_t>(c)];
     const int k = rw.stage, r = k * nx_;
@@ -208,8 +231,7 @@ void Condenser::condense_matrices(const ocp::OcpQp& qp) {
 }
 
 void Condenser::condense_vectors(const ocp::OcpQp& qp) {
-  // The columns γ of M and W, v, the gradient and the rows' bounds; see condense_matrices.
-  const int m = n_rows();
+  // The columns γ of M and W, v and the gradient; see condense_matrices.
   M_.block(0, nx_, nx_, 1).setZero();
   for (int k = 0; k < N_; ++k) {
     const int r = k * nx_, rn = (k + 1) * nx_;
@@ -232,6 +254,11 @@ void Condenser::condense_vectors(const ocp::OcpQp& qp) {
     gi.noalias() += qp[i].S * M_.block(i * nx_, nx_, nx_, 1);
     gi.noalias() += qp[i].B.transpose() * (W_.block(rn, nx_, nx_, 1) + v_.segment(rn, nx_));
   }
+}
+
+void Condenser::condense_row_vectors(const ocp::OcpQp& qp) {
+  // The rows' bounds, shifted by the predicted offsets γ; see condense_rows.
+  const int m = n_rows();
   for (int c = 0; c < m; ++c) {
     const Row& rw = rows_[static_cast<std::size_t>(c)];
     const int r = rw.stage * nx_;
@@ -247,10 +274,12 @@ void Condenser::condense_vectors(const ocp::OcpQp& qp) {
   }
 }
 
-bool Condenser::same_matrices(const ocp::OcpQp& qp) const {
+bool Condenser::same_matrices(const ocp::OcpQp& qp, bool constraints) const {
   for (int k = 0; k <= N_; ++k) {
     const ocp::OcpQpStage &a = qp[k], &b = saved_[k];
-    if (!(a.A == b.A && a.B == b.B && a.Q == b.Q && a.S == b.S && a.R == b.R && a.C == b.C && a.D == b.D)) return false;
+    if (constraints ? !(a.C == b.C && a.D == b.D)
+                    : !(a.A == b.A && a.B == b.B && a.Q == b.Q && a.S == b.S && a.R == b.R))
+      return false;
   }
   return true;
 }
@@ -265,26 +294,35 @@ void Condenser::save_matrices(const ocp::OcpQp& qp) {
   matrices_valid_ = true;
 }
 
+// Entry (stage k, index i) of this layout ← entry (k + 1, i) of the previous condense's layout.
 void Condenser::build_shift_maps() {
-  std::vector<int> free_index(static_cast<std::size_t>(N_ * nu_), -1);
-  for (int a = 0; a < n_free(); ++a) free_index[static_cast<std::size_t>(free_[static_cast<std::size_t>(a)])] = a;
+  const auto row_key = [&](const Row& r) {
+    return static_cast<std::size_t>(r.stage * (nx_ + nh_) + (r.path ? nx_ : 0) + r.index);
+  };
+  std::fill(previous_free_index_.begin(), previous_free_index_.end(), -1);
+  for (std::size_t a = 0; a < previous_free_.size(); ++a)
+    previous_free_index_[static_cast<std::size_t>(previous_free_[a])] = static_cast<int>(a);
+  std::fill(previous_row_index_.begin(), previous_row_index_.end(), -1);
+  for (std::size_t c = 0; c < previous_rows_.size(); ++c)
+    previous_row_index_[row_key(previous_rows_[c])] = static_cast<int>(c);
   next_free_.assign(free_.size(), -1);
-  for (int a = 0; a < n_free(); ++a) {
-    const int later = free_[static_cast<std::size_t>(a)] + nu_;
-    if (later < N_ * nu_) next_free_[static_cast<std::size_t>(a)] = free_index[static_cast<std::size_t>(later)];
+  for (std::size_t a = 0; a < free_.size(); ++a) {
+    const int later = free_[a] + nu_;
+    if (later < N_ * nu_) next_free_[a] = previous_free_index_[static_cast<std::size_t>(later)];
   }
   next_row_.assign(rows_.size(), -1);
-  for (std::size_t c = 0; c < rows_.size(); ++c)
-    for (std::size_t d = c + 1; d < rows_.size(); ++d)
-      if (rows_[d].stage == rows_[c].stage + 1 && rows_[d].index == rows_[c].index && rows_[d].path == rows_[c].path) {
-        next_row_[c] = static_cast<int>(d);
-        break;
-      }
+  for (std::size_t c = 0; c < rows_.size(); ++c) {
+    if (rows_[c].stage >= N_) continue;
+    const Row later{rows_[c].stage + 1, rows_[c].index, rows_[c].path};
+    if (later.path && later.stage >= N_) continue;
+    next_row_[c] = previous_row_index_[row_key(later)];
+  }
 }
 
 void Condenser::shift_working_set(const qp::WorkingSet& previous, qp::WorkingSet& shifted) const {
-  if (previous.bounds.size() != free_.size() || previous.constraints.size() != rows_.size())
-    throw std::invalid_argument("Condenser::shift_working_set: the working set has another layout than the QP");
+  if (previous.bounds.size() != previous_free_.size() || previous.constraints.size() != previous_rows_.size())
+    throw std::invalid_argument(
+        "Condenser::shift_working_set: the working set has another layout than the previous QP");
   shifted.bounds.resize(free_.size());
   shifted.constraints.resize(rows_.size());
   for (std::size_t a = 0; a < free_.size(); ++a)

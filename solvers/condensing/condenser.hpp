@@ -41,7 +41,8 @@ class Condenser {
   /// Adds δ to the diagonal of the QP's Hessian (regularisation of an indefinite exact
   /// Hessian); undone by the next condense.
   void add_to_hessian_diagonal(double delta) { reduced_.H.diagonal().array() += delta; }
-  /// Whether the last condense reused the previous matrices (A, B, Q, S, R, C, D unchanged).
+  /// Whether the last condense reused the previous matrices (A, B, Q, S, R, C, D and the rows
+  /// unchanged; which controls are fixed may change).
   bool reused_matrices() const { return reused_; }
   int n_free() const { return static_cast<int>(free_.size()); }
   int n_rows() const { return static_cast<int>(rows_.size()); }
@@ -56,9 +57,10 @@ class Condenser {
   /// The first control step Δu_0 [nu] of a solution, without a full expansion.
   void first_control(const qp::QpResult& solution, Eigen::Ref<Eigen::VectorXd> du0) const;
 
-  /// A warm start for the next sample's QP: `previous` (a working set of this QP's layout)
-  /// moved one stage forward — the set of stage k+1 becomes that of stage k, the last stage's
-  /// entries inactive (the thesis' shifted warm start, §2.5.2).
+  /// A warm start for this QP from `previous`, the working set of the QP of the previous
+  /// condense (its layout may differ: a gait schedule moves which controls are free and which
+  /// rows are finite), moved one stage forward — the entry of stage k+1 becomes that of stage k;
+  /// entries without a counterpart are inactive (the thesis' shifted warm start, §2.5.2).
   void shift_working_set(const qp::WorkingSet& previous, qp::WorkingSet& shifted) const;
 
   /// The state prediction Δx_k = Σ G_{k,j} Δu_j + Φ_k Δx_0 + γ_k, stacked over k = 0..N:
@@ -80,11 +82,18 @@ class Condenser {
   const ocp::OcpQp* source_ = nullptr;
   std::vector<Row> rows_;
   std::vector<int> free_, fixed_;    // control indices 0..N·nu−1
-  std::vector<int> next_free_, next_row_;  // the free variable / row one stage later, or −1
+  std::vector<Row> previous_rows_;   // the layout of the previous condense
+  std::vector<int> previous_free_;
+  std::vector<int> next_free_, next_row_;  // the previous layout's free variable / row one stage later, or −1
+  std::vector<int> previous_free_index_;   // control c → its index in previous_free_, or −1 [N·nu]
+  std::vector<int> previous_row_index_;    // (stage, kind, index) → position in previous_rows_, or −1
   void build_shift_maps();
-  void condense_matrices(const ocp::OcpQp& qp);  // everything: O(N² nx² nu)
-  void condense_vectors(const ocp::OcpQp& qp);   // only what b, q, r and bounds change: O(N nx²)
-  bool same_matrices(const ocp::OcpQp& qp) const;
+  void condense_matrices(const ocp::OcpQp& qp);  // M, W, H, ∂g/∂Δx_0, g: O(N² nx² nu)
+  void condense_vectors(const ocp::OcpQp& qp);   // only what b, q, r change: O(N nx²)
+  void condense_rows(const ocp::OcpQp& qp);      // the rows from M: O(m N nx nu)
+  void condense_row_vectors(const ocp::OcpQp& qp);  // only the rows' bounds: O(m nx)
+  // A, B, Q, S, R (constraints false) or C, D (true) equal to those of the last full condense.
+  bool same_matrices(const ocp::OcpQp& qp, bool constraints) const;
   void save_matrices(const ocp::OcpQp& qp);
   ocp::OcpQp saved_;                 // the matrices of the last full condense
   bool matrices_valid_ = false, reused_ = false;

@@ -11,13 +11,14 @@
 #include "models/cart_pole.hpp"
 #include "models/hanging_chain.hpp"
 #include "models/jerk_point_mass.hpp"
+#include "models/lipm_walking.hpp"
 #include "models/point_mass_3d.hpp"
 
 namespace stride::models {
 
 /// The shipped model types, for typed tests and benchmarks.
 using ShippedModelTypes =
-    std::tuple<JerkPointMass, PointMass3d, CartPole, HangingChain<1>, HangingChain<2>,
+    std::tuple<JerkPointMass, LipmWalking, PointMass3d, CartPole, HangingChain<1>, HangingChain<2>,
                HangingChain<3>, HangingChain<4>, HangingChain<5>, HangingChain<6>,
                HangingChain<7>, HangingChain<8>>;
 

@@ -9,6 +9,7 @@
 #include "models/cart_pole.hpp"
 #include "models/hanging_chain.hpp"
 #include "models/jerk_point_mass.hpp"
+#include "models/lipm_walking.hpp"
 #include "models/point_mass_3d.hpp"
 
 namespace stride::models {
@@ -32,6 +33,16 @@ inline Point<JerkPointMass> random_point(const JerkPointMass&, std::mt19937& rng
   for (double& v : pt.x) v = uniform(rng, -1, 1);
   for (double& v : pt.u) v = uniform(rng, -10, 10);
   for (double& v : pt.p) v = uniform(rng, -1, 1);
+  return pt;
+}
+
+inline Point<LipmWalking> random_point(const LipmWalking&, std::mt19937& rng) {
+  Point<LipmWalking> pt;
+  for (double& v : pt.x) v = uniform(rng, -1, 1);
+  for (double& v : pt.u) v = uniform(rng, -10, 10);
+  const double yaw = uniform(rng, -1, 1), previous_yaw = uniform(rng, -1, 1);
+  pt.p = {uniform(rng, -1, 1), uniform(rng, -1, 1), std::cos(yaw), std::sin(yaw),
+          std::cos(previous_yaw), std::sin(previous_yaw)};
   return pt;
 }
 

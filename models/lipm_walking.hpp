@@ -1,0 +1,156 @@
+#pragma once
+// The linear walking MPC of chapter 2 as an ordinary OCP (DESIGN.md, "Free foot placement as
+// an ordinary OCP"): the jerk-controlled LIPM of appendix A with the support-foot position as
+// a state, f_{k+1} = f_k + Δf_k, so that the previewed foot positions P̄ of (2.53) are the
+// step displacements Δf_k — controls bounded to zero except at step transitions (the
+// condenser eliminates them, leaving exactly the variables of (2.53)).
+//
+//   x = (c^x, ċ^x, c̈^x, c^y, ċ^y, c̈^y, f^x, f^y)    u = (jerk^x, jerk^y, Δf^x, Δf^y)
+//
+// Every cost and constraint of stage k is written on the next state x_{k+1} = Ā x_k + B̄ u_k
+// (2.36), so that the N stages cover the rows i+1 … i+N of (2.40)–(2.42) exactly and nothing
+// constrains the measured x_0. Sign convention as in jerk_point_mass.hpp: g > 0 and
+// z = c − (h/g) c̈.
+//
+// Stage parameters p (np = 6):
+//   p0, p1  velocity reference ċ_ref in the world frame (2.26)
+//   p2, p3  cos, sin of the yaw of the support foot at k+1: the CoP constraint's frame (2.57)
+//   p4, p5  cos, sin of the yaw of the support foot at k: the frame of the step Δf_k (2.62)
+// The foot-placement rows come twice, for a right foot placed relative to a left support and
+// mirrored (y → −y) for a left foot; the controller's bounds enable one set at a step. So the
+// constraint matrices do not alternate with the feet, and for straight walking every matrix
+// of the QP is the same at every sample (the condenser then only recomputes vectors).
+#include <array>
+#include <cmath>
+#include <span>
+#include <stdexcept>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "ocp/model.hpp"
+
+namespace stride::models {
+
+struct LipmWalking {
+  static constexpr std::string_view name = "lipm_walking";
+  static constexpr int nx = 8, nu = 4, np = 6;
+  // r = (ċ_{k+1} − ċ_ref [2], jerk_k [2], z_{k+1} − f_{k+1} [2]): (2.26), (2.27), (2.28).
+  static constexpr int nr = 6, nr_terminal = 0;
+  static constexpr int max_polygon_edges = 8;
+  // h = (CoP in the support frame [2] (2.57), foot placement rows of a right foot
+  // [max_polygon_edges] and of a left foot [max_polygon_edges] (2.62)).
+  static constexpr int nh = 2 + 2 * max_polygon_edges;
+  /// The first row of the foot-placement rows of a right (or left) foot.
+  static constexpr int placement_row(bool right_foot) {
+    return right_foot ? 2 : 2 + max_polygon_edges;
+  }
+  static constexpr bool linear_time_invariant = true;
+
+  double com_height = 0.814;  // h [m]
+  double gravity = 9.81;      // g [m/s²]
+  double sample_time = 0.1;   // T [s]: ḟ = Δf / T makes the exact discretisation f + Δf
+  // Weights of ½ Σ w r², objective (2.47).
+  double velocity_weight = 1.0;  // (2.26)
+  double jerk_weight = 1e-6;     // α (2.27)
+  double cop_weight = 1e-6;      // β (2.28)
+  // Foot-placement polygon of a right foot relative to its left support, in the support frame:
+  // rows normal · d ≤ offset; unused rows have a zero normal (their bounds are left infinite).
+  std::array<std::array<double, 2>, max_polygon_edges> polygon_normals{};
+  std::array<double, max_polygon_edges> polygon_offsets{};
+  int polygon_edges = 0;
+
+  LipmWalking() {
+    set_polygon(std::array<Eigen::Vector2d, 5>{
+        Eigen::Vector2d(-0.28, -0.2), {-0.2, -0.3}, {0.0, -0.4}, {0.2, -0.3}, {0.28, -0.2}});
+  }
+
+  /// The half-planes of a convex polygon listed counter-clockwise (edge j from v_j to v_{j+1}).
+  template <class Vertices>
+  void set_polygon(const Vertices& vertices) {
+    const int n = static_cast<int>(std::size(vertices));
+    if (n < 3 || n > max_polygon_edges)
+      throw std::invalid_argument("LipmWalking: the foot polygon needs 3 to 8 vertices");
+    polygon_normals = {};
+    polygon_offsets = {};
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector2d& a = vertices[static_cast<std::size_t>(j)];
+      const Eigen::Vector2d& b = vertices[static_cast<std::size_t>((j + 1) % n)];
+      const Eigen::Vector2d outward = Eigen::Vector2d(b.y() - a.y(), a.x() - b.x()).normalized();
+      polygon_normals[static_cast<std::size_t>(j)] = {outward.x(), outward.y()};
+      polygon_offsets[static_cast<std::size_t>(j)] = outward.dot(a);
+    }
+    polygon_edges = n;
+  }
+
+  template <class T>
+  void dynamics(const T* x, const T* u, const T* /*p*/, T* xdot) const {
+    for (int axis = 0; axis < 2; ++axis) {  // triple integrator, the continuous form of (2.36)
+      const int i = 3 * axis;
+      xdot[i] = x[i + 1];
+      xdot[i + 1] = x[i + 2];
+      xdot[i + 2] = u[axis];
+    }
+    xdot[6] = u[2] * (1.0 / sample_time);  // f_{k+1} = f_k + Δf_k over one sample
+    xdot[7] = u[3] * (1.0 / sample_time);
+  }
+
+  template <class T>
+  void stage_residual(const T* x, const T* u, const T* p, T* r) const {
+    for (int axis = 0; axis < 2; ++axis) {
+      const Next<T> next = next_axis(x + 3 * axis, u[axis]);
+      r[axis] = next.velocity - p[axis];                     // (2.26)
+      r[2 + axis] = u[axis];                                 // (2.27)
+      r[4 + axis] = next.cop - (x[6 + axis] + u[2 + axis]);  // (2.28)
+    }
+  }
+
+  template <class T>
+  void terminal_residual(const T* /*x*/, const T* /*p*/, T* /*r*/) const {}
+
+  template <class T>
+  void path_constraints(const T* x, const T* u, const T* p, T* h) const {
+    // CoP of x_{k+1} relative to f_{k+1}, in the frame of that support foot (2.57).
+    const T dx = next_axis(x, u[0]).cop - (x[6] + u[2]);
+    const T dy = next_axis(x + 3, u[1]).cop - (x[7] + u[3]);
+    h[0] = p[2] * dx + p[3] * dy;
+    h[1] = p[2] * dy - p[3] * dx;
+    // The step Δf_k in the frame of the support foot f_k, against the polygon (2.62).
+    const T sx = p[4] * u[2] + p[5] * u[3];
+    const T sy = p[4] * u[3] - p[5] * u[2];
+    for (int j = 0; j < max_polygon_edges; ++j) {
+      const auto& n = polygon_normals[static_cast<std::size_t>(j)];
+      h[placement_row(true) + j] = n[0] * sx + n[1] * sy;
+      h[placement_row(false) + j] = n[0] * sx - n[1] * sy;
+    }
+  }
+
+  ocp::Bounds<nx, nu, nh> bounds() const {
+    return {};  // infinite; the walking controller sets them per stage from its gait schedule
+  }
+
+  std::array<double, nr> stage_weights() const {
+    return {velocity_weight, velocity_weight, jerk_weight, jerk_weight, cop_weight, cop_weight};
+  }
+  std::array<double, nr_terminal> terminal_weights() const { return {}; }
+
+  // One axis of x_{k+1} = Ā x_k + B̄ jerk_k (2.36), (2.38), and its CoP z = c − (h/g) c̈.
+  template <class T>
+  struct Next {
+    T position, velocity, acceleration, cop;
+  };
+  template <class T>
+  Next<T> next_axis(const T* axis, const T& jerk) const {
+    const double t = sample_time;
+    Next<T> n;
+    n.position = axis[0] + t * axis[1] + (t * t / 2) * axis[2] + (t * t * t / 6) * jerk;
+    n.velocity = axis[1] + t * axis[2] + (t * t / 2) * jerk;
+    n.acceleration = axis[2] + t * jerk;
+    n.cop = n.position - (com_height / gravity) * n.acceleration;
+    return n;
+  }
+};
+
+static_assert(ocp::check_model<LipmWalking>());
+
+}  // namespace stride::models

@@ -4,12 +4,14 @@
 //   stride codegen --all --out DIR
 //   stride qp solve FILE... [--warm-sequence] [--out DIR]
 //   stride solve --list | PROBLEM [--solver ipopt|sqp|rti] [--integrator erk|cvodes] [...]
+//   stride run SCENARIO.yaml [--out DIR] [--no-plots]
 #include <CLI/CLI.hpp>
 
 #include <iomanip>
 #include <iostream>
 
 #include "apps/qp_command.hpp"
+#include "apps/run_command.hpp"
 #include "apps/solve_command.hpp"
 #include "models/registry.hpp"
 
@@ -79,6 +81,13 @@ int main(int argc, char** argv) {
   solve->add_option("--out", sc.out, "output folder (default results/solve_PROBLEM)");
   solve->add_flag("--verbose", sc.verbose, "print the solver's iterations");
 
+  auto* run = app.add_subcommand("run", "run a closed-loop walking scenario (scenarios/*.yaml)");
+  stride::apps::RunCommand rc;
+  run->add_option("scenario", rc.scenario, "scenario file (YAML, see scenarios/README.md)")->required();
+  run->add_option("--out", rc.out, "output folder (default results/<scenario name>)");
+  bool no_plots = false;
+  run->add_flag("--no-plots", no_plots, "skip top_view.png and velocity.png");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -88,6 +97,10 @@ int main(int argc, char** argv) {
     if (*codegen) return run_codegen(list, all, models, out);
     if (*qp_solve) return stride::apps::run_qp_solve(qp_files, warm_sequence, qp_out);
     if (*solve) return stride::apps::run_solve(sc);
+    if (*run) {
+      rc.plots = !no_plots;
+      return stride::apps::run_walk(rc);
+    }
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const std::invalid_argument& e) {

@@ -90,3 +90,21 @@ add_test(NAME cli.solve_ipopt_unknown_option
   COMMAND ${expect} 1 "unknown Ipopt option \"no_such_option\""
           $<TARGET_FILE:stride> solve cart_pole --solver ipopt --ipopt no_such_option=1 --backend interpreter
           --out ${solve_out}/ipopt-bad)
+
+# stride run: the walking scenarios.
+set(scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+add_test(NAME cli.run_herdt2010
+  COMMAND ${expect} 0 "23 steps, min CoP margin (30|29\\.9999[0-9]*)( mm|[0-9]* mm), infeasible samples 0"
+          $<TARGET_FILE:stride> run ${scenarios}/herdt2010.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/run-herdt2010)
+add_test(NAME cli.run_outputs
+  COMMAND sh -c "test -s $0/trajectory.csv && test -s $0/summary.json && test -s $0/top_view.png && test -s $0/velocity.png && head -1 $0/trajectory.csv | grep -q '^t,support,com_x,com_y,com_z,com_vx,com_vy,com_ax,com_ay,cop_x,cop_y,foot_l_x,foot_l_y,foot_l_z,foot_l_yaw,foot_r_x,foot_r_y,foot_r_z,foot_r_yaw,ref_vx,ref_vy,ref_wz' && grep -q min_cop_margin_m $0/summary.json"
+          ${CMAKE_CURRENT_BINARY_DIR}/run-herdt2010)
+set_tests_properties(cli.run_outputs PROPERTIES DEPENDS cli.run_herdt2010)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad_scenario.yaml "duration: 20\nrobot:\n  com_hieght: 0.8\n")
+add_test(NAME cli.run_bad_scenario
+  COMMAND ${expect} 2 "bad_scenario.yaml:3:3: robot.com_hieght: unknown key"
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/bad_scenario.yaml --no-plots
+          --out ${CMAKE_CURRENT_BINARY_DIR}/run-bad)
+add_test(NAME cli.run_missing_scenario
+  COMMAND ${expect} 2 "no_such.yaml.*cannot read"
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/no_such.yaml --no-plots)

@@ -1,11 +1,634 @@
 #include "walking/scenario.hpp"
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <string_view>
+#include <utility>
+
 namespace stride::walking {
 
 const ReferenceSegment& Scenario::reference_at(double t) const {
   std::size_t i = 0;
   while (i + 1 < references.size() && references[i + 1].start <= t) ++i;
   return references[i];
+}
+
+namespace {
+
+// A gait phase is a whole number of samples if it is within this of one [s].
+constexpr double kWholeSampleTolerance = 1e-9;
+
+std::string str(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+/// Where the keys of a scenario were written: "FILE:LINE:COLUMN: " prefixes for the errors and
+/// warnings of a scenario read from a file; no prefix at all for one built in code.
+class KeyLocations {
+ public:
+  KeyLocations() = default;
+  explicit KeyLocations(std::filesystem::path file) : file_(std::move(file)) {}
+
+  void record(const std::string& key, const YAML::Mark& mark) {
+    if (!mark.is_null()) marks_[key] = mark;
+  }
+
+  /// The position of `key`, else of its closest recorded parent ("references[2].vx" →
+  /// "references[2]" → "references" → the document), else of the file alone.
+  std::string prefix(std::string key) const {
+    if (file_.empty()) return "";
+    for (;;) {
+      if (const auto it = marks_.find(key); it != marks_.end()) {
+        return file_.string() + ":" + std::to_string(it->second.line + 1) + ":" +
+               std::to_string(it->second.column + 1) + ": ";
+      }
+      if (key.empty()) return file_.string() + ": ";
+      const auto cut = key.find_last_of(".[");
+      key = cut == std::string::npos ? std::string() : key.substr(0, cut);
+    }
+  }
+
+  /// The key of the scenario's reference i as the file numbers it: an implicit zero reference
+  /// inserted at t = 0 shifts the scenario's numbering by one.
+  std::string reference_key(std::size_t i, std::string_view field) const {
+    const auto in_file = static_cast<long>(i) - implicit_references;
+    std::string key = "references[" + std::to_string(std::max(in_file, 0L)) + "]";
+    if (!field.empty()) key += "." + std::string(field);
+    return key;
+  }
+
+  int implicit_references = 0;
+
+ private:
+  std::filesystem::path file_;
+  std::map<std::string, YAML::Mark> marks_;
+};
+
+[[noreturn]] void fail(const KeyLocations& at, const std::string& key, const std::string& what) {
+  throw ScenarioError(at.prefix(key) + key + ": " + what);
+}
+
+// ---- value rules, shared by load_scenario() and validate() ----
+
+void check_finite(const KeyLocations& at, const std::string& key, double value) {
+  if (!std::isfinite(value)) fail(at, key, "must be a finite number, not " + str(value));
+}
+
+void check_positive(const KeyLocations& at, const std::string& key, double value) {
+  check_finite(at, key, value);
+  if (value <= 0) fail(at, key, "must be positive, not " + str(value));
+}
+
+void check_non_negative(const KeyLocations& at, const std::string& key, double value) {
+  check_finite(at, key, value);
+  if (value < 0) fail(at, key, "must not be negative, not " + str(value));
+}
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+/// (2.62) needs a convex polygon, counter-clockwise, that winds around once.
+void check_foot_polygon(const KeyLocations& at, const std::vector<Eigen::Vector2d>& polygon) {
+  const std::string key = "robot.foot_polygon";
+  const std::size_t n = polygon.size();
+  if (n < 3) fail(at, key, "needs at least 3 vertices, has " + std::to_string(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 2; ++c) {
+      check_finite(at, key + "[" + std::to_string(i) + "][" + std::to_string(c) + "]",
+                   polygon[i][c]);
+    }
+  }
+  double turning = 0;  // the sum of the exterior angles: 2π for a simple convex polygon
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d incoming = polygon[i] - polygon[(i + n - 1) % n];
+    const Eigen::Vector2d outgoing = polygon[(i + 1) % n] - polygon[i];
+    const std::string vertex = key + "[" + std::to_string(i) + "]";
+    if (incoming.norm() == 0 || outgoing.norm() == 0) {
+      fail(at, vertex, "repeats a neighbouring vertex");
+    }
+    const double turn = cross(incoming, outgoing);
+    const double tolerance = 1e-12 * incoming.norm() * outgoing.norm();
+    if (turn < -tolerance) {
+      fail(at, vertex,
+           "the polygon turns clockwise here; it must be convex and listed counter-clockwise "
+           "(2.62)");
+    }
+    if (turn <= tolerance) {
+      fail(at, vertex,
+           "lies on the line through its neighbours; the polygon must be strictly "
+           "convex (drop the vertex)");
+    }
+    turning += std::atan2(turn, incoming.dot(outgoing));
+  }
+  if (std::abs(turning - 2 * std::numbers::pi) > 1e-6) {
+    fail(at, key,
+         "winds " + str(turning / (2 * std::numbers::pi)) +
+             " times around its inside; it must be a simple convex polygon");
+  }
+}
+
+void check_whole_samples(const KeyLocations& at, const std::string& key, double phase,
+                         double sample_time) {
+  const double samples = std::round(phase / sample_time);
+  if (samples < 1 || std::abs(phase - samples * sample_time) > kWholeSampleTolerance) {
+    fail(at, key,
+         str(phase) + " s is not a whole number of samples of horizon.sample_time = " +
+             str(sample_time) + " s (" + str(phase / sample_time) + " samples)");
+  }
+}
+
+void check_values(const Scenario& s, const KeyLocations& at) {
+  check_positive(at, "duration", s.duration);
+
+  const Robot& robot = s.robot;
+  check_positive(at, "robot.com_height", robot.com_height);
+  check_positive(at, "robot.gravity", robot.gravity);
+  check_positive(at, "robot.sole_length", robot.sole_length);
+  check_positive(at, "robot.sole_width", robot.sole_width);
+  check_non_negative(at, "robot.cop_margin", robot.cop_margin);
+  const double half_sole = std::min(robot.sole_length, robot.sole_width) / 2;
+  if (robot.cop_margin >= half_sole) {  // (2.57) would leave no room for the CoP
+    fail(at, "robot.cop_margin",
+         str(robot.cop_margin) +
+             " m leaves no room for the CoP: it must be less than half the "
+             "sole (" +
+             str(half_sole) + " m) (2.57)");
+  }
+  check_positive(at, "robot.feet_distance", robot.feet_distance);
+  check_foot_polygon(at, robot.foot_polygon);
+  check_positive(at, "robot.max_foot_speed", robot.max_foot_speed);
+  check_positive(at, "robot.max_trunk_foot_yaw", robot.max_trunk_foot_yaw);
+  check_positive(at, "robot.max_trunk_foot_yaw_rate", robot.max_trunk_foot_yaw_rate);
+  check_positive(at, "robot.max_trunk_foot_yaw_accel", robot.max_trunk_foot_yaw_accel);
+  check_positive(at, "robot.max_feet_yaw", robot.max_feet_yaw);
+
+  check_positive(at, "gait.single_support", s.gait.single_support);
+  check_positive(at, "gait.double_support", s.gait.double_support);
+  check_positive(at, "horizon.sample_time", s.horizon.sample_time);
+  if (s.horizon.samples < 1) {
+    fail(at, "horizon.samples", "must be at least 1, not " + std::to_string(s.horizon.samples));
+  }
+  check_whole_samples(at, "gait.single_support", s.gait.single_support, s.horizon.sample_time);
+  check_whole_samples(at, "gait.double_support", s.gait.double_support, s.horizon.sample_time);
+  check_positive(at, "gait.start_delay", s.gait.start_delay);
+  check_whole_samples(at, "gait.start_delay", s.gait.start_delay, s.horizon.sample_time);
+  // The walking MPC samples the CoP constraints once per double support (§2.5.1).
+  if (std::abs(s.gait.double_support - s.horizon.sample_time) > 1e-9 * s.horizon.sample_time) {
+    fail(at, "gait.double_support",
+         "must equal horizon.sample_time (" + std::to_string(s.horizon.sample_time) +
+             " s): the walking MPC constrains the CoP at the samples that end a double support "
+             "(§2.5.1)");
+  }
+
+  check_non_negative(at, "weights.velocity", s.weights.velocity);
+  check_non_negative(at, "weights.jerk", s.weights.jerk);
+  check_non_negative(at, "weights.cop_centring", s.weights.cop_centring);
+  check_non_negative(at, "weights.mean_velocity", s.weights.mean_velocity);
+
+  check_non_negative(at, "controller.baseline_cop_weight", s.controller.baseline_cop_weight);
+  check_non_negative(at, "controller.soft_constraint_penalty",
+                     s.controller.soft_constraint_penalty);
+  if (s.controller.max_qp_iterations < 1) {
+    fail(at, "controller.max_qp_iterations",
+         "must be at least 1, not " + std::to_string(s.controller.max_qp_iterations));
+  }
+
+  if (s.references.empty()) fail(at, "references", "needs at least one segment");
+  for (std::size_t i = 0; i < s.references.size(); ++i) {
+    const ReferenceSegment& segment = s.references[i];
+    const std::string start_key = at.reference_key(i, "start");
+    check_finite(at, start_key, segment.start);
+    check_finite(at, at.reference_key(i, "vx"), segment.vx);
+    check_finite(at, at.reference_key(i, "vy"), segment.vy);
+    check_finite(at, at.reference_key(i, "wz"), segment.wz);
+    if (i == 0 && segment.start != 0) {
+      fail(at, start_key, "the first segment must start at 0 s, not " + str(segment.start));
+    }
+    if (i > 0 && segment.start <= s.references[i - 1].start) {
+      fail(at, start_key,
+           str(segment.start) + " s does not come after the previous segment's start (" +
+               str(s.references[i - 1].start) + " s); list the segments in time order, once each");
+    }
+    if (segment.start > s.duration) {
+      fail(at, start_key,
+           str(segment.start) + " s is after the end of the scenario (duration " + str(s.duration) +
+               " s)");
+    }
+  }
+
+  for (std::size_t i = 0; i < s.pushes.size(); ++i) {
+    const Push& push = s.pushes[i];
+    const std::string key = "pushes[" + std::to_string(i) + "]";
+    check_finite(at, key + ".time", push.time);
+    check_finite(at, key + ".dvx", push.dvx);
+    check_finite(at, key + ".dvy", push.dvy);
+    if (push.time < 0 || push.time > s.duration) {
+      fail(at, key + ".time",
+           str(push.time) + " s is outside the scenario [0, " + str(s.duration) + "] s");
+    }
+    if (i > 0 && push.time < s.pushes[i - 1].time) {
+      fail(at, key + ".time",
+           str(push.time) + " s comes before the previous push (" + str(s.pushes[i - 1].time) +
+               " s); list the pushes in time order");
+    }
+  }
+}
+
+// ---- warnings: legal, but not what the robot will do ----
+
+void append_warnings(Scenario& s, const KeyLocations& at) {
+  const double step_period = s.gait.single_support + s.gait.double_support;
+  double max_x = -INFINITY, min_x = INFINITY, max_y = -INFINITY, min_y = INFINITY;
+  for (const Eigen::Vector2d& p : s.robot.foot_polygon) {
+    max_x = std::max(max_x, p.x()), min_x = std::min(min_x, p.x());
+    max_y = std::max(max_y, p.y()), min_y = std::min(min_y, p.y());
+  }
+  // One step per step period advances the feet by at most the polygon's x extent (2.62).
+  const double forward_cap = std::max(max_x, 0.0) / step_period;
+  const double backward_cap = std::max(-min_x, 0.0) / step_period;
+  // Sideways, one step out of two only brings the feet back together (no crossing legs): two
+  // step periods gain (max |y| − min |y|) of the polygon, §2.3.2.
+  const double far_y = std::max(std::abs(max_y), std::abs(min_y));
+  const double near_y =
+      (min_y <= 0 && max_y >= 0) ? 0.0 : std::min(std::abs(max_y), std::abs(min_y));
+  const double lateral_cap = (far_y - near_y) / (2 * step_period);
+  // Consecutive feet differ by the trunk's rotation over one step period (2.30), which the
+  // self-collision limit |θ_left − θ_right| ≤ max_feet_yaw bounds.
+  const double yaw_rate_cap = s.robot.max_feet_yaw / step_period;
+
+  // A reference at a cap (up to rounding) is fine.
+  auto exceeds = [](double value, double cap) { return std::abs(value) > cap + 1e-9; };
+  auto warn_speed = [&](const std::string& key, double value, double cap) {
+    s.warnings.push_back(at.prefix(key) + key + ": " + str(std::abs(value)) + " m/s exceeds the " +
+                         str(cap) +
+                         " m/s the foot polygon allows; the robot will walk as fast as its feet "
+                         "allow");
+  };
+  for (std::size_t i = 0; i < s.references.size(); ++i) {
+    const ReferenceSegment& segment = s.references[i];
+    const double vx_cap = segment.vx >= 0 ? forward_cap : backward_cap;
+    if (exceeds(segment.vx, vx_cap)) warn_speed(at.reference_key(i, "vx"), segment.vx, vx_cap);
+    if (exceeds(segment.vy, lateral_cap)) {
+      warn_speed(at.reference_key(i, "vy"), segment.vy, lateral_cap);
+    }
+    if (exceeds(segment.wz, yaw_rate_cap)) {
+      const std::string key = at.reference_key(i, "wz");
+      s.warnings.push_back(at.prefix(key) + key + ": " + str(std::abs(segment.wz)) +
+                           " rad/s exceeds the " + str(yaw_rate_cap) +
+                           " rad/s robot.max_feet_yaw allows per step period; the robot will "
+                           "turn as fast as its feet allow");
+    }
+  }
+  // (2.29) compares positions two steps apart; the thesis needs four steps of horizon for it.
+  const double horizon_length = s.horizon.samples * s.horizon.sample_time;
+  if (s.weights.mean_velocity > 0 && horizon_length < 4 * step_period - kWholeSampleTolerance) {
+    s.warnings.push_back(at.prefix("horizon.samples") + "horizon.samples: the horizon (" +
+                         str(horizon_length) + " s) is shorter than the four steps (" +
+                         str(4 * step_period) + " s) the mean velocity term (2.29) needs");
+  }
+}
+
+// ---- reading YAML ----
+
+std::string describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Scalar:
+      return "'" + node.Scalar() + "'";
+    default:
+      return "nothing";
+  }
+}
+
+using FieldReader = std::function<void(const YAML::Node& value, const std::string& key)>;
+using Fields = std::vector<std::pair<std::string_view, FieldReader>>;
+
+/// Reads the nodes of one file strictly: every error names the file, the position and the key.
+class Reader {
+ public:
+  explicit Reader(KeyLocations& at) : at_(at) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    walking::fail(at_, key, what);
+  }
+
+  /// Reads the map `node` at `key` entry by entry; unknown and repeated keys are errors. A
+  /// missing section (null) reads as an empty one.
+  void map(const YAML::Node& node, const std::string& key, const Fields& fields) {
+    if (node.IsNull()) return;
+    if (!node.IsMap()) fail(key, "expected a map, got " + describe(node));
+    std::vector<std::string> seen;
+    for (auto entry = node.begin(); entry != node.end(); ++entry) {
+      const YAML::Node& name_node = entry->first;
+      const YAML::Node& value = entry->second;
+      const std::string name = name_node.IsScalar() ? name_node.Scalar() : describe(name_node);
+      const std::string path = key.empty() ? name : key + "." + name;
+      at_.record(path, name_node.Mark());
+      const auto field = std::find_if(fields.begin(), fields.end(),
+                                      [&](const auto& f) { return f.first == name; });
+      if (field == fields.end()) {
+        std::string expected;
+        for (const auto& f : fields)
+          expected += (expected.empty() ? "" : ", ") + std::string(f.first);
+        fail(path, "unknown key '" + name + "' (expected one of: " + expected + ")");
+      }
+      if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
+        fail(path, "the key '" + name + "' is given twice");
+      }
+      seen.push_back(name);
+      // A null value's mark is where the next token starts; keep the key's position for it.
+      if (!value.IsNull()) at_.record(path, value.Mark());
+      field->second(value, path);
+    }
+  }
+
+  /// Calls `read_item(item, "key[i]")` for each entry of the list `node`; null reads as empty.
+  void list(const YAML::Node& node, const std::string& key,
+            const std::function<void(const YAML::Node&, const std::string&)>& read_item) {
+    if (node.IsNull()) return;
+    if (!node.IsSequence()) fail(key, "expected a list, got " + describe(node));
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string path = key + "[" + std::to_string(i) + "]";
+      at_.record(path, node[i].Mark());
+      read_item(node[i], path);
+    }
+  }
+
+  double number(const YAML::Node& node, const std::string& key) const {
+    locate(node, key);
+    const std::string what = "expected a number, got ";
+    if (!node.IsScalar()) fail(key, what + describe(node));
+    // Quoted scalars (tag "!") are strings, even "0.3".
+    if (node.Tag() != "?") fail(key, what + "the string \"" + node.Scalar() + "\"");
+    double value = 0;
+    try {
+      value = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, what + describe(node));
+    }
+    if (!std::isfinite(value)) fail(key, "must be a finite number, not " + node.Scalar());
+    return value;
+  }
+
+  int integer(const YAML::Node& node, const std::string& key) const {
+    const std::string what = "expected a whole number, got ";
+    if (!node.IsScalar()) fail(key, what + describe(node));
+    if (node.Tag() != "?") fail(key, what + "the string \"" + node.Scalar() + "\"");
+    try {
+      return node.as<int>();
+    } catch (const YAML::Exception&) {
+      fail(key, what + describe(node));
+    }
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& key) const {
+    const std::string what = "expected true or false, got ";
+    if (!node.IsScalar() || node.Tag() != "?") fail(key, what + describe(node));
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(key, what + describe(node));
+    }
+  }
+
+  std::string text(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(key, "expected a text, got " + describe(node));
+    return node.Scalar();
+  }
+
+  /// One of `choices`; returns its index.
+  std::size_t choice(const YAML::Node& node, const std::string& key,
+                     std::initializer_list<std::string_view> choices) const {
+    std::string listed;
+    for (const auto c : choices) listed += (listed.empty() ? "" : " or ") + std::string(c);
+    if (node.IsScalar()) {
+      const auto it = std::find(choices.begin(), choices.end(), node.Scalar());
+      if (it != choices.end()) return static_cast<std::size_t>(it - choices.begin());
+    }
+    fail(key, "expected " + listed + ", got " + describe(node));
+  }
+
+  FieldReader into(double& target) {
+    return [this, &target](const YAML::Node& v, const std::string& k) { target = number(v, k); };
+  }
+  FieldReader into(int& target) {
+    return [this, &target](const YAML::Node& v, const std::string& k) { target = integer(v, k); };
+  }
+  FieldReader into(bool& target) {
+    return [this, &target](const YAML::Node& v, const std::string& k) { target = boolean(v, k); };
+  }
+
+ private:
+  /// Points `key` at `node` itself (list items and point coordinates have no key of their own).
+  void locate(const YAML::Node& node, const std::string& key) const {
+    if (node.IsDefined() && !node.IsNull()) at_.record(key, node.Mark());
+  }
+
+  KeyLocations& at_;
+};
+
+Eigen::Vector2d read_point(Reader& r, const YAML::Node& node, const std::string& key) {
+  if (!node.IsSequence() || node.size() != 2) {
+    const std::string got =
+        node.IsSequence() ? std::to_string(node.size()) + " numbers" : describe(node);
+    r.fail(key, "expected a point [x, y], got " + got);
+  }
+  return {r.number(node[0], key + "[0]"), r.number(node[1], key + "[1]")};
+}
+
+void read_robot(Reader& r, const YAML::Node& node, Robot& robot) {
+  r.map(node, "robot",
+        {{"com_height", r.into(robot.com_height)},
+         {"gravity", r.into(robot.gravity)},
+         {"sole_length", r.into(robot.sole_length)},
+         {"sole_width", r.into(robot.sole_width)},
+         {"cop_margin", r.into(robot.cop_margin)},
+         {"feet_distance", r.into(robot.feet_distance)},
+         {"foot_polygon",
+          [&](const YAML::Node& v, const std::string& key) {
+            if (v.IsNull()) r.fail(key, "expected a list of points [x, y], got nothing");
+            robot.foot_polygon.clear();
+            r.list(v, key, [&](const YAML::Node& point, const std::string& point_key) {
+              robot.foot_polygon.push_back(read_point(r, point, point_key));
+            });
+          }},
+         {"max_foot_speed", r.into(robot.max_foot_speed)},
+         {"max_trunk_foot_yaw", r.into(robot.max_trunk_foot_yaw)},
+         {"max_trunk_foot_yaw_rate", r.into(robot.max_trunk_foot_yaw_rate)},
+         {"max_trunk_foot_yaw_accel", r.into(robot.max_trunk_foot_yaw_accel)},
+         {"max_feet_yaw", r.into(robot.max_feet_yaw)}});
+}
+
+void read_references(Reader& r, const YAML::Node& node, const std::string& key,
+                     std::vector<ReferenceSegment>& references) {
+  if (node.IsNull()) return;  // keep the default zero reference
+  references.clear();
+  r.list(node, key, [&](const YAML::Node& item, const std::string& item_key) {
+    ReferenceSegment segment;
+    bool has_start = false;
+    r.map(item, item_key,
+          {{"start",
+            [&](const YAML::Node& v, const std::string& k) {
+              segment.start = r.number(v, k);
+              has_start = true;
+            }},
+           {"vx", r.into(segment.vx)},
+           {"vy", r.into(segment.vy)},
+           {"wz", r.into(segment.wz)}});
+    if (!has_start) r.fail(item_key, "missing key 'start' (the time the segment begins, in s)");
+    references.push_back(segment);
+  });
+  if (references.empty()) {
+    r.fail(key, "needs at least one segment (leave the key out for a zero reference)");
+  }
+}
+
+void read_pushes(Reader& r, const YAML::Node& node, const std::string& key,
+                 std::vector<Push>& pushes) {
+  r.list(node, key, [&](const YAML::Node& item, const std::string& item_key) {
+    Push push;
+    bool has_time = false;
+    r.map(item, item_key,
+          {{"time",
+            [&](const YAML::Node& v, const std::string& k) {
+              push.time = r.number(v, k);
+              has_time = true;
+            }},
+           {"dvx", r.into(push.dvx)},
+           {"dvy", r.into(push.dvy)}});
+    if (!has_time) r.fail(item_key, "missing key 'time' (when the push happens, in s)");
+    pushes.push_back(push);
+  });
+}
+
+void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
+  r.map(root, "",
+        {{"name", [&](const YAML::Node& v, const std::string& k) { s.name = r.text(v, k); }},
+         {"duration", r.into(s.duration)},
+         {"robot", [&](const YAML::Node& v, const std::string&) { read_robot(r, v, s.robot); }},
+         {"gait",
+          [&](const YAML::Node& v, const std::string& k) {
+            r.map(v, k,
+                  {{"single_support", r.into(s.gait.single_support)},
+                   {"double_support", r.into(s.gait.double_support)},
+                   {"start_delay", r.into(s.gait.start_delay)},
+                   {"first_step", [&](const YAML::Node& f, const std::string& fk) {
+                      s.gait.first_step_right = r.choice(f, fk, {"left", "right"}) == 1;
+                    }}});
+          }},
+         {"horizon",
+          [&](const YAML::Node& v, const std::string& k) {
+            r.map(v, k,
+                  {{"sample_time", r.into(s.horizon.sample_time)},
+                   {"samples", r.into(s.horizon.samples)}});
+          }},
+         {"weights",
+          [&](const YAML::Node& v, const std::string& k) {
+            r.map(v, k,
+                  {{"velocity", r.into(s.weights.velocity)},
+                   {"jerk", r.into(s.weights.jerk)},
+                   {"cop_centring", r.into(s.weights.cop_centring)},
+                   {"mean_velocity", r.into(s.weights.mean_velocity)}});
+          }},
+         {"controller",
+          [&](const YAML::Node& v, const std::string& k) {
+            ControllerOptions& c = s.controller;
+            r.map(v, k,
+                  {{"cop_mode",
+                    [&](const YAML::Node& m, const std::string& mk) {
+                      c.cop_mode = r.choice(m, mk, {"free", "foot_centres"}) == 0
+                                       ? CopMode::Free
+                                       : CopMode::FootCentres;
+                    }},
+                   {"baseline_cop_weight", r.into(c.baseline_cop_weight)},
+                   {"warm_start", r.into(c.warm_start)},
+                   {"soft_constraint_penalty", r.into(c.soft_constraint_penalty)},
+                   {"max_qp_iterations", r.into(c.max_qp_iterations)}});
+          }},
+         {"references", [&](const YAML::Node& v,
+                            const std::string& k) { read_references(r, v, k, s.references); }},
+         {"pushes",
+          [&](const YAML::Node& v, const std::string& k) { read_pushes(r, v, k, s.pushes); }}});
+}
+
+std::string read_text(const std::filesystem::path& file) {
+  std::error_code error;
+  const auto status = std::filesystem::status(file, error);
+  if (!std::filesystem::exists(status)) {
+    throw ScenarioError(file.string() + ": cannot read the scenario file: no such file");
+  }
+  if (std::filesystem::is_directory(status)) {
+    throw ScenarioError(file.string() + ": cannot read the scenario file: it is a directory");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in.is_open()) throw ScenarioError(file.string() + ": cannot open the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError(file.string() + ": cannot read the scenario file");
+  return text.str();
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& file) {
+  const std::string text = read_text(file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(file.string() + ": cannot parse the scenario file: " + e.what());
+  }
+
+  Scenario scenario;
+  scenario.source = file;
+  scenario.name = file.stem().string();
+  KeyLocations at(file);
+  at.record("", root.Mark());
+  Reader reader(at);
+  if (!root.IsNull() && !root.IsMap()) {
+    reader.fail("",
+                "expected a map of sections (name, duration, robot, gait, horizon, weights, "
+                "controller, references, pushes), got " +
+                    describe(root));
+  }
+  try {
+    read_scenario(reader, root, scenario);
+  } catch (const YAML::Exception& e) {  // not expected: the reader checks node types first
+    throw ScenarioError(file.string() + ": " + e.what());
+  }
+  if (scenario.name.empty()) reader.fail("name", "must not be empty");
+
+  // A file may let the first segment start later than 0: the robot then stands still until it.
+  std::vector<ReferenceSegment>& references = scenario.references;
+  if (!references.empty() && std::isfinite(references.front().start) &&
+      references.front().start > 0) {
+    references.insert(references.begin(), ReferenceSegment{});
+    at.implicit_references = 1;
+  }
+
+  check_values(scenario, at);
+  append_warnings(scenario, at);
+  return scenario;
+}
+
+void validate(const Scenario& scenario) {
+  check_values(scenario, KeyLocations{});
 }
 
 }  // namespace stride::walking

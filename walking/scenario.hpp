@@ -43,7 +43,14 @@ struct Robot {
 struct Gait {
   double single_support = 0.7;  // [s]
   double double_support = 0.1;  // [s]; one sample long in the thesis (T = double_support)
-  bool first_step_right = false;  // which foot leaves the ground first (false: the left one)
+  // Which foot leaves the ground first. The right one: the left foot supports steps 1, 3, …,
+  // so that herdt2010's push to the left at 2.4 s (the start of step 3) meets a planted left
+  // foot (with the left foot first, the left foot has just lifted off, the CoM moves right, and
+  // a 0.2 m/s push carries the capture point beyond the polygon's reach: scenarios/README.md).
+  bool first_step_right = true;
+  // Standing double support before the first step [s] — the QPs meanwhile preview the first
+  // single support — and, after a stop, from a non-zero reference to the next first step.
+  double start_delay = 0.8;
 };
 
 struct Horizon {

@@ -1,0 +1,224 @@
+#include "walking/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "walking/walking_mpc.hpp"
+
+namespace stride::walking {
+
+namespace {
+
+int whole_samples(double duration, double T, const char* what) {
+  const double n = duration / T;
+  const long rounded = std::lround(n);
+  if (std::abs(n - static_cast<double>(rounded)) > 1e-9 * std::max(1.0, n))
+    throw ScenarioError(std::string(what) + ": " + std::to_string(duration) +
+                        " s is not a whole number of samples of " + std::to_string(T) + " s");
+  return static_cast<int>(rounded);
+}
+
+// One axis (c, ċ, c̈) under constant jerk for τ: the exact solution behind (2.36).
+void advance_axis(double* axis, double jerk, double tau) {
+  axis[0] += tau * axis[1] + tau * tau / 2 * axis[2] + tau * tau * tau / 6 * jerk;
+  axis[1] += tau * axis[2] + tau * tau / 2 * jerk;
+  axis[2] += tau * jerk;
+}
+
+FootState on_ground(const FootPose& pose) {
+  FootState s;
+  s.position << pose.position, 0.0;
+  s.yaw = pose.yaw;
+  return s;
+}
+
+// Signed distance of p to the edges of the sole at `pose` (positive inside).
+double sole_margin(const FootPose& pose, const Eigen::Vector2d& p, double half_length,
+                   double half_width) {
+  const Eigen::Vector2d d = p - pose.position;
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double along = c * d.x() + s * d.y(), across = -s * d.x() + c * d.y();
+  return std::min(half_length - std::abs(along), half_width - std::abs(across));
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double position = q * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(position);
+  const double frac = position - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - frac) + v[i + 1] * frac : v[i];
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> two_step_mean_velocity(const WalkResult& result, double step_period) {
+  std::vector<Eigen::Vector2d> mean(result.samples.size(), Eigen::Vector2d::Constant(std::nan("")));
+  if (result.samples.size() < 2) return mean;
+  const double T = result.samples[1].t - result.samples[0].t;
+  const long lag = std::lround(2 * step_period / T);
+  for (std::size_t i = static_cast<std::size_t>(lag); i < result.samples.size(); ++i) {
+    const auto& now = result.samples[i].com;
+    const auto& then = result.samples[i - static_cast<std::size_t>(lag)].com;
+    mean[i] = Eigen::Vector2d(now(0) - then(0), now(3) - then(3)) / (2 * step_period);
+  }
+  return mean;
+}
+
+WalkResult simulate_walk(const Scenario& scenario, const std::function<void(double t)>& progress) {
+  validate(scenario);
+  const double T = scenario.horizon.sample_time;
+  if (std::abs(scenario.gait.double_support - T) > 1e-9)
+    throw ScenarioError("gait.double_support: must equal horizon.sample_time (" +
+                        std::to_string(T) +
+                        " s), so that no sample falls inside a double support (§2.5.1)");
+  const int P = whole_samples(scenario.gait.single_support + scenario.gait.double_support, T,
+                              "gait.single_support + gait.double_support");
+  const int delay = whole_samples(scenario.gait.start_delay, T, "gait.start_delay");
+  const int samples = whole_samples(scenario.duration, T, "duration");
+  const double step_period = P * T;
+  const Robot& robot = scenario.robot;
+
+  WalkingMpc mpc(scenario);
+  GaitSchedule gait(P, scenario.gait.first_step_right ? Support::Left : Support::Right, delay);
+  MpcMeasurement in;
+  in.left.position = {0.0, 0.5 * robot.feet_distance};
+  in.right.position = {0.0, -0.5 * robot.feet_distance};
+  SwingFootTrajectory swing;
+  std::vector<Push> pushes = scenario.pushes;
+
+  WalkResult result;
+  result.samples.reserve(static_cast<std::size_t>(samples));
+  result.footprints = {in.left, in.right};
+  double next_progress = 1.0;
+  for (int i = 0; i < samples; ++i) {
+    const double t = i * T;
+    const ReferenceSegment& ref = scenario.reference_at(t);
+    in.velocity_reference << ref.vx, ref.vy;  // trunk frame = world frame without turning
+    const Support support = gait.current_support();
+    const bool walking = support != Support::Double;
+    const Support air = walking ? other(support) : Support::Double;
+    FootPose& air_pose = air == Support::Left ? in.left : in.right;
+    const int j = gait.sample_in_support();
+    in.foot_in_air =
+        walking && j > 0 ? Eigen::Vector2d(swing.at(t).position.head<2>()) : air_pose.position;
+
+    const MpcSolution& sol = mpc.step(gait, in);
+
+    WalkSample s;
+    s.t = t;
+    s.support = support;
+    s.com = in.com;
+    s.com_height = robot.com_height;
+    s.cop << in.com(0) - robot.com_height / robot.gravity * in.com(2),
+        in.com(3) - robot.com_height / robot.gravity * in.com(5);
+    s.left = on_ground(in.left);
+    s.right = on_ground(in.right);
+    s.reference << ref.vx, ref.vy, ref.wz;
+    s.qp_iterations = sol.qp_iterations;
+    s.qp_variables = sol.qp_variables;
+    s.qp_constraints = sol.qp_constraints;
+    s.solve_us = sol.build_us + sol.solve_us;
+    s.qp_us = sol.solve_us;
+    s.infeasible = sol.infeasible;
+
+    // The foot in the air: towards the planned landing, or aligned with the support to stop.
+    if (walking && j < P - 1) {
+      const FootPose& stance = support == Support::Left ? in.left : in.right;
+      Eigen::Vector2d target = sol.landing;
+      if (gait.last_support()) {
+        const double side = support == Support::Right ? 1.0 : -1.0;
+        const double c = std::cos(stance.yaw), sn = std::sin(stance.yaw);
+        target = stance.position + side * robot.feet_distance * Eigen::Vector2d(-sn, c);
+      }
+      s.planned_landing = target;
+      const double touchdown = t + (P - 1 - j) * T;
+      if (j == 0)
+        swing.start(on_ground(air_pose), t, target, stance.yaw, touchdown);
+      else
+        swing.replan(t, target, stance.yaw, touchdown);
+      (air == Support::Left ? s.left : s.right) = swing.at(t);
+    }
+    result.samples.push_back(s);
+
+    // The plant over [t, t + T]: exact under constant jerk, pushes at their instants.
+    double now = t;
+    for (const Push& push : pushes)
+      if (push.time > t && push.time <= t + T) {
+        advance_axis(in.com.data(), sol.jerk(0), push.time - now);
+        advance_axis(in.com.data() + 3, sol.jerk(1), push.time - now);
+        in.com(1) += push.dvx;
+        in.com(4) += push.dvy;
+        now = push.time;
+      }
+    advance_axis(in.com.data(), sol.jerk(0), t + T - now);
+    advance_axis(in.com.data() + 3, sol.jerk(1), t + T - now);
+
+    const ReferenceSegment& next_ref = scenario.reference_at(t + T);
+    gait.advance(next_ref.vx == 0.0 && next_ref.vy == 0.0);
+    if (gait.current_support() != Support::Double && gait.sample_in_support() == P - 1) {
+      // Touchdown of the foot in the air at t + T.
+      FootPose& landed = other(gait.current_support()) == Support::Left ? in.left : in.right;
+      landed.position = swing.landing();
+      landed.yaw = swing.landing_yaw();
+      result.footprints.push_back(landed);
+      ++result.metrics.steps;
+    }
+    if (progress && t + T >= next_progress) {
+      progress(t + T);
+      next_progress += 1.0;
+    }
+  }
+
+  // Metrics.
+  WalkMetrics& m = result.metrics;
+  m.min_cop_margin = m.min_cop_margin_double_support = std::numeric_limits<double>::infinity();
+  std::vector<double> times;
+  double iterations = 0.0;
+  for (const WalkSample& s : result.samples) {
+    const double hl = 0.5 * robot.sole_length, hw = 0.5 * robot.sole_width;
+    if (s.support == Support::Double) {
+      const FootPose middle{0.5 * (s.left.position.head<2>() + s.right.position.head<2>()),
+                            0.5 * (s.left.yaw + s.right.yaw)};
+      m.min_cop_margin_double_support =
+          std::min(m.min_cop_margin_double_support,
+                   sole_margin(middle, s.cop, hl, hw + 0.5 * robot.feet_distance));
+    } else {
+      const FootState& foot = s.support == Support::Left ? s.left : s.right;
+      m.min_cop_margin = std::min(m.min_cop_margin,
+                                  sole_margin({foot.position.head<2>(), foot.yaw}, s.cop, hl, hw));
+    }
+    times.push_back(s.solve_us);
+    iterations += s.qp_iterations;
+    m.qp_iterations_max = std::max(m.qp_iterations_max, s.qp_iterations);
+    m.infeasible_samples += s.infeasible ? 1 : 0;
+  }
+  m.solve_us_median = percentile(times, 0.5);
+  m.solve_us_p95 = percentile(times, 0.95);
+  m.solve_us_max = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
+  m.qp_iterations_mean =
+      result.samples.empty() ? 0.0 : iterations / static_cast<double>(result.samples.size());
+
+  const std::vector<Eigen::Vector2d> mean = two_step_mean_velocity(result, step_period);
+  for (std::size_t r = 0; r < scenario.references.size(); ++r) {
+    SegmentMetrics seg;
+    seg.start = scenario.references[r].start;
+    seg.end =
+        r + 1 < scenario.references.size() ? scenario.references[r + 1].start : scenario.duration;
+    seg.reference << scenario.references[r].vx, scenario.references[r].vy;
+    for (std::size_t i = 0; i < result.samples.size(); ++i) {
+      const double t = result.samples[i].t;
+      if (t >= seg.start + 2 * step_period && t < seg.end && std::isfinite(mean[i].x())) {
+        seg.mean_velocity += mean[i];
+        ++seg.samples;
+      }
+    }
+    if (seg.samples > 0) seg.mean_velocity /= seg.samples;
+    seg.error = seg.samples > 0 ? (seg.mean_velocity - seg.reference).norm() : std::nan("");
+    m.segments.push_back(seg);
+  }
+  return result;
+}
+
+}  // namespace stride::walking

@@ -1,0 +1,71 @@
+#pragma once
+// A scenario in closed loop (issue 5): the walking MPC (walking_mpc.hpp) drives the exact
+// jerk-controlled LIPM — the plant integrates the applied jerk exactly over each sample, pushes
+// change the CoM velocity instantaneously at their times — while the gait schedule moves the
+// supports and the foot in the air follows the quintics of (3.39)–(3.48) towards the landing
+// the MPC plans. One sample per control period is recorded, with the metrics of the thesis'
+// claims (CoP margin, mean velocity per reference segment, solve times).
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "walking/gait_schedule.hpp"
+#include "walking/scenario.hpp"
+#include "walking/swing_foot.hpp"
+#include "walking/walking_mpc.hpp"
+
+namespace stride::walking {
+
+struct WalkSample {
+  double t = 0.0;
+  Support support = Support::Double;
+  Eigen::Matrix<double, 6, 1> com = Eigen::Matrix<double, 6, 1>::Zero();  // (c, ċ, c̈) per axis
+  double com_height = 0.0;                                                // the constant c^z
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();                          // z = c − (h/g) c̈
+  FootState left, right;  // the foot in the air on its swing trajectory
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero();  // (vx, vy, wz) in force
+  Eigen::Vector2d planned_landing = Eigen::Vector2d::Constant(std::nan(""));
+  int qp_iterations = 0, qp_variables = 0, qp_constraints = 0;
+  double solve_us = 0.0;  // the whole controller step: QP assembly and solve
+  double qp_us = 0.0;     // the QP solve alone
+  bool infeasible = false;
+};
+
+struct SegmentMetrics {
+  double start = 0.0, end = 0.0;  // [s]
+  Eigen::Vector2d reference = Eigen::Vector2d::Zero();
+  Eigen::Vector2d mean_velocity = Eigen::Vector2d::Zero();  // of the two-step mean velocity (2.29)
+  double error = 0.0;  // ‖mean_velocity − reference‖ [m/s]
+  int samples = 0;     // after the first two steps of the segment
+};
+
+struct WalkMetrics {
+  double min_cop_margin = 0.0;  // smallest signed distance of the CoP to the unshrunk sole edges
+                                // over the single-support samples [m] (< 0: outside)
+  double min_cop_margin_double_support = 0.0;  // the same in standing double support
+  std::vector<SegmentMetrics> segments;
+  double solve_us_median = 0.0, solve_us_p95 = 0.0, solve_us_max = 0.0;
+  double qp_iterations_mean = 0.0;
+  int qp_iterations_max = 0;
+  int infeasible_samples = 0;
+  int steps = 0;  // touchdowns
+};
+
+struct WalkResult {
+  std::vector<WalkSample> samples;
+  std::vector<FootPose> footprints;  // every landing, in order (the initial stance first)
+  WalkMetrics metrics;
+};
+
+/// Runs the scenario; `progress(t)` (if set) is called about once per simulated second.
+WalkResult simulate_walk(const Scenario& scenario,
+                         const std::function<void(double t)>& progress = {});
+
+/// The two-step mean velocity (c(t) − c(t − 2τ)) / (2τ) at each sample, τ the step period;
+/// NaN for the first 2τ.
+std::vector<Eigen::Vector2d> two_step_mean_velocity(const WalkResult& result, double step_period);
+
+}  // namespace stride::walking

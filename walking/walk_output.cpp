@@ -1,0 +1,107 @@
+#include "walking/walk_output.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace stride::walking {
+
+namespace {
+
+std::ofstream open(const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out.precision(9);
+  return out;
+}
+
+void write_trajectory(const std::filesystem::path& path, const WalkResult& result) {
+  std::ofstream out = open(path);
+  out << "t,support,com_x,com_y,com_z,com_vx,com_vy,com_ax,com_ay,cop_x,cop_y,"
+         "foot_l_x,foot_l_y,foot_l_z,foot_l_yaw,foot_r_x,foot_r_y,foot_r_z,foot_r_yaw,"
+         "ref_vx,ref_vy,ref_wz,landing_x,landing_y,qp_iterations,qp_variables,qp_constraints,"
+         "qp_us,solve_us,infeasible\n";
+  for (const WalkSample& s : result.samples) {
+    out << s.t << ',' << to_string(s.support) << ',' << s.com(0) << ',' << s.com(3) << ','
+        << s.com_height << ',' << s.com(1) << ',' << s.com(4) << ',' << s.com(2) << ',' << s.com(5)
+        << ',' << s.cop(0) << ',' << s.cop(1);
+    for (const FootState* f : {&s.left, &s.right})
+      out << ',' << f->position(0) << ',' << f->position(1) << ',' << f->position(2) << ','
+          << f->yaw;
+    out << ',' << s.reference(0) << ',' << s.reference(1) << ',' << s.reference(2) << ','
+        << s.planned_landing(0) << ',' << s.planned_landing(1) << ',' << s.qp_iterations << ','
+        << s.qp_variables << ',' << s.qp_constraints << ',' << s.qp_us << ',' << s.solve_us << ','
+        << (s.infeasible ? 1 : 0) << '\n';
+  }
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+// JSON has no NaN: a metric that does not exist (a segment shorter than two steps) is null.
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+void write_summary(const std::filesystem::path& path, const Scenario& scenario,
+                   const WalkResult& result) {
+  const WalkMetrics& m = result.metrics;
+  const Robot& r = scenario.robot;
+  nlohmann::json polygon = nlohmann::json::array();
+  for (const Eigen::Vector2d& v : r.foot_polygon) polygon.push_back({v.x(), v.y()});
+  nlohmann::json segments = nlohmann::json::array();
+  for (const SegmentMetrics& s : m.segments)
+    segments.push_back({{"start", s.start},
+                        {"end", s.end},
+                        {"ref_vx", s.reference.x()},
+                        {"ref_vy", s.reference.y()},
+                        {"mean_vx", number(s.mean_velocity.x())},
+                        {"mean_vy", number(s.mean_velocity.y())},
+                        {"error", number(s.error)},
+                        {"samples", s.samples}});
+  nlohmann::json footprints = nlohmann::json::array();
+  for (const FootPose& f : result.footprints)
+    footprints.push_back({f.position.x(), f.position.y(), f.yaw});
+  const nlohmann::json summary = {
+      {"scenario", scenario.name},
+      {"source", scenario.source.string()},
+      {"robot",
+       {{"com_height", r.com_height},
+        {"sole_length", r.sole_length},
+        {"sole_width", r.sole_width},
+        {"cop_margin", r.cop_margin},
+        {"feet_distance", r.feet_distance},
+        {"foot_polygon", polygon},
+        {"max_foot_speed", r.max_foot_speed}}},
+      {"sample_time", scenario.horizon.sample_time},
+      {"horizon_samples", scenario.horizon.samples},
+      {"step_period", scenario.gait.single_support + scenario.gait.double_support},
+      {"duration", scenario.duration},
+      {"samples", result.samples.size()},
+      {"steps", m.steps},
+      {"min_cop_margin_m", number(m.min_cop_margin)},
+      {"min_cop_margin_double_support_m", number(m.min_cop_margin_double_support)},
+      {"mean_velocity_error_mps", segments},
+      {"solve_us",
+       {{"median", m.solve_us_median}, {"p95", m.solve_us_p95}, {"max", m.solve_us_max}}},
+      {"qp_iterations", {{"mean", m.qp_iterations_mean}, {"max", m.qp_iterations_max}}},
+      {"infeasible_samples", m.infeasible_samples},
+      {"footprints", footprints},
+      {"warnings", scenario.warnings}};
+  std::ofstream out = open(path);
+  out << summary.dump(2) << '\n';
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+}  // namespace
+
+void write_walk_outputs(const std::filesystem::path& dir, const Scenario& scenario,
+                        const WalkResult& result) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+  write_trajectory(dir / "trajectory.csv", result);
+  write_summary(dir / "summary.json", scenario, result);
+}
+
+}  // namespace stride::walking

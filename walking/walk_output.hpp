@@ -1,0 +1,17 @@
+#pragma once
+// The files of a walking run (`stride run`): DIR/trajectory.csv (one row per control sample)
+// and DIR/summary.json (the robot's dimensions and the metrics of closed_loop.hpp). Columns
+// and keys are documented in scenarios/README.md.
+#include <filesystem>
+
+#include "walking/closed_loop.hpp"
+#include "walking/scenario.hpp"
+
+namespace stride::walking {
+
+/// Writes DIR/trajectory.csv and DIR/summary.json (DIR created if missing); throws
+/// std::runtime_error naming the path on failure.
+void write_walk_outputs(const std::filesystem::path& dir, const Scenario& scenario,
+                        const WalkResult& result);
+
+}  // namespace stride::walking

@@ -1,0 +1,240 @@
+#include "walking/walking_mpc.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "integrators/exact_lti.hpp"
+
+namespace stride::walking {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double microseconds(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::micro>(to - from).count();
+}
+
+models::LipmWalking model_of(const Scenario& s) {
+  models::LipmWalking m;
+  m.com_height = s.robot.com_height;
+  m.gravity = s.robot.gravity;
+  m.sample_time = s.horizon.sample_time;
+  m.velocity_weight = s.weights.velocity;
+  m.jerk_weight = s.weights.jerk;
+  m.cop_weight = s.controller.cop_mode == CopMode::FootCentres ? s.controller.baseline_cop_weight
+                                                               : s.weights.cop_centring;
+  m.set_polygon(s.robot.foot_polygon);
+  return m;
+}
+
+Eigen::Vector2d rotate(double yaw, const Eigen::Vector2d& v) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+}  // namespace
+
+WalkingMpc::WalkingMpc(const Scenario& scenario)
+    : scenario_(scenario),
+      model_(model_of(scenario)),
+      N_(scenario.horizon.samples),
+      qp_(scenario.horizon.samples, models::LipmWalking::nx, models::LipmWalking::nu,
+          models::LipmWalking::nh),
+      condenser_(scenario.horizon.samples, models::LipmWalking::nx, models::LipmWalking::nu,
+                 models::LipmWalking::nh) {
+  if (scenario.weights.mean_velocity != 0.0)
+    throw ScenarioError(
+        "weights.mean_velocity: the two-step mean-velocity term (2.29) is not implemented yet; "
+        "set it to 0");
+  constexpr int nx = models::LipmWalking::nx, nu = models::LipmWalking::nu,
+                np = models::LipmWalking::np, nh = models::LipmWalking::nh;
+  ocp::Problem<models::LipmWalking> problem(model_, N_, scenario.horizon.sample_time);
+  // Interpreted stage functions: the model's constants (polygon, h, T) differ per scenario,
+  // and the linear functions are cheap to interpret.
+  transcription_ = ocp::make_multiple_shooting(
+      problem, std::shared_ptr<integrators::Integrator>(integrators::make_exact_lti(model_)),
+      codegen::Backend::Interpreter);
+  preview_.resize(static_cast<std::size_t>(N_));
+  w_ = Eigen::VectorXd::Zero(transcription_->n_variables());
+  plan_ = previous_plan_ = w_;
+  x0_.setZero(nx);
+  parameters_.setZero(np);
+  u_lower_.setZero(nu);
+  u_upper_.setZero(nu);
+  h_lower_.setZero(nh);
+  h_upper_.setZero(nh);
+}
+
+WalkingMpc::SizedSolver& WalkingMpc::solver_for(int n, int m) {
+  for (SizedSolver& s : solvers_)
+    if (s.n == n && s.m == m) return s;
+  solvers::qp::QpSettings settings;
+  settings.max_iterations = scenario_.controller.max_qp_iterations;
+  SizedSolver s{n, m, std::make_unique<solvers::qp::DenseQpSolver>(n, m, settings), nullptr};
+  if (scenario_.controller.soft_constraint_penalty > 0) {
+    solvers::qp::SoftConstraintSettings soft;
+    soft.penalty = scenario_.controller.soft_constraint_penalty;
+    soft.qp = settings;
+    s.soft = std::make_unique<solvers::qp::SoftConstraintQpSolver>(n, m, soft);
+  }
+  solvers_.push_back(std::move(s));
+  return solvers_.back();
+}
+
+void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& in) {
+  const Robot& robot = scenario_.robot;
+  const bool reference_is_zero = in.velocity_reference.squaredNorm() == 0.0;
+  gait.preview(reference_is_zero, preview_);
+
+  const FootPose middle{0.5 * (in.left.position + in.right.position),
+                        0.5 * (in.left.yaw + in.right.yaw)};
+  const auto pose = [&](Support s) -> const FootPose& {
+    return s == Support::Left ? in.left : s == Support::Right ? in.right : middle;
+  };
+  const Support current = gait.current_support();
+  const Eigen::Vector2d f0 = pose(current).position;
+  x0_ << in.com, f0;
+
+  // CoP rectangles (2.57): one sole shrunk by the margin; standing, both aligned soles.
+  const double half_x = 0.5 * robot.sole_length - robot.cop_margin;
+  const double half_y = 0.5 * robot.sole_width - robot.cop_margin;
+  const double half_y_double = 0.5 * (robot.feet_distance + robot.sole_width) - robot.cop_margin;
+  const double T = scenario_.horizon.sample_time;
+
+  Support support = current;  // the support of sample k
+  for (int k = 0; k < N_; ++k) {
+    const PreviewStage& s = preview_[static_cast<std::size_t>(k)];
+    const double yaw = pose(support).yaw, next_yaw = pose(s.next_support).yaw;
+    parameters_ << in.velocity_reference, std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw),
+        std::sin(yaw);
+    transcription_->set_parameters(k, parameters_);
+
+    u_lower_.head<2>().setConstant(-kInf);  // jerks
+    u_upper_.head<2>().setConstant(kInf);
+    Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+    bool free_step = false;
+    switch (s.transition) {
+      case Transition::None:
+        break;
+      case Transition::StartWalking:
+        shift = pose(s.next_support).position - middle.position;
+        break;
+      case Transition::Landed:
+        shift = pose(s.next_support).position - f0;
+        break;
+      case Transition::StopWalking:  // the other foot lands aligned, the CoP may use both soles
+        shift = rotate(yaw,
+                       {0.0, 0.5 * (support == Support::Right ? 1.0 : -1.0) * robot.feet_distance});
+        break;
+      case Transition::Landing:
+        free_step = true;
+        break;
+    }
+    if (free_step) {
+      u_lower_.tail<2>().setConstant(-kInf);
+      u_upper_.tail<2>().setConstant(kInf);
+      if (s.foot_in_air) {  // (2.25) as a box: the foot in the air flies at most v_max
+        const Eigen::Vector2d centre = in.foot_in_air - f0;
+        const double radius = k * T * robot.max_foot_speed;
+        u_lower_.tail<2>() = centre.array() - radius;
+        u_upper_.tail<2>() = centre.array() + radius;
+      }
+    } else {
+      u_lower_.tail<2>() = shift;
+      u_upper_.tail<2>() = shift;
+    }
+    transcription_->set_control_bounds(k, u_lower_, u_upper_);
+
+    const double hy = s.next_support == Support::Double ? half_y_double : half_y;
+    h_lower_.head<2>() << -half_x, -hy;
+    h_upper_.head<2>() << half_x, hy;
+    h_lower_.tail(2 * models::LipmWalking::max_polygon_edges).setConstant(-kInf);
+    h_upper_.tail(2 * models::LipmWalking::max_polygon_edges).setConstant(kInf);
+    if (free_step) {  // the foot-placement polygon of the landing foot (2.62)
+      const int first = models::LipmWalking::placement_row(s.next_support == Support::Right);
+      for (int j = 0; j < model_.polygon_edges; ++j)
+        h_upper_(first + j) = model_.polygon_offsets[static_cast<std::size_t>(j)];
+    }
+    transcription_->set_constraint_bounds(k, h_lower_, h_upper_);
+    support = s.next_support;
+  }
+  transcription_->set_parameters(N_, parameters_);
+  transcription_->set_initial_state(x0_);
+}
+
+const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasurement& measurement) {
+  namespace qp = solvers::qp;
+  const Clock::time_point start = Clock::now();
+  MpcSolution& out = solution_;
+  out.infeasible = out.used_previous_plan = false;
+
+  set_stage_data(gait, measurement);
+  // The model is linear: its QP at w = 0 is the OCP itself, and one solve is exact.
+  transcription_->linearize(w_, ocp::HessianKind::GaussNewton, nullptr, qp_);
+  condenser_.condense(qp_);
+  condenser_.embed(x0_);
+  const qp::QpProblem& problem = condenser_.qp();
+  const int n = problem.n(), m = problem.m();
+  SizedSolver& solver = solver_for(n, m);
+  out.qp_variables = n;
+  out.qp_constraints = m;
+  const Clock::time_point built = Clock::now();
+
+  const qp::WorkingSet* warm = nullptr;
+  if (have_working_set_ && scenario_.controller.warm_start) {
+    condenser_.shift_working_set(working_set_, shifted_set_);
+    warm = &shifted_set_;
+  }
+  const qp::QpResult* result = &solver.hard->solve(problem, warm);
+  out.status = result->status;
+  out.qp_iterations = result->iterations;
+  if (result->status != qp::QpStatus::Solved) {
+    out.infeasible = true;
+    result = nullptr;
+    if (solver.soft) {
+      const qp::SoftQpResult& soft =
+          solver.soft->solve(problem, static_cast<const qp::WorkingSet*>(nullptr));
+      out.qp_iterations += soft.iterations;
+      out.status = soft.status;
+      if (soft.status == qp::QpStatus::Solved) {
+        soft_view_.x = soft.x;
+        soft_view_.working_set = soft.working_set.active;
+        result = &soft_view_;
+      }
+    }
+  }
+  out.solve_us = microseconds(built, Clock::now());
+  out.build_us = microseconds(start, built);
+
+  constexpr int nx = models::LipmWalking::nx;
+  if (result) {
+    working_set_ = result->working_set;
+    have_working_set_ = true;
+    condenser_.expand_primal(*result, plan_);
+    previous_plan_ = plan_;
+    previous_plan_age_ = 0;
+  } else {  // keep walking on the previous plan, shifted (issue 5: survive, count, report)
+    have_working_set_ = false;
+    out.used_previous_plan = true;
+    ++previous_plan_age_;
+    plan_ = previous_plan_;
+  }
+  const int age = result ? 0 : std::min(previous_plan_age_, N_ - 1);
+  out.jerk = plan_.segment(transcription_->u_offset(age), 2);
+  out.has_landing = false;
+  for (int k = 0; k < N_; ++k) {
+    const Transition t = preview_[static_cast<std::size_t>(k)].transition;
+    if (t == Transition::Landing || t == Transition::Landed) {
+      out.has_landing = true;
+      out.landing_foot = preview_[static_cast<std::size_t>(k)].next_support;
+      const int stage = std::min(k + 1 + age, N_);
+      out.landing = plan_.segment(transcription_->x_offset(stage) + nx - 2, 2);
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace stride::walking

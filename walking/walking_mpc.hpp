@@ -1,0 +1,93 @@
+#pragma once
+// The velocity-reference walking MPC of chapter 2 (§2.2–2.5, appendix A) as a linear special
+// case of the generic OCP path: models/lipm_walking.hpp transcribed by multiple shooting with
+// the exact LTI discretisation, linearised once per sample (exact: the model is linear),
+// condensed with the step displacements that the gait schedule fixes eliminated — what remains
+// is the QP (2.52)–(2.63) — and solved by stride's dense QP solver, warm-started from the
+// previous sample's working set shifted by one sample (§2.5.2).
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "models/lipm_walking.hpp"
+#include "ocp/multiple_shooting.hpp"
+#include "ocp/ocp_qp.hpp"
+#include "solvers/condensing/condenser.hpp"
+#include "solvers/qp/dense_qp.hpp"
+#include "solvers/qp/soft_constraints.hpp"
+#include "walking/gait_schedule.hpp"
+#include "walking/scenario.hpp"
+
+namespace stride::walking {
+
+struct FootPose {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double yaw = 0.0;
+};
+
+/// What the controller measures at a sample.
+struct MpcMeasurement {
+  Eigen::Matrix<double, 6, 1> com = Eigen::Matrix<double, 6, 1>::Zero();  // (c, ċ, c̈) per axis
+  FootPose left, right;  // on the ground; the foot in the air: where it lifted off
+  Eigen::Vector2d foot_in_air = Eigen::Vector2d::Zero();         // its position now, for (2.25)
+  Eigen::Vector2d velocity_reference = Eigen::Vector2d::Zero();  // world frame [m/s]
+};
+
+struct MpcSolution {
+  Eigen::Vector2d jerk = Eigen::Vector2d::Zero();     // applied over the next sample
+  bool has_landing = false;                           // the gait previews a landing of a swing foot
+  Support landing_foot = Support::Double;             // which foot lands there
+  Eigen::Vector2d landing = Eigen::Vector2d::Zero();  // its planned landing position
+  bool infeasible = false;          // the hard QP was infeasible (softened or previous plan used)
+  bool used_previous_plan = false;  // the softened QP failed too: the shifted previous plan
+  solvers::qp::QpStatus status = solvers::qp::QpStatus::Solved;
+  int qp_iterations = 0;
+  int qp_variables = 0, qp_constraints = 0;
+  double build_us = 0.0, solve_us = 0.0;  // QP assembly (linearise + condense) and solve
+};
+
+class WalkingMpc {
+ public:
+  explicit WalkingMpc(const Scenario& scenario);
+
+  /// One sample: the QP for the gait's preview and the measurement, solved.
+  const MpcSolution& step(const GaitSchedule& gait, const MpcMeasurement& measurement);
+
+  const models::LipmWalking& model() const { return model_; }
+  int horizon() const { return N_; }
+  /// The last QP (after step): the condensed problem and its structured source, for tests.
+  const solvers::Condenser& condenser() const { return condenser_; }
+  const ocp::OcpQp& structured_qp() const { return qp_; }
+  const std::vector<PreviewStage>& preview() const { return preview_; }
+  /// The planned trajectory of the last solve, multiple-shooting layout [N(nx+nu)+nx].
+  const Eigen::VectorXd& plan() const { return plan_; }
+
+ private:
+  struct SizedSolver {
+    int n, m;
+    std::unique_ptr<solvers::qp::DenseQpSolver> hard;
+    std::unique_ptr<solvers::qp::SoftConstraintQpSolver> soft;
+  };
+  SizedSolver& solver_for(int n, int m);
+  void set_stage_data(const GaitSchedule& gait, const MpcMeasurement& measurement);
+
+  Scenario scenario_;
+  models::LipmWalking model_;
+  int N_;
+  std::unique_ptr<ocp::MultipleShooting> transcription_;
+  ocp::OcpQp qp_;
+  solvers::Condenser condenser_;
+  std::vector<SizedSolver> solvers_;
+  std::vector<PreviewStage> preview_;
+  solvers::qp::WorkingSet working_set_, shifted_set_;
+  bool have_working_set_ = false;
+  solvers::qp::QpResult soft_view_;
+  Eigen::VectorXd w_, x0_, plan_, previous_plan_;
+  Eigen::VectorXd parameters_, u_lower_, u_upper_, h_lower_, h_upper_;
+  int previous_plan_age_ = 0;
+  MpcSolution solution_;
+};
+
+}  // namespace stride::walking

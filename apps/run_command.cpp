@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "walking/closed_loop.hpp"
+#include "walking/push_envelope.hpp"
 #include "walking/scenario.hpp"
 #include "walking/walk_output.hpp"
 
@@ -34,6 +35,20 @@ int run_walk(const RunCommand& command) {
   for (const std::string& w : scenario.warnings) std::cerr << "stride run: warning: " << w << '\n';
   const std::string dir = command.out.empty() ? "results/" + scenario.name : command.out;
 
+  walking::PushEnvelope envelope;
+  if (command.push_envelope) {
+    try {
+      envelope = walking::find_push_envelope(scenario);
+    } catch (const walking::ScenarioError& e) {
+      std::cerr << "stride run: " << command.scenario << ": " << e.what() << '\n';
+      return 2;
+    }
+    std::cout << "stride run: " << scenario.name << ": push envelope " << envelope.survived
+              << " m/s survived, " << envelope.failed << " m/s failed (" << envelope.runs
+              << " runs); running " << envelope.survived << " m/s\n";
+    scenario.pushes[0].dvx = envelope.survived * envelope.direction.x();
+    scenario.pushes[0].dvy = envelope.survived * envelope.direction.y();
+  }
   walking::WalkResult result;
   // A progress line once the run has taken more than a second.
   const auto start = std::chrono::steady_clock::now();
@@ -50,7 +65,7 @@ int run_walk(const RunCommand& command) {
     std::cerr << "\nstride run: " << command.scenario << ": " << e.what() << '\n';
     return 2;
   }
-  walking::write_walk_outputs(dir, scenario, result);
+  walking::write_walk_outputs(dir, scenario, result, command.push_envelope ? &envelope : nullptr);
   const walking::WalkMetrics& m = result.metrics;
   std::cout << "stride run: " << scenario.name << ": " << result.samples.size() << " samples, "
             << m.steps << " steps, min CoP margin " << m.min_cop_margin * 1e3
@@ -62,6 +77,12 @@ int run_walk(const RunCommand& command) {
                 << s.reference.y() << ") m/s: two-step mean velocity (" << s.mean_velocity.x()
                 << ", " << s.mean_velocity.y() << "), error " << s.error << " m/s\n";
   std::cout << "  wrote " << dir << "/trajectory.csv, " << dir << "/summary.json\n";
+  int status = 0;
+  if (m.fell) {
+    std::cerr << "stride run: " << scenario.name << ": the robot fell at t = " << m.fall_time
+              << " s (the CoM left its support by more than its height; the run stopped there)\n";
+    status = 1;
+  }
   if (command.plots) {
     if (plot(dir) != 0) {
       std::cerr << "stride run: plotting failed (tools/plot_walk.py; needs python3-matplotlib at "
@@ -70,7 +91,7 @@ int run_walk(const RunCommand& command) {
     }
     std::cout << "  wrote " << dir << "/top_view.png, " << dir << "/velocity.png\n";
   }
-  return 0;
+  return status;
 }
 
 }  // namespace stride::apps

@@ -4,7 +4,7 @@
 //   stride codegen --all --out DIR
 //   stride qp solve FILE... [--warm-sequence] [--out DIR]
 //   stride solve --list | PROBLEM [--solver ipopt|sqp|rti] [--integrator erk|cvodes] [...]
-//   stride run SCENARIO.yaml [--out DIR] [--no-plots]
+//   stride run SCENARIO.yaml [--out DIR] [--no-plots] [--push-envelope]
 #include <CLI/CLI.hpp>
 
 #include <iomanip>
@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
   run->add_option("--out", rc.out, "output folder (default results/<scenario name>)");
   bool no_plots = false;
   run->add_flag("--no-plots", no_plots, "skip top_view.png and velocity.png");
+  run->add_flag("--push-envelope", rc.push_envelope,
+                "find the largest first push survived (bisection), then run with it");
 
   try {
     app.parse(argc, argv);

@@ -41,7 +41,7 @@ weights:                         # objective (2.47)
 
 controller:
   cop_mode: free
-  baseline_cop_weight: 100.0
+  baseline_cop_weight: 1000.0
   warm_start: true
   soft_constraint_penalty: 1.0e4
   max_qp_iterations: 1000

@@ -108,3 +108,11 @@ add_test(NAME cli.run_bad_scenario
 add_test(NAME cli.run_missing_scenario
   COMMAND ${expect} 2 "no_such.yaml.*cannot read"
           $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/no_such.yaml --no-plots)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/big_push.yaml "duration: 6\nreferences: [{start: 0}, {start: 0.8, vx: 0.3}]\npushes: [{time: 2.4, dvy: 1.0}]\n")
+add_test(NAME cli.run_fall
+  COMMAND ${expect} 1 "the robot fell at t = "
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/big_push.yaml --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/run-fall)
+add_test(NAME cli.run_push_envelope
+  COMMAND ${expect} 0 "push envelope 0\\.2[0-9]* m/s survived"
+          $<TARGET_FILE:stride> run ${scenarios}/herdt2010.yaml --push-envelope --no-plots
+          --out ${CMAKE_CURRENT_BINARY_DIR}/run-envelope)

@@ -1,45 +1,142 @@
-// The linear walking MPC of chapter 2 in closed loop (issue 5).
+// The thesis' claims about the velocity-reference walking MPC of chapter 2 (issue 5), measured
+// in closed loop on the exact LIPM.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
+#include <string>
 
 #include "walking/closed_loop.hpp"
-#include "walking/gait_schedule.hpp"
+#include "walking/push_envelope.hpp"
 
 namespace stride::walking {
 namespace {
 
-// The §2.3 scenario (scenarios/herdt2010.yaml), built in code.
-Scenario herdt2010() {
-  Scenario s;
-  s.name = "herdt2010";
-  s.duration = 20.0;
-  s.gait.first_step_right = true;
-  s.references = {{0.0, 0.0, 0.0, 0.0},
-                  {0.8, 0.3, 0.0, 0.0},
-                  {6.0, 0.0, -0.2, 0.0},
-                  {12.0, 0.3, 0.0, 0.0},
-                  {18.0, 0.0, 0.0, 0.0}};
-  s.pushes = {{2.4, 0.0, 0.2}};
-  return s;
+Scenario shipped(const std::string& name) {
+  return load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
 }
 
-TEST(Walking, Herdt2010ClosedLoop) {
-  const Scenario s = herdt2010();
+// Whether `foot` lies in the foot-placement polygon (2.62) of a foot placed relative to
+// `support` (mirrored for a left foot), to `tolerance`.
+bool in_polygon(const Robot& robot, const FootPose& support, const FootPose& foot, bool right_foot,
+                double tolerance) {
+  const Eigen::Vector2d d = foot.position - support.position;
+  const double c = std::cos(support.yaw), s = std::sin(support.yaw);
+  Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  if (!right_foot) local.y() = -local.y();
+  const auto& v = robot.foot_polygon;
+  for (std::size_t j = 0; j < v.size(); ++j) {
+    const Eigen::Vector2d a = v[j], b = v[(j + 1) % v.size()];
+    const double cross = (b - a).x() * (local - a).y() - (b - a).y() * (local - a).x();
+    if (cross < -tolerance * (b - a).norm()) return false;  // right of a counter-clockwise edge
+  }
+  return true;
+}
+
+TEST(Walking, Herdt2010KeepsTheCopInsideAndAbsorbsThePush) {
+  const Scenario s = shipped("herdt2010");
   const WalkResult r = simulate_walk(s);
   const WalkMetrics& m = r.metrics;
-  std::cout << "[ info     ] min CoP margin " << m.min_cop_margin << " m, DS "
-            << m.min_cop_margin_double_support << ", steps " << m.steps << ", infeasible "
-            << m.infeasible_samples << ", solve median " << m.solve_us_median << " us, p95 "
-            << m.solve_us_p95 << ", iterations mean " << m.qp_iterations_mean << " max "
-            << m.qp_iterations_max << "\n";
+  std::cout << "[ info     ] min CoP margin " << m.min_cop_margin << " m (standing "
+            << m.min_cop_margin_double_support << "), " << m.steps << " steps, infeasible "
+            << m.infeasible_samples << "\n";
   for (const SegmentMetrics& g : m.segments)
-    std::cout << "[ info     ] segment " << g.start << "-" << g.end << " ref "
-              << g.reference.transpose() << " mean " << g.mean_velocity.transpose() << " error "
-              << g.error << "\n";
+    std::cout << "[ info     ] reference from " << g.start << " s (" << g.reference.transpose()
+              << "): two-step mean velocity (" << g.mean_velocity.transpose() << ")\n";
+  // The CoP never leaves the soles shrunk by the margin (2.57): single and double support.
+  EXPECT_GE(m.min_cop_margin, s.robot.cop_margin - 1e-9);
+  EXPECT_GE(m.min_cop_margin_double_support, s.robot.cop_margin - 1e-9);
   EXPECT_EQ(m.infeasible_samples, 0);
-  EXPECT_GE(m.min_cop_margin, s.robot.cop_margin - 1e-6);
+  // Every landing in the polygon (2.62) relative to the support foot it steps from: the first
+  // one relative to the initial stance's other foot (footprints: left, right, landings…).
+  for (std::size_t i = 2; i < r.footprints.size(); ++i) {
+    const bool right = (i % 2 == 0) == s.gait.first_step_right;
+    const std::size_t support = i > 2 ? i - 1 : (s.gait.first_step_right ? 0 : 1);
+    EXPECT_TRUE(in_polygon(s.robot, r.footprints[support], r.footprints[i], right, 1e-9))
+        << "landing " << i - 1;
+  }
+  // The push at 2.4 s is absorbed: the two-step mean forward speed over the first walking
+  // segment (which contains it) and the later one within 5 % of 0.3 m/s; it stops aligned.
+  ASSERT_EQ(m.segments.size(), 5u);
+  EXPECT_NEAR(m.segments[1].mean_velocity.x(), 0.3, 0.05 * 0.3);
+  EXPECT_NEAR(m.segments[3].mean_velocity.x(), 0.3, 0.05 * 0.3);
+  EXPECT_LT(std::abs(m.segments[1].mean_velocity.y()), 0.01);
+  // Sideways beyond the polygon's 0.125 m/s: as fast as the feet allow in the right direction,
+  // never faster than the cap ("safety prevails", §2.3.1).
+  EXPECT_LT(m.segments[2].mean_velocity.y(), -0.05);
+  EXPECT_GE(m.segments[2].mean_velocity.y(), -0.125 - 1e-9);
+  const WalkSample& last = r.samples.back();
+  EXPECT_EQ(last.support, Support::Double);
+  EXPECT_NEAR(last.left.position.x(), last.right.position.x(), 1e-9);
+  EXPECT_NEAR(last.left.position.y() - last.right.position.y(), s.robot.feet_distance, 1e-9);
+  EXPECT_LT(std::abs(last.com(1)) + std::abs(last.com(4)), 0.01);
+}
+
+// Time from the reference step at 0.8 s until the CoM velocity first reaches 90 % of 0.3 m/s.
+double rise_time(CopMode mode) {
+  Scenario s;
+  s.duration = 6.0;
+  s.references = {{0.0, 0.0, 0.0, 0.0}, {0.8, 0.3, 0.0, 0.0}};
+  s.controller.cop_mode = mode;
+  const WalkResult r = simulate_walk(s);
+  EXPECT_EQ(r.metrics.infeasible_samples, 0);
+  for (const WalkSample& w : r.samples)
+    if (w.com(1) >= 0.9 * 0.3) return w.t - 0.8;
+  return INFINITY;
+}
+
+TEST(Walking, SpeedRisesAboutTwiceAsFastAsWithCopTracking) {
+  // §2.3.3: the CoP constraints instead of a CoP reference at the foot centres (the baseline,
+  // β = 1e3 ≫ the velocity weight) leave the CoP free to accelerate the CoM.
+  const double free = rise_time(CopMode::Free), baseline = rise_time(CopMode::FootCentres);
+  std::cout << "[ info     ] rise to 90 % of 0.3 m/s: " << free << " s free, " << baseline
+            << " s tracking the foot centres (" << baseline / free << "x)\n";
+  EXPECT_GE(baseline / free, 1.8);
+  EXPECT_LE(baseline / free, 3.0);
+}
+
+TEST(Walking, InstantaneousVelocityFallsShortSideways) {
+  // §2.3.2: with the instantaneous-velocity term (2.26) alone, one step out of two goes
+  // against the lateral reference (no leg crossing), and the mean lateral speed falls well
+  // short of a reference the polygon allows (the thesis: about 2/3).
+  Scenario s;
+  s.duration = 12.0;
+  s.references = {{0.0, 0.0, 0.0, 0.0}, {0.8, 0.0, -0.1, 0.0}};
+  const WalkResult r = simulate_walk(s);
+  const double mean = r.metrics.segments[1].mean_velocity.y();
+  std::cout << "[ info     ] lateral reference -0.1 m/s: two-step mean " << mean << " m/s ("
+            << mean / -0.1 << " of the reference)\n";
+  EXPECT_EQ(r.metrics.infeasible_samples, 0);
+  EXPECT_LT(mean, -0.005);          // the right direction
+  EXPECT_GT(mean, -0.1 * 2.0 / 3);  // well short
+}
+
+TEST(Walking, PushEnvelopeOfHerdt2010) {
+  // The largest lateral push at 2.4 s the controller survives: above it, the no-crossing polygon
+  // cannot place the right foot where the CoM goes and the robot falls (no constraint of the QP
+  // prevents that, §2.6), which the closed loop detects and reports.
+  const Scenario s = shipped("herdt2010");
+  const PushEnvelope e = find_push_envelope(s, 0, 0.005);
+  std::cout << "[ info     ] push envelope at 2.4 s: " << e.survived << " m/s survived, "
+            << e.failed << " m/s fell (" << e.runs << " runs)\n";
+  EXPECT_GE(e.survived, 0.2);  // the scenario's own push
+  EXPECT_LT(e.survived, 0.5);
+  EXPECT_LE(e.failed - e.survived, 0.005 + 1e-12);
+  Scenario above = s;
+  above.pushes[0].dvy = e.failed;
+  const WalkResult fallen = simulate_walk(above);
+  EXPECT_TRUE(fallen.metrics.fell);
+  EXPECT_GT(fallen.metrics.fall_time, 2.4);
+  EXPECT_LT(fallen.samples.size(), 200u);  // stopped at the fall
+}
+
+TEST(Walking, AFallIsReportedNotSimulatedToInfinity) {
+  Scenario s = shipped("herdt2010");
+  s.pushes[0].dvy = 3.0;
+  const WalkResult r = simulate_walk(s);
+  EXPECT_TRUE(r.metrics.fell);
+  EXPECT_FALSE(r.metrics.survived());
+  for (const WalkSample& w : r.samples) ASSERT_TRUE(w.com.allFinite());
 }
 
 }  // namespace

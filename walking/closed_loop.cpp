@@ -155,6 +155,16 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
     advance_axis(in.com.data(), sol.jerk(0), t + T - now);
     advance_axis(in.com.data() + 3, sol.jerk(1), t + T - now);
 
+    const Eigen::Vector2d support_centre =
+        support == Support::Left    ? in.left.position
+        : support == Support::Right ? in.right.position
+                                    : Eigen::Vector2d(0.5 * (in.left.position + in.right.position));
+    if ((Eigen::Vector2d(in.com(0), in.com(3)) - support_centre).norm() > robot.com_height) {
+      result.metrics.fell = true;
+      result.metrics.fall_time = t + T;
+      break;
+    }
+
     const ReferenceSegment& next_ref = scenario.reference_at(t + T);
     gait.advance(next_ref.vx == 0.0 && next_ref.vy == 0.0);
     if (gait.current_support() != Support::Double && gait.sample_in_support() == P - 1) {

@@ -52,6 +52,12 @@ struct WalkMetrics {
   int qp_iterations_max = 0;
   int infeasible_samples = 0;
   int steps = 0;  // touchdowns
+  // The CoM got farther than its height from the support centre: the robot fell (the LIPM
+  // diverged — no QP constraint stops that, §2.6), and the run stopped there.
+  bool fell = false;
+  double fall_time = std::nan("");
+  /// Walked the whole scenario, every sample's hard constraints met.
+  bool survived() const { return !fell && infeasible_samples == 0; }
 };
 
 struct WalkResult {

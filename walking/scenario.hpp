@@ -87,7 +87,7 @@ enum class CopMode {
 
 struct ControllerOptions {
   CopMode cop_mode = CopMode::Free;
-  double baseline_cop_weight = 1e2;  // β of the FootCentres baseline
+  double baseline_cop_weight = 1e3;  // β of the FootCentres baseline (≫ the velocity weight)
   bool warm_start = true;            // the previous sample's working set, shifted (§2.5.2)
   // ℓ1 penalty of softened constraints when a sample is infeasible (0: hard constraints; the
   // previous plan, shifted, is applied instead and the sample counted as infeasible).

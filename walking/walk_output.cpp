@@ -44,7 +44,7 @@ nlohmann::json number(double v) {
 }
 
 void write_summary(const std::filesystem::path& path, const Scenario& scenario,
-                   const WalkResult& result) {
+                   const WalkResult& result, const nlohmann::json* extra) {
   const WalkMetrics& m = result.metrics;
   const Robot& r = scenario.robot;
   nlohmann::json polygon = nlohmann::json::array();
@@ -62,7 +62,7 @@ void write_summary(const std::filesystem::path& path, const Scenario& scenario,
   nlohmann::json footprints = nlohmann::json::array();
   for (const FootPose& f : result.footprints)
     footprints.push_back({f.position.x(), f.position.y(), f.yaw});
-  const nlohmann::json summary = {
+  nlohmann::json summary = {
       {"scenario", scenario.name},
       {"source", scenario.source.string()},
       {"robot",
@@ -86,8 +86,11 @@ void write_summary(const std::filesystem::path& path, const Scenario& scenario,
        {{"median", m.solve_us_median}, {"p95", m.solve_us_p95}, {"max", m.solve_us_max}}},
       {"qp_iterations", {{"mean", m.qp_iterations_mean}, {"max", m.qp_iterations_max}}},
       {"infeasible_samples", m.infeasible_samples},
+      {"fell", m.fell},
+      {"fall_time", number(m.fall_time)},
       {"footprints", footprints},
       {"warnings", scenario.warnings}};
+  if (extra) summary.update(*extra);
   std::ofstream out = open(path);
   out << summary.dump(2) << '\n';
   if (!out) throw std::runtime_error("cannot write " + path.string());
@@ -96,12 +99,19 @@ void write_summary(const std::filesystem::path& path, const Scenario& scenario,
 }  // namespace
 
 void write_walk_outputs(const std::filesystem::path& dir, const Scenario& scenario,
-                        const WalkResult& result) {
+                        const WalkResult& result, const PushEnvelope* envelope) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
   write_trajectory(dir / "trajectory.csv", result);
-  write_summary(dir / "summary.json", scenario, result);
+  nlohmann::json extra;
+  if (envelope)
+    extra["push_envelope"] = {{"survived_mps", envelope->survived},
+                              {"failed_mps", envelope->failed},
+                              {"direction", {envelope->direction.x(), envelope->direction.y()}},
+                              {"runs", envelope->runs},
+                              {"plotted_push_mps", envelope->survived}};
+  write_summary(dir / "summary.json", scenario, result, envelope ? &extra : nullptr);
 }
 
 }  // namespace stride::walking

@@ -5,13 +5,15 @@
 #include <filesystem>
 
 #include "walking/closed_loop.hpp"
+#include "walking/push_envelope.hpp"
 #include "walking/scenario.hpp"
 
 namespace stride::walking {
 
-/// Writes DIR/trajectory.csv and DIR/summary.json (DIR created if missing); throws
-/// std::runtime_error naming the path on failure.
+/// Writes DIR/trajectory.csv and DIR/summary.json (DIR created if missing; with a
+/// `push_envelope` section when `envelope` is given); throws std::runtime_error naming the path
+/// on failure.
 void write_walk_outputs(const std::filesystem::path& dir, const Scenario& scenario,
-                        const WalkResult& result);
+                        const WalkResult& result, const PushEnvelope* envelope = nullptr);
 
 }  // namespace stride::walking

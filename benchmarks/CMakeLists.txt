@@ -33,3 +33,10 @@ add_test(NAME benchmarks.rti_smoke COMMAND bench_rti --benchmark_min_time=0.001 
   --benchmark_filter=hanging_chain/1|point_mass)
 set_tests_properties(benchmarks.rti_smoke PROPERTIES
   ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache;STRIDE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+
+# bench_walking: the herdt2010 walking scenario in closed loop, warm vs cold QPs.
+add_executable(bench_walking bench_walking.cpp)
+target_link_libraries(bench_walking PRIVATE stride_walking benchmark::benchmark)
+target_compile_definitions(bench_walking PRIVATE STRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_walking PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+add_test(NAME benchmarks.walking_smoke COMMAND bench_walking --benchmark_min_time=0.001 --benchmark_repetitions=1)

@@ -1,0 +1,68 @@
+// The velocity-reference walking MPC of chapter 2 on the herdt2010 scenario (20 s, 200 samples):
+//   walking/herdt2010/warm   one iteration = the whole closed loop, warm-started QPs (§2.5.2)
+//   walking/herdt2010/cold   the same with cold QPs, the baseline of the warm-start ratio
+// Counters: sample_us = median over the samples of one controller step (QP assembly + solve),
+// qp_us = median QP solve alone, qp_iterations = mean. At the end: the warm/cold ratios of the
+// QP time and of the whole step, from the same process.
+//   build/benchmarks/bench_walking [--benchmark_repetitions=N]
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "median_reporter.hpp"
+#include "walking/closed_loop.hpp"
+
+namespace {
+
+using namespace stride::walking;
+
+double median_of(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+struct Medians {
+  double sample_us = 0.0, qp_us = 0.0, iterations = 0.0;
+};
+Medians measured[2];  // [cold, warm] of the last run
+
+void herdt2010(benchmark::State& state) {
+  Scenario s = load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/herdt2010.yaml");
+  s.controller.warm_start = state.range(0) != 0;
+  std::vector<double> sample, qp;
+  double iterations = 0.0;
+  for (auto _ : state) {
+    const WalkResult r = simulate_walk(s);
+    benchmark::DoNotOptimize(r.samples.data());
+    for (const WalkSample& w : r.samples) {
+      sample.push_back(w.solve_us);
+      qp.push_back(w.qp_us);
+      iterations += w.qp_iterations;
+    }
+  }
+  Medians& m = measured[state.range(0) != 0];
+  m = {median_of(sample), median_of(qp), iterations / static_cast<double>(qp.size())};
+  state.counters["sample_us"] = m.sample_us;
+  state.counters["qp_us"] = m.qp_us;
+  state.counters["qp_iterations"] = m.iterations;
+}
+BENCHMARK(herdt2010)->Name("walking/herdt2010")->ArgName("warm")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  stride::bench::MedianCollector reporter;
+  stride::bench::run_benchmarks(argc, argv, reporter);
+  const double scenario_warm = reporter.median("walking/herdt2010/warm:1");
+  if (measured[0].qp_us > 0 && measured[1].qp_us > 0)
+    std::printf(
+        "\nherdt2010, medians per sample: warm QP %.1f us vs cold %.1f us (%.2fx), QP iterations %.2f vs %.2f;\n"
+        "controller step %.1f us vs %.1f us (%.2fx); whole 20 s scenario warm %.1f ms\n",
+        measured[1].qp_us, measured[0].qp_us, measured[1].qp_us / measured[0].qp_us, measured[1].iterations,
+        measured[0].iterations, measured[1].sample_us, measured[0].sample_us,
+        measured[1].sample_us / measured[0].sample_us, scenario_warm);
+  return 0;
+}

@@ -130,6 +130,41 @@ TEST(Walking, PushEnvelopeOfHerdt2010) {
   EXPECT_LT(fallen.samples.size(), 200u);  // stopped at the fall
 }
 
+TEST(Walking, TurningFollowsTheYawRateWithinTheOrientationLimits) {
+  // scenarios/turning.yaml (like figure 2.7): 0.2 m/s forward turning at 0.3 rad/s from 0.8 s to
+  // 12 s. The yaws planned before each QP (§2.4, §2.8.5) rotate the CoP constraints (2.57), the
+  // foot-placement polygon (2.62) and the reference; the QP stays linear.
+  const Scenario s = shipped("turning");
+  const WalkResult r = simulate_walk(s);
+  const WalkMetrics& m = r.metrics;
+  EXPECT_TRUE(m.survived());
+  EXPECT_GE(m.min_cop_margin, s.robot.cop_margin - 1e-9);
+  EXPECT_GE(m.min_cop_margin_double_support, s.robot.cop_margin - 1e-9);
+  double turned = 0.0;
+  for (const WalkSample& w : r.samples) {
+    ASSERT_LE(std::abs(w.left.yaw - w.right.yaw), s.robot.max_feet_yaw + 1e-9) << "t = " << w.t;
+    const FootState& support = w.support == Support::Right ? w.right : w.left;
+    if (w.support != Support::Double) {
+      ASSERT_LE(std::abs(w.trunk_yaw - support.yaw), s.robot.max_trunk_foot_yaw + 1e-9)
+          << "t = " << w.t;
+    }
+    turned = w.trunk_yaw;
+  }
+  // 0.3 rad/s over the 11.2 s of the reference, less the acceleration and the stop.
+  std::cout << "[ info     ] turned " << turned
+            << " rad; walking segment two-step mean velocity error " << m.segments[1].error
+            << " m/s\n";
+  EXPECT_NEAR(turned, 0.3 * 11.2, 0.4);
+  // Every landing in the polygon of its support foot, in that foot's frame.
+  for (std::size_t i = 2; i < r.footprints.size(); ++i) {
+    const bool right = (i % 2 == 0) == s.gait.first_step_right;
+    const std::size_t support = i > 2 ? i - 1 : (s.gait.first_step_right ? 0 : 1);
+    EXPECT_TRUE(in_polygon(s.robot, r.footprints[support], r.footprints[i], right, 1e-9))
+        << "landing " << i - 1;
+  }
+  EXPECT_LT(m.segments[1].error, 0.03);  // the turned reference, tracked as two-step means
+}
+
 TEST(Walking, AFallIsReportedNotSimulatedToInfinity) {
   Scenario s = shipped("herdt2010");
   s.pushes[0].dvy = 3.0;

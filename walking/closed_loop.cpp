@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "walking/orientation.hpp"
 #include "walking/walking_mpc.hpp"
 
 namespace stride::walking {
@@ -53,6 +54,11 @@ double percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
+Eigen::Vector2d world_reference(const WalkSample& s) {
+  const double c = std::cos(s.trunk_yaw), sn = std::sin(s.trunk_yaw);
+  return {c * s.reference(0) - sn * s.reference(1), sn * s.reference(0) + c * s.reference(1)};
+}
+
 std::vector<Eigen::Vector2d> two_step_mean_velocity(const WalkResult& result, double step_period) {
   std::vector<Eigen::Vector2d> mean(result.samples.size(), Eigen::Vector2d::Constant(std::nan("")));
   if (result.samples.size() < 2) return mean;
@@ -87,6 +93,18 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
   in.right.position = {0.0, -0.5 * robot.feet_distance};
   SwingFootTrajectory swing;
   std::vector<Push> pushes = scenario.pushes;
+  const int N = scenario.horizon.samples;
+  std::vector<PreviewStage> preview(static_cast<std::size_t>(N));
+  std::vector<int> step_of_sample(static_cast<std::size_t>(N) + 1);  // previewed step, −1: current
+  OrientationInput yaw_input;
+  yaw_input.sample_time = T;
+  yaw_input.samples = N;
+  yaw_input.limits = {robot.max_trunk_foot_yaw, robot.max_trunk_foot_yaw_rate,
+                      robot.max_trunk_foot_yaw_accel, robot.max_feet_yaw};
+  in.trunk_yaw.setZero(N);
+  in.support_yaw.setZero(N);
+  double landing_yaw = 0.0;  // of the first previewed landing
+  double trunk_yaw = 0.0, trunk_yaw_rate = 0.0, trunk_yaw_acceleration = 0.0;
 
   WalkResult result;
   result.samples.reserve(static_cast<std::size_t>(samples));
@@ -95,8 +113,47 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
   for (int i = 0; i < samples; ++i) {
     const double t = i * T;
     const ReferenceSegment& ref = scenario.reference_at(t);
-    in.velocity_reference << ref.vx, ref.vy;  // trunk frame = world frame without turning
+    in.velocity_reference << ref.vx, ref.vy;  // trunk frame
+    in.yaw_rate_reference = ref.wz;
     const Support support = gait.current_support();
+
+    // Yaws over the preview first (§2.4, §2.8.5), so that the translational QP stays linear:
+    // the supports the gait previews become the planner's steps.
+    gait.preview(ref.vx == 0.0 && ref.vy == 0.0 && ref.wz == 0.0, preview);
+    const FootPose& now_pose = support == Support::Right ? in.right : in.left;
+    yaw_input.trunk_yaw = trunk_yaw;
+    yaw_input.trunk_yaw_rate = trunk_yaw_rate;
+    yaw_input.trunk_yaw_acceleration = trunk_yaw_acceleration;
+    yaw_input.reference_yaw_rate = ref.wz;
+    yaw_input.support_foot = support == Support::Right ? Foot::Right : Foot::Left;
+    yaw_input.support_foot_yaw =
+        support == Support::Double ? 0.5 * (in.left.yaw + in.right.yaw) : now_pose.yaw;
+    yaw_input.steps.clear();
+    bool standing_after = false;
+    for (int k = 0; k < N; ++k) {
+      const PreviewStage& p = preview[static_cast<std::size_t>(k)];
+      if (p.transition != Transition::None && !yaw_input.steps.empty())
+        yaw_input.steps.back().last_sample = k;
+      if (p.transition == Transition::StopWalking) standing_after = true;
+      if (p.transition != Transition::None && p.next_support != Support::Double)
+        yaw_input.steps.push_back(
+            {k + 1, k + P, p.next_support == Support::Right ? Foot::Right : Foot::Left});
+      step_of_sample[static_cast<std::size_t>(k) + 1] =
+          standing_after ? -2 : static_cast<int>(yaw_input.steps.size()) - 1;
+    }
+    const OrientationPlan plan = plan_orientations(yaw_input);
+    for (int k = 0; k < N; ++k) {
+      const int step = step_of_sample[static_cast<std::size_t>(k) + 1];
+      const Transition first = preview[0].transition;
+      in.trunk_yaw(k) = plan.trunk_yaw(k + 1);
+      in.support_yaw(k) = step == -1 ? yaw_input.support_foot_yaw
+                          : step == -2
+                              ? (k > 0 ? in.support_yaw(k - 1) : yaw_input.support_foot_yaw)
+                          : step == 0 && first == Transition::Landed
+                              ? (support == Support::Left ? in.right.yaw : in.left.yaw)  // landed
+                              : plan.support_foot_yaw[static_cast<std::size_t>(step)];
+    }
+    landing_yaw = plan.support_foot_yaw.empty() ? now_pose.yaw : plan.support_foot_yaw[0];
     const bool walking = support != Support::Double;
     const Support air = walking ? other(support) : Support::Double;
     FootPose& air_pose = air == Support::Left ? in.left : in.right;
@@ -116,6 +173,7 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
     s.left = on_ground(in.left);
     s.right = on_ground(in.right);
     s.reference << ref.vx, ref.vy, ref.wz;
+    s.trunk_yaw = trunk_yaw;
     s.qp_iterations = sol.qp_iterations;
     s.qp_variables = sol.qp_variables;
     s.qp_constraints = sol.qp_constraints;
@@ -134,10 +192,11 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
       }
       s.planned_landing = target;
       const double touchdown = t + (P - 1 - j) * T;
+      const double target_yaw = gait.last_support() ? stance.yaw : landing_yaw;
       if (j == 0)
-        swing.start(on_ground(air_pose), t, target, stance.yaw, touchdown);
+        swing.start(on_ground(air_pose), t, target, target_yaw, touchdown);
       else
-        swing.replan(t, target, stance.yaw, touchdown);
+        swing.replan(t, target, target_yaw, touchdown);
       (air == Support::Left ? s.left : s.right) = swing.at(t);
     }
     result.samples.push_back(s);
@@ -165,8 +224,12 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
       break;
     }
 
+    trunk_yaw = plan.trunk_yaw(1);
+    trunk_yaw_rate = plan.trunk_yaw_rate(1);
+    trunk_yaw_acceleration = plan.trunk_yaw_acceleration(1);
+
     const ReferenceSegment& next_ref = scenario.reference_at(t + T);
-    gait.advance(next_ref.vx == 0.0 && next_ref.vy == 0.0);
+    gait.advance(next_ref.vx == 0.0 && next_ref.vy == 0.0 && next_ref.wz == 0.0);
     if (gait.current_support() != Support::Double && gait.sample_in_support() == P - 1) {
       // Touchdown of the foot in the air at t + T.
       FootPose& landed = other(gait.current_support()) == Support::Left ? in.left : in.right;
@@ -210,22 +273,33 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
   m.qp_iterations_mean =
       result.samples.empty() ? 0.0 : iterations / static_cast<double>(result.samples.size());
 
+  // The two-step mean velocity against the reference over the same window, both in the world
+  // frame (the reference turned by the trunk's yaw; for straight walking just the reference).
   const std::vector<Eigen::Vector2d> mean = two_step_mean_velocity(result, step_period);
+  const std::size_t lag = static_cast<std::size_t>(std::lround(2 * step_period / T));
+  std::vector<Eigen::Vector2d> window_reference(result.samples.size(), Eigen::Vector2d::Zero());
+  for (std::size_t i = lag; i < result.samples.size(); ++i) {
+    for (std::size_t q = i - lag; q < i; ++q)
+      window_reference[i] += world_reference(result.samples[q]);
+    window_reference[i] /= static_cast<double>(lag);
+  }
   for (std::size_t r = 0; r < scenario.references.size(); ++r) {
     SegmentMetrics seg;
     seg.start = scenario.references[r].start;
     seg.end =
         r + 1 < scenario.references.size() ? scenario.references[r + 1].start : scenario.duration;
     seg.reference << scenario.references[r].vx, scenario.references[r].vy;
+    Eigen::Vector2d reference_mean = Eigen::Vector2d::Zero();
     for (std::size_t i = 0; i < result.samples.size(); ++i) {
       const double t = result.samples[i].t;
       if (t >= seg.start + 2 * step_period && t < seg.end && std::isfinite(mean[i].x())) {
         seg.mean_velocity += mean[i];
+        reference_mean += window_reference[i];
         ++seg.samples;
       }
     }
-    if (seg.samples > 0) seg.mean_velocity /= seg.samples;
-    seg.error = seg.samples > 0 ? (seg.mean_velocity - seg.reference).norm() : std::nan("");
+    if (seg.samples > 0) seg.mean_velocity /= seg.samples, reference_mean /= seg.samples;
+    seg.error = seg.samples > 0 ? (seg.mean_velocity - reference_mean).norm() : std::nan("");
     m.segments.push_back(seg);
   }
   return result;

@@ -26,7 +26,8 @@ struct WalkSample {
   double com_height = 0.0;                                                // the constant c^z
   Eigen::Vector2d cop = Eigen::Vector2d::Zero();                          // z = c − (h/g) c̈
   FootState left, right;  // the foot in the air on its swing trajectory
-  Eigen::Vector3d reference = Eigen::Vector3d::Zero();  // (vx, vy, wz) in force
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero();  // (vx, vy) trunk frame, wz: in force
+  double trunk_yaw = 0.0;
   Eigen::Vector2d planned_landing = Eigen::Vector2d::Constant(std::nan(""));
   int qp_iterations = 0, qp_variables = 0, qp_constraints = 0;
   double solve_us = 0.0;  // the whole controller step: QP assembly and solve
@@ -38,8 +39,10 @@ struct SegmentMetrics {
   double start = 0.0, end = 0.0;  // [s]
   Eigen::Vector2d reference = Eigen::Vector2d::Zero();
   Eigen::Vector2d mean_velocity = Eigen::Vector2d::Zero();  // of the two-step mean velocity (2.29)
-  double error = 0.0;  // ‖mean_velocity − reference‖ [m/s]
-  int samples = 0;     // after the first two steps of the segment
+  // ‖mean_velocity − the reference's mean over the same windows‖, both in the world frame (the
+  // reference turned by the trunk yaw; for straight walking ‖mean_velocity − reference‖) [m/s]
+  double error = 0.0;
+  int samples = 0;  // after the first two steps of the segment
 };
 
 struct WalkMetrics {
@@ -69,6 +72,9 @@ struct WalkResult {
 /// Runs the scenario; `progress(t)` (if set) is called about once per simulated second.
 WalkResult simulate_walk(const Scenario& scenario,
                          const std::function<void(double t)>& progress = {});
+
+/// The sample's velocity reference in the world frame (turned by the trunk yaw).
+Eigen::Vector2d world_reference(const WalkSample& sample);
 
 /// The two-step mean velocity (c(t) − c(t − 2τ)) / (2τ) at each sample, τ the step period;
 /// NaN for the first 2τ.

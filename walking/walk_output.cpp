@@ -21,7 +21,8 @@ void write_trajectory(const std::filesystem::path& path, const WalkResult& resul
   std::ofstream out = open(path);
   out << "t,support,com_x,com_y,com_z,com_vx,com_vy,com_ax,com_ay,cop_x,cop_y,"
          "foot_l_x,foot_l_y,foot_l_z,foot_l_yaw,foot_r_x,foot_r_y,foot_r_z,foot_r_yaw,"
-         "ref_vx,ref_vy,ref_wz,landing_x,landing_y,qp_iterations,qp_variables,qp_constraints,"
+         "ref_vx,ref_vy,ref_wz,trunk_yaw,landing_x,landing_y,qp_iterations,qp_variables,qp_"
+         "constraints,"
          "qp_us,solve_us,infeasible\n";
   for (const WalkSample& s : result.samples) {
     out << s.t << ',' << to_string(s.support) << ',' << s.com(0) << ',' << s.com(3) << ','
@@ -30,10 +31,11 @@ void write_trajectory(const std::filesystem::path& path, const WalkResult& resul
     for (const FootState* f : {&s.left, &s.right})
       out << ',' << f->position(0) << ',' << f->position(1) << ',' << f->position(2) << ','
           << f->yaw;
-    out << ',' << s.reference(0) << ',' << s.reference(1) << ',' << s.reference(2) << ','
-        << s.planned_landing(0) << ',' << s.planned_landing(1) << ',' << s.qp_iterations << ','
-        << s.qp_variables << ',' << s.qp_constraints << ',' << s.qp_us << ',' << s.solve_us << ','
-        << (s.infeasible ? 1 : 0) << '\n';
+    const Eigen::Vector2d reference = world_reference(s);  // plotted against world velocities
+    out << ',' << reference(0) << ',' << reference(1) << ',' << s.reference(2) << ',' << s.trunk_yaw
+        << ',' << s.planned_landing(0) << ',' << s.planned_landing(1) << ',' << s.qp_iterations
+        << ',' << s.qp_variables << ',' << s.qp_constraints << ',' << s.qp_us << ',' << s.solve_us
+        << ',' << (s.infeasible ? 1 : 0) << '\n';
   }
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }

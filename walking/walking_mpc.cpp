@@ -85,7 +85,8 @@ WalkingMpc::SizedSolver& WalkingMpc::solver_for(int n, int m) {
 
 void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& in) {
   const Robot& robot = scenario_.robot;
-  const bool reference_is_zero = in.velocity_reference.squaredNorm() == 0.0;
+  const bool reference_is_zero =
+      in.velocity_reference.squaredNorm() == 0.0 && in.yaw_rate_reference == 0.0;
   gait.preview(reference_is_zero, preview_);
 
   const FootPose middle{0.5 * (in.left.position + in.right.position),
@@ -106,9 +107,14 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
   Support support = current;  // the support of sample k
   for (int k = 0; k < N_; ++k) {
     const PreviewStage& s = preview_[static_cast<std::size_t>(k)];
-    const double yaw = pose(support).yaw, next_yaw = pose(s.next_support).yaw;
-    parameters_ << in.velocity_reference, std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw),
-        std::sin(yaw);
+    // Yaws of the supports of samples k and k + 1, and the reference in the world frame (2.26).
+    const bool planned = in.support_yaw.size() == N_;
+    const double yaw = planned && k > 0 ? in.support_yaw(k - 1) : pose(support).yaw;
+    const double next_yaw = planned ? in.support_yaw(k) : pose(s.next_support).yaw;
+    const Eigen::Vector2d reference = in.trunk_yaw.size() == N_
+                                          ? rotate(in.trunk_yaw(k), in.velocity_reference)
+                                          : in.velocity_reference;
+    parameters_ << reference, std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw), std::sin(yaw);
     transcription_->set_parameters(k, parameters_);
 
     u_lower_.head<2>().setConstant(-kInf);  // jerks

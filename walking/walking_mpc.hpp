@@ -32,7 +32,12 @@ struct MpcMeasurement {
   Eigen::Matrix<double, 6, 1> com = Eigen::Matrix<double, 6, 1>::Zero();  // (c, ċ, c̈) per axis
   FootPose left, right;  // on the ground; the foot in the air: where it lifted off
   Eigen::Vector2d foot_in_air = Eigen::Vector2d::Zero();         // its position now, for (2.25)
-  Eigen::Vector2d velocity_reference = Eigen::Vector2d::Zero();  // world frame [m/s]
+  Eigen::Vector2d velocity_reference = Eigen::Vector2d::Zero();  // trunk frame [m/s]
+  double yaw_rate_reference = 0.0;  // [rad/s]; the gait keeps stepping while it is non-zero
+  // The yaw plan (orientation.hpp) over the preview, per stage k = 0..N−1: the trunk's and the
+  // support foot's yaw at sample k + 1. Empty: no turning (the trunk and the feet keep the yaws
+  // they have now).
+  Eigen::VectorXd trunk_yaw, support_yaw;
 };
 
 struct MpcSolution {

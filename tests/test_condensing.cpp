@@ -148,6 +148,55 @@ TEST(Condensing, CondensedQpEqualsTheUncondensedQp) {
   EXPECT_GE(solved, 30);
 }
 
+TEST(Condensing, StateLeastSquaresAcrossStagesIsTheCostOfTheExpandedStates) {
+  // add_state_least_squares adds ½ w Σ_r (Σ_t c_t Δx_{k_t}[i_t] − target_r)² in the free
+  // controls z: for any z, the QP objective grows by exactly that cost of the states z expands
+  // to (up to a constant), with Δx_0 embedded afterwards and fixed controls in place.
+  std::mt19937 rng(17);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int N = 3 + trial % 5, nx = 2 + trial % 3, nu = 1 + trial % 2;
+    const RandomOcpQp r = random_ocp_qp(rng, N, nx, nu, 0, 0.25);
+    std::vector<Condenser::StateTerm> terms;
+    const int rows = 1 + trial % 4;
+    for (int row = 0; row < rows; ++row)
+      for (int t = 0; t < 3; ++t)
+        terms.push_back({row, static_cast<int>(rng() % static_cast<unsigned>(N + 1)),
+                         static_cast<int>(rng() % static_cast<unsigned>(nx)), normal(rng)});
+    const VectorXd target = VectorXd::NullaryExpr(rows, [&] { return normal(rng); });
+    const double weight = 0.5 + std::abs(normal(rng));
+    Condenser plain(N, nx, nu, 0), with(N, nx, nu, 0);
+    plain.condense(r.qp);
+    plain.embed(r.dx0);
+    with.condense(r.qp);
+    with.add_state_least_squares(terms, target, weight);
+    with.embed(r.dx0);
+    const int n = plain.n_free(), nw = N * (nx + nu) + nx;
+    const auto objective = [](const qp::QpProblem& p, const VectorXd& z) { return 0.5 * z.dot(p.H * z) + p.g.dot(z); };
+    const auto cost = [&](const VectorXd& z) {
+      qp::QpResult result;
+      result.x = z;
+      VectorXd dw(nw);
+      plain.expand_primal(result, dw);
+      double c = 0.0;
+      for (int row = 0; row < rows; ++row) {
+        double value = -target(row);
+        for (const Condenser::StateTerm& t : terms)
+          if (t.row == row) value += t.coefficient * dw(t.stage * (nx + nu) + t.index);
+        c += 0.5 * weight * value * value;
+      }
+      return c;
+    };
+    const VectorXd z1 = VectorXd::NullaryExpr(n, [&] { return normal(rng); });
+    const VectorXd z2 = VectorXd::NullaryExpr(n, [&] { return normal(rng); });
+    const double added1 = objective(with.qp(), z1) - objective(plain.qp(), z1);
+    const double added2 = objective(with.qp(), z2) - objective(plain.qp(), z2);
+    EXPECT_NEAR(added1 - added2, cost(z1) - cost(z2), 1e-9 * (1 + std::abs(cost(z1)) + std::abs(cost(z2))))
+        << "trial " << trial;
+    EXPECT_EQ(with.qp().lbA, plain.qp().lbA);
+  }
+}
+
 TEST(Condensing, FixedControlsAreEliminated) {
   std::mt19937 rng(1);
   const RandomOcpQp r = random_ocp_qp(rng, 5, 3, 2, 0, 0.0);

@@ -111,6 +111,27 @@ TEST(Walking, InstantaneousVelocityFallsShortSideways) {
   EXPECT_GT(mean, -0.1 * 2.0 / 3);  // well short
 }
 
+TEST(Walking, TwoStepMeanVelocityReachesLateralReferences) {
+  // §2.3.2 with the mean-velocity term (2.29): scenarios/lateral_mean_velocity.yaml (horizon
+  // 3.2 s = four steps, γ = 1, a weak instantaneous term 0.05, α = β = 1e-6): within 10 % of a
+  // 0.1 m/s lateral reference the polygon allows, and the polygon's 0.125 m/s cap for the
+  // 0.2 m/s of herdt2010.
+  const Scenario allowed = shipped("lateral_mean_velocity");
+  Scenario beyond = allowed;
+  beyond.references[1].vy = 0.2;
+  const WalkResult a = simulate_walk(allowed), b = simulate_walk(beyond);
+  const double mean_a = a.metrics.segments[1].mean_velocity.y(),
+               mean_b = b.metrics.segments[1].mean_velocity.y();
+  std::cout << "[ info     ] two-step mean lateral velocity: " << mean_a << " m/s for 0.1, "
+            << mean_b << " m/s for 0.2 (cap 0.125)\n";
+  EXPECT_TRUE(a.metrics.survived());
+  EXPECT_TRUE(b.metrics.survived());
+  EXPECT_NEAR(mean_a, 0.1, 0.01);
+  EXPECT_NEAR(mean_b, 0.125, 0.0125);
+  EXPECT_LE(mean_b, 0.125 + 1e-9);
+  EXPECT_GE(a.metrics.min_cop_margin, allowed.robot.cop_margin - 1e-9);
+}
+
 TEST(Walking, PushEnvelopeOfHerdt2010) {
   // The largest lateral push at 2.4 s the controller survives: above it, the no-crossing polygon
   // cannot place the right foot where the CoM goes and the robot falls (no constraint of the QP

@@ -103,7 +103,9 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
                       robot.max_trunk_foot_yaw_accel, robot.max_feet_yaw};
   in.trunk_yaw.setZero(N);
   in.support_yaw.setZero(N);
-  double landing_yaw = 0.0;  // of the first previewed landing
+  double landing_yaw = 0.0;            // of the first previewed landing
+  const int history = 2 * P;           // samples of two steps
+  in.com_history.setZero(2, history);  // at rest at the origin before t = 0
   double trunk_yaw = 0.0, trunk_yaw_rate = 0.0, trunk_yaw_acceleration = 0.0;
 
   WalkResult result;
@@ -224,6 +226,8 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
       break;
     }
 
+    for (int q = 0; q + 1 < history; ++q) in.com_history.col(q) = in.com_history.col(q + 1);
+    in.com_history.col(history - 1) << s.com(0), s.com(3);  // sample i becomes the past
     trunk_yaw = plan.trunk_yaw(1);
     trunk_yaw_rate = plan.trunk_yaw_rate(1);
     trunk_yaw_acceleration = plan.trunk_yaw_acceleration(1);

@@ -44,10 +44,31 @@ WalkingMpc::WalkingMpc(const Scenario& scenario)
           models::LipmWalking::nh),
       condenser_(scenario.horizon.samples, models::LipmWalking::nx, models::LipmWalking::nu,
                  models::LipmWalking::nh) {
-  if (scenario.weights.mean_velocity != 0.0)
-    throw ScenarioError(
-        "weights.mean_velocity: the two-step mean-velocity term (2.29) is not implemented yet; "
-        "set it to 0");
+  if (scenario.weights.mean_velocity > 0.0) {
+    // (2.29), (2.48): (c_e − c_{e−s}) / (2 τ_step) − ċ_ref, s the samples of two steps, for
+    // windows ending at every sample e = 1..N of the horizon; those starting before now take
+    // the measured past positions (MpcMeasurement::com_history). E of (2.48) keeps only the
+    // windows inside the horizon (e > s): every plan then meets the mean velocity only later in
+    // its horizon, and in closed loop the walk settles at 0.70 of a 0.1 m/s lateral reference
+    // (measured); with the past windows it reaches 1.00. A cost over two stages, added to the
+    // condensed QP (Condenser::add_state_least_squares).
+    const double two_steps = 2 * (scenario.gait.single_support + scenario.gait.double_support);
+    const int s = static_cast<int>(std::lround(two_steps / scenario.horizon.sample_time));
+    if (N_ <= s)
+      throw ScenarioError(
+          "weights.mean_velocity: the two-step mean velocity (2.29) needs a horizon longer "
+          "than two steps (horizon.samples > " +
+          std::to_string(s) + ", §2.3.2 uses 4 steps)");
+    mean_velocity_lag_ = s;
+    for (int end = 1; end <= N_; ++end)
+      for (int axis = 0; axis < 2; ++axis) {
+        const int row = 2 * (end - 1) + axis;
+        mean_velocity_terms_.push_back({row, end, 3 * axis, 1.0 / two_steps});
+        if (end - s >= 0)
+          mean_velocity_terms_.push_back({row, end - s, 3 * axis, -1.0 / two_steps});
+      }
+    mean_velocity_target_.setZero(2 * N_);
+  }
   constexpr int nx = models::LipmWalking::nx, nu = models::LipmWalking::nu,
                 np = models::LipmWalking::np, nh = models::LipmWalking::nh;
   ocp::Problem<models::LipmWalking> problem(model_, N_, scenario.horizon.sample_time);
@@ -180,6 +201,23 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
   // The model is linear: its QP at w = 0 is the OCP itself, and one solve is exact.
   transcription_->linearize(w_, ocp::HessianKind::GaussNewton, nullptr, qp_);
   condenser_.condense(qp_);
+  if (!mean_velocity_terms_.empty()) {
+    const double two_steps = 2 * (scenario_.gait.single_support + scenario_.gait.double_support);
+    for (int r = 0; r < mean_velocity_target_.size(); r += 2) {  // window ending at r / 2 + 1
+      const int stage = r / 2, end = stage + 1;
+      const Eigen::Vector2d reference =
+          measurement.trunk_yaw.size() == N_
+              ? rotate(measurement.trunk_yaw(stage), measurement.velocity_reference)
+              : Eigen::Vector2d(measurement.velocity_reference);
+      mean_velocity_target_.segment<2>(r) = reference;
+      const int start = end - mean_velocity_lag_;  // < 0: a measured past position
+      if (start < 0 && measurement.com_history.cols() == mean_velocity_lag_)
+        mean_velocity_target_.segment<2>(r) +=
+            measurement.com_history.col(start + mean_velocity_lag_) / two_steps;
+    }
+    condenser_.add_state_least_squares(mean_velocity_terms_, mean_velocity_target_,
+                                       scenario_.weights.mean_velocity);
+  }
   condenser_.embed(x0_);
   const qp::QpProblem& problem = condenser_.qp();
   const int n = problem.n(), m = problem.m();

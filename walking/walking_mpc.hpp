@@ -38,6 +38,9 @@ struct MpcMeasurement {
   // support foot's yaw at sample k + 1. Empty: no turning (the trunk and the feet keep the yaws
   // they have now).
   Eigen::VectorXd trunk_yaw, support_yaw;
+  // CoM positions (x, y) of the past samples −s..−1 (column q: sample q − s), s the samples of
+  // two steps, for windows of the two-step mean velocity (2.29) that start before now.
+  Eigen::Matrix2Xd com_history;
 };
 
 struct MpcSolution {
@@ -92,6 +95,9 @@ class WalkingMpc {
   Eigen::VectorXd w_, x0_, plan_, previous_plan_;
   Eigen::VectorXd parameters_, u_lower_, u_upper_, h_lower_, h_upper_;
   int previous_plan_age_ = 0;
+  std::vector<solvers::Condenser::StateTerm> mean_velocity_terms_;  // (2.29), if γ > 0
+  Eigen::VectorXd mean_velocity_target_;
+  int mean_velocity_lag_ = 0;
   MpcSolution solution_;
 };
 

@@ -331,6 +331,32 @@ void Condenser::shift_working_set(const qp::WorkingSet& previous, qp::WorkingSet
     shifted.constraints[c] = next_row_[c] < 0 ? qp::ActiveSide::Inactive : previous.constraints[static_cast<std::size_t>(next_row_[c])];
 }
 
+void Condenser::add_state_least_squares(const std::vector<StateTerm>& terms, const VectorXd& target,
+                                        double weight) {
+  if (!source_) throw std::logic_error("Condenser::add_state_least_squares before condense");
+  const int rows = static_cast<int>(target.size()), nf = n_free(), nU = N_ * nu_;
+  if (ls_J_.rows() != rows || ls_J_.cols() != nf) ls_J_.resize(rows, nf);
+  if (ls_Jx0_.rows() != rows) ls_Jx0_.resize(rows, nx_);
+  ls_J_.setZero();
+  ls_Jx0_.setZero();
+  ls_r_ = -target;
+  for (const StateTerm& t : terms) {
+    if (t.row < 0 || t.row >= rows || t.stage < 0 || t.stage > N_ || t.index < 0 || t.index >= nx_)
+      throw std::invalid_argument("Condenser::add_state_least_squares: term (row " + std::to_string(t.row) +
+                                  ", stage " + std::to_string(t.stage) + ", index " + std::to_string(t.index) +
+                                  ") is out of range");
+    // Δx_k[i] = M_k[i] · (Δx_0, 1, U), U = E z + u_fixed.
+    const auto m = M_.row(t.stage * nx_ + t.index);
+    ls_Jx0_.row(t.row) += t.coefficient * m.head(nx_);
+    ls_r_(t.row) += t.coefficient * (m(nx_) + m.tail(nU).dot(u_fixed_));
+    for (int a = 0; a < nf; ++a)
+      ls_J_(t.row, a) += t.coefficient * m(nx_ + 1 + free_[static_cast<std::size_t>(a)]);
+  }
+  reduced_.H.noalias() += weight * ls_J_.transpose() * ls_J_;
+  gr_.noalias() += weight * ls_J_.transpose() * ls_r_;
+  Grx0_.noalias() += weight * ls_J_.transpose() * ls_Jx0_;
+}
+
 void Condenser::embed(const Eigen::Ref<const VectorXd>& dx0) {
   if (!source_) throw std::logic_error("Condenser::embed before condense");
   if (dx0.size() != nx_) throw std::invalid_argument("Condenser::embed: dx0 has " + std::to_string(dx0.size()) + " entries, needs nx = " + std::to_string(nx_));

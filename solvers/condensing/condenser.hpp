@@ -38,6 +38,18 @@ class Condenser {
   void embed(const Eigen::Ref<const Eigen::VectorXd>& dx0);
   /// The dense QP in the free controls (valid after condense + embed).
   const qp::QpProblem& qp() const { return reduced_; }
+  /// One term of a linear combination of states: coefficient · Δx_stage[index].
+  struct StateTerm {
+    int row;  // the residual it belongs to, 0..rows−1
+    int stage, index;
+    double coefficient;
+  };
+  /// Adds ½ w Σ_r (Σ_{t ∈ row r} coefficient_t Δx_{stage_t}[index_t] − target_r)² to the QP: a
+  /// least-squares cost that couples the states of several stages (the two-step mean velocity
+  /// (2.29)), folded into the dense QP through the state predictions as γ U_pᵀEᵀEU_p is in
+  /// (2.55). Call after condense and before embed; undone by the next condense.
+  void add_state_least_squares(const std::vector<StateTerm>& terms, const Eigen::VectorXd& target,
+                               double weight);
   /// Adds δ to the diagonal of the QP's Hessian (regularisation of an indefinite exact
   /// Hessian); undone by the next condense.
   void add_to_hessian_diagonal(double delta) { reduced_.H.diagonal().array() += delta; }
@@ -112,6 +124,8 @@ class Condenser {
   Eigen::VectorXd dx0_;                       // of the last embed [nx]
   mutable Eigen::VectorXd U_, stationarity_;  // scratch [N·nu]
   mutable Eigen::VectorXd lambda_next_;       // scratch [nx]
+  Eigen::MatrixXd ls_J_, ls_Jx0_;             // add_state_least_squares: ∂r/∂z, ∂r/∂Δx_0
+  Eigen::VectorXd ls_r_;                      // its residual at z = 0, Δx_0 = 0
 };
 
 }  // namespace stride::solvers

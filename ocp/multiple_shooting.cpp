@@ -20,14 +20,17 @@ MultipleShooting::MultipleShooting(ProblemData problem, std::shared_ptr<OcpFunct
   const OcpDimensions& d = problem_.dims;
   const int N = problem_.horizon, nx = d.nx, nu = d.nu, nz = d.nz(), nh = d.nh;
   const std::string who = "multiple shooting on " + problem_.model_name + ": ";
-  if (!functions_ || !integrator_) throw std::invalid_argument(who + "needs functions and an integrator");
+  if (!functions_ || !integrator_)
+    throw std::invalid_argument(who + "needs functions and an integrator");
   const OcpDimensions& f = functions_->dims();
-  if (f.nx != nx || f.nu != nu || f.np != d.np || f.nr != d.nr || f.nr_terminal != d.nr_terminal || f.nh != nh)
+  if (f.nx != nx || f.nu != nu || f.np != d.np || f.nr != d.nr || f.nr_terminal != d.nr_terminal ||
+      f.nh != nh)
     throw std::invalid_argument(who + "the functions are those of " + functions_->model_name() +
                                 ", whose dimensions differ from the problem's");
   if (integrator_->nx() != nx || integrator_->nu() != nu || integrator_->np() != d.np)
-    throw std::invalid_argument(who + "the integrator (" + std::string(integrator_->name()) + " on " +
-                                integrator_->model_name() + ") has other dimensions than the problem");
+    throw std::invalid_argument(who + "the integrator (" + std::string(integrator_->name()) +
+                                " on " + integrator_->model_name() +
+                                ") has other dimensions than the problem");
   n_variables_ = N * nz + nx;
   n_constraints_ = nx + N * (nx + nh);
 
@@ -41,14 +44,16 @@ MultipleShooting::MultipleShooting(ProblemData problem, std::shared_ptr<OcpFunct
       J.rows.push_back(row + i), J.cols.push_back(x_offset(k + 1) + i);
     }
     for (int i = 0; i < nh; ++i)
-      for (int j = 0; j < nz; ++j) J.rows.push_back(row + nx + i), J.cols.push_back(x_offset(k) + j);
+      for (int j = 0; j < nz; ++j)
+        J.rows.push_back(row + nx + i), J.cols.push_back(x_offset(k) + j);
   }
   // Hessian: the lower triangle of each stage's (x_k, u_k) block and of the terminal x_N block.
   Triplets& H = hessian_pattern_;
   for (int k = 0; k <= N; ++k) {
     const int n = k < N ? nz : nx;
     for (int c = 0; c < n; ++c)
-      for (int r = c; r < n; ++r) H.rows.push_back(x_offset(k) + r), H.cols.push_back(x_offset(k) + c);
+      for (int r = c; r < n; ++r)
+        H.rows.push_back(x_offset(k) + r), H.cols.push_back(x_offset(k) + c);
   }
 
   next_.setZero(nx, N);
@@ -87,26 +92,38 @@ void MultipleShooting::set_parameters(int stage, const Eigen::Ref<const VectorXd
   cached_values_ = cached_sensitivities_ = false;
 }
 
+namespace {
+// Checks stage bounds like ocp::Problem's setters (string literals only: no allocation while
+// they are valid), then writes column `stage`.
+struct BoundNames {
+  const char *what, *lower, *upper, *needs;
+};
+void set_stage_bounds(const ProblemData& problem, const BoundNames& names, int last_stage,
+                      int expected, Eigen::MatrixXd& lower_target, Eigen::MatrixXd& upper_target,
+                      int stage, const Eigen::Ref<const VectorXd>& lower,
+                      const Eigen::Ref<const VectorXd>& upper) {
+  detail::ProblemChecks checks(problem.model_name);
+  checks.stage_index(names.what, stage, last_stage);
+  checks.size(names.lower, stage, lower.size(), names.needs, expected);
+  checks.size(names.upper, stage, upper.size(), names.needs, expected);
+  checks.bounds(names.what, stage, lower, upper);
+  lower_target.col(stage) = lower;
+  upper_target.col(stage) = upper;
+}
+}  // namespace
+
 void MultipleShooting::set_control_bounds(int stage, const Eigen::Ref<const VectorXd>& lower,
                                           const Eigen::Ref<const VectorXd>& upper) {
-  detail::ProblemChecks checks(problem_.model_name);
-  checks.stage_index("u bounds", stage, horizon() - 1);
-  checks.size("u bounds (lower)", stage, lower.size(), "the model needs nu", dims().nu);
-  checks.size("u bounds (upper)", stage, upper.size(), "the model needs nu", dims().nu);
-  checks.bounds("u bounds", stage, lower, upper);
-  problem_.u_lower.col(stage) = lower;
-  problem_.u_upper.col(stage) = upper;
+  set_stage_bounds(
+      problem_, {"u bounds", "u bounds (lower)", "u bounds (upper)", "the model needs nu"},
+      horizon() - 1, dims().nu, problem_.u_lower, problem_.u_upper, stage, lower, upper);
 }
 
 void MultipleShooting::set_constraint_bounds(int stage, const Eigen::Ref<const VectorXd>& lower,
                                              const Eigen::Ref<const VectorXd>& upper) {
-  detail::ProblemChecks checks(problem_.model_name);
-  checks.stage_index("h bounds", stage, horizon() - 1);
-  checks.size("h bounds (lower)", stage, lower.size(), "the model needs nh", dims().nh);
-  checks.size("h bounds (upper)", stage, upper.size(), "the model needs nh", dims().nh);
-  checks.bounds("h bounds", stage, lower, upper);
-  problem_.h_lower.col(stage) = lower;
-  problem_.h_upper.col(stage) = upper;
+  set_stage_bounds(
+      problem_, {"h bounds", "h bounds (lower)", "h bounds (upper)", "the model needs nh"},
+      horizon() - 1, dims().nh, problem_.h_lower, problem_.h_upper, stage, lower, upper);
 }
 
 void MultipleShooting::set_initial_guess(const Eigen::Ref<const VectorXd>& w) {
@@ -136,7 +153,8 @@ void MultipleShooting::shift(Eigen::Ref<VectorXd> w) {
 
 void MultipleShooting::shift_multipliers(Eigen::Ref<VectorXd> lambda) const {
   const int N = horizon(), block = dims().nx + dims().nh;
-  for (int k = 0; k < N - 1; ++k) lambda.segment(stage_row(k), block) = lambda.segment(stage_row(k + 1), block);
+  for (int k = 0; k < N - 1; ++k)
+    lambda.segment(stage_row(k), block) = lambda.segment(stage_row(k + 1), block);
 }
 
 void MultipleShooting::shift_bound_multipliers(Eigen::Ref<VectorXd> nu) const {
@@ -182,8 +200,8 @@ void MultipleShooting::simulate(const double* w, bool sensitivities) {
   for (int k = 0; k < horizon(); ++k) {
     const integrators::Sensitivities s{A_[static_cast<std::size_t>(k)].data(),
                                        B_[static_cast<std::size_t>(k)].data(), nullptr};
-    integrator_->integrate(k, problem_.durations(k), w + x_offset(k), w + u_offset(k), parameters(k),
-                           next_.col(k).data(), sensitivities ? &s : nullptr);
+    integrator_->integrate(k, problem_.durations(k), w + x_offset(k), w + u_offset(k),
+                           parameters(k), next_.col(k).data(), sensitivities ? &s : nullptr);
   }
   cached_w_ = wv;
   cached_values_ = true;
@@ -206,8 +224,9 @@ void MultipleShooting::objective_gradient(const double* w, double* gradient) {
                                    problem_.stage_weights.col(k).data(), gradient + x_offset(k),
                                    hessian_.data());
   }
-  functions_->terminal_gauss_newton(w + x_offset(N), parameters(N), problem_.terminal_weights.data(),
-                                    gradient + x_offset(N), hessian_.data());
+  functions_->terminal_gauss_newton(w + x_offset(N), parameters(N),
+                                    problem_.terminal_weights.data(), gradient + x_offset(N),
+                                    hessian_.data());
 }
 
 void MultipleShooting::constraints(const double* w, double* g) {
@@ -253,8 +272,8 @@ void MultipleShooting::hessian_values(const double* w, double sigma, const doubl
   for (int k = 0; k < N; ++k) {
     const double* lambda_h = lambda + stage_row(k) + nx;
     functions_->stage_hessian(w + x_offset(k), w + u_offset(k), parameters(k),
-                              problem_.stage_weights.col(k).data(), sigma, nh > 0 ? lambda_h : nullptr,
-                              hessian_.data());
+                              problem_.stage_weights.col(k).data(), sigma,
+                              nh > 0 ? lambda_h : nullptr, hessian_.data());
     integrator_->hessian(k, problem_.durations(k), w + x_offset(k), w + u_offset(k), parameters(k),
                          lambda + stage_row(k), dynamics_hessian_.data());
     for (int c = 0; c < nz; ++c)
@@ -290,7 +309,8 @@ void MultipleShooting::linearize(const VectorXd& w, HessianKind hessian, const V
       functions_->terminal_gauss_newton(x, parameters(N), problem_.terminal_weights.data(),
                                         s.q.data(), s.Q.data());
       if (hessian == HessianKind::Exact)
-        functions_->terminal_hessian(x, parameters(N), problem_.terminal_weights.data(), 1.0, s.Q.data());
+        functions_->terminal_hessian(x, parameters(N), problem_.terminal_weights.data(), 1.0,
+                                     s.Q.data());
       break;
     }
     const double* u = wp + u_offset(k);

@@ -3,17 +3,12 @@
 #include <charconv>
 #include <cmath>
 
+#include "ocp/format_number.hpp"
+
 namespace stride::ocp::detail {
 
 namespace {
 
-std::string format_number(double value) {
-  if (std::isnan(value)) return "NaN";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);  // shortest form
-  return std::string(buffer, result.ptr);
-}
 
 // "what", "what[3]", "what of stage 2" or "what[3] of stage 2".
 std::string where(std::string_view what, int stage, Eigen::Index index = -1) {

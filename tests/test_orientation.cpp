@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "walking/orientation.hpp"
+#include "test_support.hpp"
 
 namespace stride::walking {
 namespace {
@@ -228,20 +229,11 @@ TEST(OrientationReplanning, ContinuousAndFeasibleOverManySamples) {
   }
 }
 
+// A bad input throws std::invalid_argument (test_support.hpp: message_of, contains).
 std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no std::invalid_argument thrown";
-  return {};
+  return testing::invalid_argument_message(f);
 }
-
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "\"" << text << "\" does not contain \"" << part << "\"";
-}
+using testing::contains;
 
 TEST(OrientationInput, BadInputThrowsWithAClearMessage) {
   auto message = [](const std::function<void(OrientationInput&)>& spoil) {
@@ -249,28 +241,28 @@ TEST(OrientationInput, BadInputThrowsWithAClearMessage) {
     spoil(in);
     return message_of([&] { plan_orientations(in); });
   };
-  EXPECT_TRUE(Contains(message([](auto& in) { in.sample_time = -0.1; }),
+  EXPECT_TRUE(contains(message([](auto& in) { in.sample_time = -0.1; }),
                        "plan_orientations: sample time T is -0.1, needs a finite value > 0"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.sample_time = kNaN; }), "sample time T is NaN"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.sample_time = 0.0; }), "sample time T is 0"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.samples = 0; }), "N = 0 samples, needs N >= 1"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.trunk_yaw = kNaN; }), "trunk yaw is NaN"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.trunk_yaw_rate = kNaN; }), "trunk yaw rate"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.reference_yaw_rate = kNaN; }),
+  EXPECT_TRUE(contains(message([](auto& in) { in.sample_time = kNaN; }), "sample time T is NaN"));
+  EXPECT_TRUE(contains(message([](auto& in) { in.sample_time = 0.0; }), "sample time T is 0"));
+  EXPECT_TRUE(contains(message([](auto& in) { in.samples = 0; }), "N = 0 samples, needs N >= 1"));
+  EXPECT_TRUE(contains(message([](auto& in) { in.trunk_yaw = kNaN; }), "trunk yaw is NaN"));
+  EXPECT_TRUE(contains(message([](auto& in) { in.trunk_yaw_rate = kNaN; }), "trunk yaw rate"));
+  EXPECT_TRUE(contains(message([](auto& in) { in.reference_yaw_rate = kNaN; }),
                        "reference yaw rate is NaN"));
   EXPECT_TRUE(
-      Contains(message([](auto& in) { in.support_foot_yaw = kNaN; }), "support foot yaw is NaN"));
+      contains(message([](auto& in) { in.support_foot_yaw = kNaN; }), "support foot yaw is NaN"));
   EXPECT_TRUE(
-      Contains(message([](auto& in) { in.limits.feet_yaw = -1.0; }), "limit feet_yaw is -1"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.limits.trunk_foot_yaw_accel = kNaN; }),
+      contains(message([](auto& in) { in.limits.feet_yaw = -1.0; }), "limit feet_yaw is -1"));
+  EXPECT_TRUE(contains(message([](auto& in) { in.limits.trunk_foot_yaw_accel = kNaN; }),
                        "limit trunk_foot_yaw_accel is NaN"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.steps[0].first_sample = 0; }),
+  EXPECT_TRUE(contains(message([](auto& in) { in.steps[0].first_sample = 0; }),
                        "steps[0] (samples 0..11) starts outside the samples 1..16"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.steps[1].first_sample = 17; }),
+  EXPECT_TRUE(contains(message([](auto& in) { in.steps[1].first_sample = 17; }),
                        "steps[1] (samples 17..19) starts outside"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.steps[0].last_sample = 3; }),
+  EXPECT_TRUE(contains(message([](auto& in) { in.steps[0].last_sample = 3; }),
                        "steps[0] (samples 4..3) ends before it starts"));
-  EXPECT_TRUE(Contains(message([](auto& in) { in.steps[1].first_sample = 11; }),
+  EXPECT_TRUE(contains(message([](auto& in) { in.steps[1].first_sample = 11; }),
                        "steps[1] (samples 11..19) starts before the previous step ends (sample "
                        "11)"));
 }

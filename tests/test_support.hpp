@@ -21,6 +21,23 @@ inline std::string message_of(const std::function<void()>& f) {
   return "(no exception)";
 }
 
+/// The message of the std::invalid_argument `f` throws; a test failure if it throws nothing.
+inline std::string invalid_argument_message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no std::invalid_argument thrown";
+  return {};
+}
+
+/// Whether `text` contains `part`, with both in the failure message.
+inline ::testing::AssertionResult contains(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "\"" << text << "\" does not contain \"" << part << "\"";
+}
+
 template <class Tuple>
 struct AsGtestTypes;
 template <class... Ts>

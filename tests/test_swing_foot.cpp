@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 
 #include "walking/swing_foot.hpp"
+#include "test_support.hpp"
 
 namespace stride::walking {
 namespace {
@@ -39,20 +40,11 @@ SwingFootTrajectory moving_swing(double step_height = 0.05) {
   return swing;
 }
 
+// A bad input throws std::invalid_argument (test_support.hpp: message_of, contains).
 std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no std::invalid_argument thrown";
-  return {};
+  return testing::invalid_argument_message(f);
 }
-
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "\"" << text << "\" does not contain \"" << part << "\"";
-}
+using testing::contains;
 
 TEST(SwingFootBoundary, InitialAndFinalStates) {
   const SwingFootTrajectory swing = moving_swing();
@@ -241,32 +233,32 @@ TEST(SwingFootClamping, BeforeStartIsTheInitialStateAfterTouchdownLandedAtRest) 
 TEST(SwingFootInput, BadInputThrowsWithAClearMessage) {
   SwingFootTrajectory swing;
   const FootState now = moving_foot();
-  EXPECT_TRUE(Contains(message_of([&] { swing.start(now, 1.0, kLanding, 0.0, 1.0); }),
+  EXPECT_TRUE(contains(message_of([&] { swing.start(now, 1.0, kLanding, 0.0, 1.0); }),
                        "SwingFootTrajectory::start: touchdown time 1 must be after the start "
                        "time 1"));
-  EXPECT_TRUE(Contains(message_of([&] { swing.start(now, 1.0, kLanding, 0.0, 0.5); }),
+  EXPECT_TRUE(contains(message_of([&] { swing.start(now, 1.0, kLanding, 0.0, 0.5); }),
                        "touchdown time 0.5 must be after"));
   FootState bad = now;
   bad.velocity.y() = kNaN;
-  EXPECT_TRUE(Contains(message_of([&] { swing.start(bad, 0.0, kLanding, 0.0, 1.0); }),
+  EXPECT_TRUE(contains(message_of([&] { swing.start(bad, 0.0, kLanding, 0.0, 1.0); }),
                        "velocity[1] is NaN"));
-  EXPECT_TRUE(Contains(message_of([&] { swing.start(now, kNaN, kLanding, 0.0, 1.0); }),
+  EXPECT_TRUE(contains(message_of([&] { swing.start(now, kNaN, kLanding, 0.0, 1.0); }),
                        "start time is NaN"));
-  EXPECT_TRUE(Contains(message_of([&] {
+  EXPECT_TRUE(contains(message_of([&] {
                          swing.start(now, 0.0, {kNaN, 0.0}, 0.0, 1.0);
                        }),
                        "landing position[0] is NaN"));
-  EXPECT_TRUE(Contains(message_of([&] { swing.start(now, 0.0, kLanding, kNaN, 1.0); }),
+  EXPECT_TRUE(contains(message_of([&] { swing.start(now, 0.0, kLanding, kNaN, 1.0); }),
                        "landing yaw is NaN"));
-  EXPECT_TRUE(Contains(message_of([&] { swing.start(now, 0.0, kLanding, 0.0, kNaN); }),
+  EXPECT_TRUE(contains(message_of([&] { swing.start(now, 0.0, kLanding, 0.0, kNaN); }),
                        "touchdown time is NaN"));
-  EXPECT_TRUE(Contains(message_of([&] { swing.start(now, 0.0, kLanding, 0.0, 1.0, -0.1); }),
+  EXPECT_TRUE(contains(message_of([&] { swing.start(now, 0.0, kLanding, 0.0, 1.0, -0.1); }),
                        "step height -0.1 must be finite and >= 0"));
   swing.start(now, 0.0, kLanding, 0.0, 1.0);
-  EXPECT_TRUE(Contains(message_of([&] { swing.replan(0.5, kLanding, 0.0, 0.5); }),
+  EXPECT_TRUE(contains(message_of([&] { swing.replan(0.5, kLanding, 0.0, 0.5); }),
                        "SwingFootTrajectory::replan: touchdown time 0.5 must be after the "
                        "replanning time 0.5"));
-  EXPECT_TRUE(Contains(message_of([&] {
+  EXPECT_TRUE(contains(message_of([&] {
                          swing.replan(0.5, {0.0, kNaN}, 0.0, 0.9);
                        }),
                        "landing position[1] is NaN"));

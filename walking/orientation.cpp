@@ -28,19 +28,15 @@
 //  7, 9 (swing-hip rate of the cubic foot-yaw interpolation; rectangular double support at
 //       maximal rate) are not modelled: they need the swing foot's yaw and the leg geometry.
 
+#include "ocp/format_number.hpp"
+
 namespace stride::walking {
 
 namespace {
 
 constexpr double kTolerance = 1e-9;  // slack of the limit checks [rad, rad/s, rad/s²]
 
-std::string format_number(double value) {
-  if (std::isnan(value)) return "NaN";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);  // shortest form
-  return std::string(buffer, result.ptr);
-}
+using ocp::format_number;
 
 [[noreturn]] void fail(const std::string& message) {
   throw std::invalid_argument("plan_orientations: " + message);

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "ocp/format_number.hpp"
+
 namespace stride::walking {
 
 namespace {
@@ -52,13 +54,7 @@ Eigen::Vector4d cubic_to_rest(double y0, double v0, double y1, double D) {
   return {A / (D * D * D), B / (D * D), v0, y0};
 }
 
-std::string format_number(double value) {
-  if (std::isnan(value)) return "NaN";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);  // shortest form
-  return std::string(buffer, result.ptr);
-}
+using ocp::format_number;
 
 void require(bool ok, const char* function, const std::string& message) {
   if (!ok)

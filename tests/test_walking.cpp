@@ -8,6 +8,7 @@
 
 #include "walking/closed_loop.hpp"
 #include "walking/push_envelope.hpp"
+#include "walking/walking_mpc.hpp"
 
 namespace stride::walking {
 namespace {
@@ -184,6 +185,35 @@ TEST(Walking, TurningFollowsTheYawRateWithinTheOrientationLimits) {
         << "landing " << i - 1;
   }
   EXPECT_LT(m.segments[1].error, 0.03);  // the turned reference, tracked as two-step means
+}
+
+TEST(Walking, AnInfeasibleSampleIsSoftenedOrFallsBackOnThePreviousPlan) {
+  // The foot in the air 1 m outside the polygon one sample before touchdown: (2.25) and (2.62)
+  // cannot both hold. The softened QP (ℓ1 penalty) still gives a control, flagged infeasible;
+  // without softening the previous plan, shifted, is applied. Never an exception.
+  constexpr int P = 8;
+  const auto gait_at = [](int j) {
+    GaitSchedule gait(P, Support::Left, 1);
+    for (int i = 0; i <= j; ++i) gait.advance(false);
+    return gait;
+  };
+  MpcMeasurement in;
+  in.left.position = {0.0, 0.1};
+  in.right.position = {0.0, -0.1};
+  in.velocity_reference = {0.3, 0.0};
+  for (const double penalty : {1e4, 0.0}) {
+    Scenario s;
+    s.controller.soft_constraint_penalty = penalty;
+    WalkingMpc mpc(s);
+    in.foot_in_air = {0.0, -0.1};
+    const MpcSolution& feasible = mpc.step(gait_at(0), in);  // a plan to fall back on
+    ASSERT_FALSE(feasible.infeasible);
+    in.foot_in_air = {1.0, -1.0};
+    const MpcSolution& sol = mpc.step(gait_at(P - 2), in);
+    EXPECT_TRUE(sol.infeasible) << "penalty " << penalty;
+    EXPECT_EQ(sol.used_previous_plan, penalty == 0.0);
+    EXPECT_TRUE(sol.jerk.allFinite());
+  }
 }
 
 TEST(Walking, AFallIsReportedNotSimulatedToInfinity) {

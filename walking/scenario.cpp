@@ -332,8 +332,9 @@ class Reader {
     if (!node.IsMap()) fail(key, "expected a map, got " + describe(node));
     std::vector<std::string> seen;
     for (auto entry = node.begin(); entry != node.end(); ++entry) {
-      const YAML::Node& name_node = entry->first;
-      const YAML::Node& value = entry->second;
+      // Copies: the iterator's pair is a temporary (references to it dangle).
+      const YAML::Node name_node = entry->first;
+      const YAML::Node value = entry->second;
       const std::string name = name_node.IsScalar() ? name_node.Scalar() : describe(name_node);
       const std::string path = key.empty() ? name : key + "." + name;
       at_.record(path, name_node.Mark());

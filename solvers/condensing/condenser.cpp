@@ -94,7 +94,7 @@ void Condenser::condense(const ocp::OcpQp& qp) {
   }
   if (free_.empty()) throw std::invalid_argument("Condenser: every control is fixed by equal bounds");
   const int m = n_rows(), nf = n_free();
-  if (rows_changed || A_.rows() != m) {
+  if (rows_changed || A_.rows() != m || A_.cols() != nU) {
     A_.setZero(m, nU);
     Ax0_.setZero(m, nx_);
     lbA_.setZero(m);

@@ -40,49 +40,6 @@ double KktResiduals::max_scaled() const {
 
 KktResiduals kkt_residuals(const QpProblem& p, const Eigen::Ref<const Eigen::VectorXd>& x,
                            const Eigen::Ref<const Eigen::VectorXd>& y_bounds,
-                           const Eigen::Ref<const Eigen::VectorXd>& y_constraints,
-                           Eigen::Ref<Eigen::VectorXd> scratch) {
-  const Eigen::Index n = p.g.size(), m = p.lbA.size();
-  check_size("H rows", p.H.rows(), n);
-  check_size("H cols", p.H.cols(), n);
-  check_size("lb", p.lb.size(), n);
-  check_size("ub", p.ub.size(), n);
-  check_size("ubA", p.ubA.size(), m);
-  check_size("x", x.size(), n);
-  check_size("y_bounds", y_bounds.size(), n);
-  check_size("y_constraints", y_constraints.size(), m);
-  check_size("scratch", scratch.size(), n);
-  if (m > 0) {
-    check_size("A rows", p.A.rows(), m);
-    check_size("A cols", p.A.cols(), n);
-  }
-  KktResiduals k;
-  // Stationarity: Hx + g − y_b − Aᵀy_c.
-  scratch.noalias() = p.H * x;
-  double scale = scratch.size() ? scratch.cwiseAbs().maxCoeff() : 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double aty = m > 0 ? p.A.col(i).dot(y_constraints) : 0.0;
-    scale = std::max({scale, std::abs(p.g(i)), std::abs(y_bounds(i)), std::abs(aty)});
-    scratch(i) += p.g(i) - y_bounds(i) - aty;
-  }
-  k.stationarity = n ? scratch.cwiseAbs().maxCoeff() : 0.0;
-  k.stationarity_scale = 1.0 + scale;
-  double primal_scale = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    side_residuals(x(i), p.lb(i), p.ub(i), y_bounds(i), k);
-    primal_scale = std::max(primal_scale, std::abs(x(i)));
-  }
-  for (Eigen::Index j = 0; j < m; ++j) {
-    const double ax = p.A.row(j).dot(x);
-    side_residuals(ax, p.lbA(j), p.ubA(j), y_constraints(j), k);
-    primal_scale = std::max(primal_scale, std::abs(ax));
-  }
-  k.primal_scale = 1.0 + primal_scale;
-  return k;
-}
-
-KktResiduals kkt_residuals(const QpProblem& p, const Eigen::Ref<const Eigen::VectorXd>& x,
-                           const Eigen::Ref<const Eigen::VectorXd>& y_bounds,
                            const Eigen::Ref<const Eigen::VectorXd>& y_constraints, KktWorkspace& workspace) {
   const Eigen::Index n = p.g.size(), m = p.lbA.size();
   check_size("H rows", p.H.rows(), n);
@@ -148,8 +105,8 @@ KktResiduals kkt_residuals_from_products(const QpProblem& p, const Eigen::Ref<co
 KktResiduals kkt_residuals(const QpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
                            const Eigen::Ref<const Eigen::VectorXd>& y_bounds,
                            const Eigen::Ref<const Eigen::VectorXd>& y_constraints) {
-  Eigen::VectorXd scratch(problem.g.size());
-  return kkt_residuals(problem, x, y_bounds, y_constraints, scratch);
+  KktWorkspace workspace(problem.g.size(), problem.lbA.size());
+  return kkt_residuals(problem, x, y_bounds, y_constraints, workspace);
 }
 
 }  // namespace stride::solvers::qp

@@ -22,13 +22,6 @@ struct KktResiduals {
   double max_scaled() const;
 };
 
-/// The residuals; sizes must match the problem (n = g.size(), m = lbA.size()). `scratch` [n]
-/// is a workspace, so that a caller (the solver) need not allocate.
-KktResiduals kkt_residuals(const QpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
-                           const Eigen::Ref<const Eigen::VectorXd>& y_bounds,
-                           const Eigen::Ref<const Eigen::VectorXd>& y_constraints,
-                           Eigen::Ref<Eigen::VectorXd> scratch);
-
 /// Products a residual evaluation needs, sized once, so that a caller need not allocate.
 struct KktWorkspace {
   Eigen::VectorXd Hx;   // [n]
@@ -38,8 +31,9 @@ struct KktWorkspace {
   KktWorkspace(Eigen::Index n, Eigen::Index m) : Hx(n), Aty(n), Ax(m) {}
 };
 
-/// As above, the products by matrix-vector multiplication into `workspace` (sized n, m); on
-/// return it holds Hx, Aᵀy_constraints and Ax.
+/// The residuals; sizes must match the problem (n = g.size(), m = lbA.size()). The products by
+/// matrix-vector multiplication into `workspace` (sized n, m), so that a caller (the solver)
+/// need not allocate; on return it holds Hx, Aᵀy_constraints and Ax.
 KktResiduals kkt_residuals(const QpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
                            const Eigen::Ref<const Eigen::VectorXd>& y_bounds,
                            const Eigen::Ref<const Eigen::VectorXd>& y_constraints, KktWorkspace& workspace);
@@ -53,7 +47,7 @@ KktResiduals kkt_residuals_from_products(const QpProblem& problem, const Eigen::
                                          const Eigen::Ref<const Eigen::VectorXd>& Aty,
                                          const Eigen::Ref<const Eigen::VectorXd>& Ax);
 
-/// As above, with its own scratch (allocates).
+/// As above, with its own workspace (allocates).
 KktResiduals kkt_residuals(const QpProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
                            const Eigen::Ref<const Eigen::VectorXd>& y_bounds,
                            const Eigen::Ref<const Eigen::VectorXd>& y_constraints);

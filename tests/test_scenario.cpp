@@ -3,6 +3,7 @@
 // of references beyond the foot polygon, and reference_at at segment boundaries.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -15,10 +16,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// This process's own folder for test files: ctest runs tests in parallel processes, which must
+/// not write each other's files.
+fs::path test_dir() {
+  const fs::path dir =
+      fs::path(testing::TempDir()) / ("stride_scenario_tests_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
 /// Writes `text` to a fresh file in the test's temporary directory and returns its path.
 fs::path write_file(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::path(testing::TempDir()) / "stride_scenario_tests";
-  fs::create_directories(dir);
+  const fs::path dir = test_dir();
   const fs::path file = dir / name;
   std::ofstream(file) << text;
   return file;
@@ -382,9 +391,7 @@ TEST(ScenarioErrors, YamlSyntaxErrorsHaveAPosition) {
 TEST(ScenarioErrors, MissingOrUnreadableFile) {
   const fs::path missing = fs::path(testing::TempDir()) / "no_such_scenario.yaml";
   EXPECT_EQ(error_of(missing), missing.string() + ": cannot read the scenario file: no such file");
-  const fs::path dir = fs::path(testing::TempDir()) / "stride_scenario_tests";
-  fs::create_directories(dir);
-  EXPECT_NE(error_of(dir).find("is a directory"), std::string::npos);
+  EXPECT_NE(error_of(test_dir()).find("is a directory"), std::string::npos);
 }
 
 // ---- validate() on scenarios built in code: the key first ----

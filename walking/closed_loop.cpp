@@ -55,8 +55,7 @@ double percentile(std::vector<double> v, double q) {
 }  // namespace
 
 Eigen::Vector2d world_reference(const WalkSample& s) {
-  const double c = std::cos(s.trunk_yaw), sn = std::sin(s.trunk_yaw);
-  return {c * s.reference(0) - sn * s.reference(1), sn * s.reference(0) + c * s.reference(1)};
+  return rotate(s.trunk_yaw, s.reference.head<2>());
 }
 
 std::vector<Eigen::Vector2d> two_step_mean_velocity(const WalkResult& result, double step_period) {
@@ -92,7 +91,6 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
   in.left.position = {0.0, 0.5 * robot.feet_distance};
   in.right.position = {0.0, -0.5 * robot.feet_distance};
   SwingFootTrajectory swing;
-  std::vector<Push> pushes = scenario.pushes;
   const int N = scenario.horizon.samples;
   std::vector<PreviewStage> preview(static_cast<std::size_t>(N));
   std::vector<int> step_of_sample(static_cast<std::size_t>(N) + 1);  // previewed step, −1: current
@@ -121,7 +119,7 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
 
     // Yaws over the preview first (§2.4, §2.8.5), so that the translational QP stays linear:
     // the supports the gait previews become the planner's steps.
-    gait.preview(ref.vx == 0.0 && ref.vy == 0.0 && ref.wz == 0.0, preview);
+    gait.preview(ref.is_zero(), preview);
     const FootPose& now_pose = support == Support::Right ? in.right : in.left;
     yaw_input.trunk_yaw = trunk_yaw;
     yaw_input.trunk_yaw_rate = trunk_yaw_rate;
@@ -205,7 +203,7 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
 
     // The plant over [t, t + T]: exact under constant jerk, pushes at their instants.
     double now = t;
-    for (const Push& push : pushes)
+    for (const Push& push : scenario.pushes)
       if (push.time > t && push.time <= t + T) {
         advance_axis(in.com.data(), sol.jerk(0), push.time - now);
         advance_axis(in.com.data() + 3, sol.jerk(1), push.time - now);
@@ -233,7 +231,7 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
     trunk_yaw_acceleration = plan.trunk_yaw_acceleration(1);
 
     const ReferenceSegment& next_ref = scenario.reference_at(t + T);
-    gait.advance(next_ref.vx == 0.0 && next_ref.vy == 0.0 && next_ref.wz == 0.0);
+    gait.advance(next_ref.is_zero());
     if (gait.current_support() != Support::Double && gait.sample_in_support() == P - 1) {
       // Touchdown of the foot in the air at t + T.
       FootPose& landed = other(gait.current_support()) == Support::Left ? in.left : in.right;

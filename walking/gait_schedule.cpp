@@ -20,7 +20,6 @@ const char* to_string(Support support) {
 GaitSchedule::GaitSchedule(int samples_per_support, Support first_support, int start_delay_samples)
     : samples_per_support_(samples_per_support),
       start_delay_(start_delay_samples),
-      first_support_(first_support),
       start_in_(start_delay_samples),
       next_first_support_(first_support) {
   if (samples_per_support < 2)

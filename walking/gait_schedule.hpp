@@ -68,7 +68,6 @@ class GaitSchedule {
   int samples_per_support_;
   int start_delay_;
   Support support_ = Support::Double;
-  Support first_support_;
   int sample_in_support_ = 0;
   int start_in_ = 0;  // standing: samples until the first support (0: not scheduled)
   bool last_support_ = false;

@@ -20,8 +20,8 @@ class ScenarioError : public std::runtime_error {
 };
 
 struct Robot {
-  double com_height = 0.814;  // h [m], constant (the LIPM plane)
-  double gravity = 9.81;      // g [m/s²], positive magnitude (DESIGN.md: z = c − (h/g) c̈)
+  double com_height = 0.814;    // h [m], constant (the LIPM plane)
+  double gravity = 9.81;        // g [m/s²], positive magnitude (DESIGN.md: z = c − (h/g) c̈)
   double sole_length = 0.2172;  // along the foot's x axis [m]
   double sole_width = 0.138;    // along the foot's y axis [m]
   double cop_margin = 0.03;     // the CoP stays this far inside the sole's edges [m] (2.57)
@@ -34,10 +34,10 @@ struct Robot {
   double max_foot_speed = 1.0;  // v_max of (2.25): Cartesian speed of the foot in the air [m/s]
   // Orientation limits (2.31)–(2.33): trunk relative to the support foot, and the feet
   // relative to each other (self-collision).
-  double max_trunk_foot_yaw = 0.5;      // Δθ_max [rad]
-  double max_trunk_foot_yaw_rate = 2.0;  // Δθ̇_max [rad/s]
+  double max_trunk_foot_yaw = 0.5;         // Δθ_max [rad]
+  double max_trunk_foot_yaw_rate = 2.0;    // Δθ̇_max [rad/s]
   double max_trunk_foot_yaw_accel = 10.0;  // Δθ̈_max [rad/s²]
-  double max_feet_yaw = 0.35;  // |θ_left − θ_right| [rad]
+  double max_feet_yaw = 0.35;              // |θ_left − θ_right| [rad]
 };
 
 struct Gait {
@@ -60,10 +60,10 @@ struct Horizon {
 
 /// Weights of objective (2.47); a weight of 0 switches its term off.
 struct Weights {
-  double velocity = 1.0;        // instantaneous velocity tracking (2.26)
-  double jerk = 1e-6;           // α (2.27)
-  double cop_centring = 1e-6;   // β (2.28)
-  double mean_velocity = 0.0;   // γ: two-step mean velocity (2.29)
+  double velocity = 1.0;       // instantaneous velocity tracking (2.26)
+  double jerk = 1e-6;          // α (2.27)
+  double cop_centring = 1e-6;  // β (2.28)
+  double mean_velocity = 0.0;  // γ: two-step mean velocity (2.29)
 };
 
 /// The velocity reference from `start` [s] until the next segment's start (or the end).
@@ -71,6 +71,8 @@ struct ReferenceSegment {
   double start = 0.0;
   double vx = 0.0, vy = 0.0;  // [m/s], in the trunk frame
   double wz = 0.0;            // yaw rate [rad/s]
+  /// No motion asked for: the gait stops (§2.5.3).
+  bool is_zero() const { return vx == 0.0 && vy == 0.0 && wz == 0.0; }
 };
 
 /// An instantaneous change of the CoM velocity at time `time` [s] (world frame).
@@ -104,8 +106,8 @@ struct Scenario {
   Weights weights;
   ControllerOptions controller;
   std::vector<ReferenceSegment> references = {ReferenceSegment{}};  // sorted, first start 0
-  std::vector<Push> pushes;  // sorted by time
-  double duration = 20.0;    // [s]
+  std::vector<Push> pushes;                                         // sorted by time
+  double duration = 20.0;                                           // [s]
   // Non-fatal findings of the loader (e.g. a reference beyond what the foot polygon allows),
   // each "FILE:LINE:COLUMN: KEY: message".
   std::vector<std::string> warnings;

@@ -30,11 +30,12 @@ models::LipmWalking model_of(const Scenario& s) {
   return m;
 }
 
+}  // namespace
+
 Eigen::Vector2d rotate(double yaw, const Eigen::Vector2d& v) {
   const double c = std::cos(yaw), s = std::sin(yaw);
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
 }
-}  // namespace
 
 WalkingMpc::WalkingMpc(const Scenario& scenario)
     : scenario_(scenario),
@@ -52,8 +53,8 @@ WalkingMpc::WalkingMpc(const Scenario& scenario)
     // its horizon, and in closed loop the walk settles at 0.70 of a 0.1 m/s lateral reference
     // (measured); with the past windows it reaches 1.00. A cost over two stages, added to the
     // condensed QP (Condenser::add_state_least_squares).
-    const double two_steps = 2 * (scenario.gait.single_support + scenario.gait.double_support);
-    const int s = static_cast<int>(std::lround(two_steps / scenario.horizon.sample_time));
+    two_steps_ = 2 * (scenario.gait.single_support + scenario.gait.double_support);
+    const int s = static_cast<int>(std::lround(two_steps_ / scenario.horizon.sample_time));
     if (N_ <= s)
       throw ScenarioError(
           "weights.mean_velocity: the two-step mean velocity (2.29) needs a horizon longer "
@@ -63,9 +64,9 @@ WalkingMpc::WalkingMpc(const Scenario& scenario)
     for (int end = 1; end <= N_; ++end)
       for (int axis = 0; axis < 2; ++axis) {
         const int row = 2 * (end - 1) + axis;
-        mean_velocity_terms_.push_back({row, end, 3 * axis, 1.0 / two_steps});
+        mean_velocity_terms_.push_back({row, end, 3 * axis, 1.0 / two_steps_});
         if (end - s >= 0)
-          mean_velocity_terms_.push_back({row, end - s, 3 * axis, -1.0 / two_steps});
+          mean_velocity_terms_.push_back({row, end - s, 3 * axis, -1.0 / two_steps_});
       }
     mean_velocity_target_.setZero(2 * N_);
   }
@@ -82,6 +83,7 @@ WalkingMpc::WalkingMpc(const Scenario& scenario)
   plan_ = previous_plan_ = w_;
   x0_.setZero(nx);
   parameters_.setZero(np);
+  stage_reference_.setZero(2, N_);
   u_lower_.setZero(nu);
   u_upper_.setZero(nu);
   h_lower_.setZero(nh);
@@ -132,10 +134,11 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
     const bool planned = in.support_yaw.size() == N_;
     const double yaw = planned && k > 0 ? in.support_yaw(k - 1) : pose(support).yaw;
     const double next_yaw = planned ? in.support_yaw(k) : pose(s.next_support).yaw;
-    const Eigen::Vector2d reference = in.trunk_yaw.size() == N_
-                                          ? rotate(in.trunk_yaw(k), in.velocity_reference)
-                                          : in.velocity_reference;
-    parameters_ << reference, std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw), std::sin(yaw);
+    stage_reference_.col(k) = in.trunk_yaw.size() == N_
+                                  ? rotate(in.trunk_yaw(k), in.velocity_reference)
+                                  : in.velocity_reference;
+    parameters_ << stage_reference_.col(k), std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw),
+        std::sin(yaw);
     transcription_->set_parameters(k, parameters_);
 
     u_lower_.head<2>().setConstant(-kInf);  // jerks
@@ -202,18 +205,13 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
   transcription_->linearize(w_, ocp::HessianKind::GaussNewton, nullptr, qp_);
   condenser_.condense(qp_);
   if (!mean_velocity_terms_.empty()) {
-    const double two_steps = 2 * (scenario_.gait.single_support + scenario_.gait.double_support);
     for (int r = 0; r < mean_velocity_target_.size(); r += 2) {  // window ending at r / 2 + 1
       const int stage = r / 2, end = stage + 1;
-      const Eigen::Vector2d reference =
-          measurement.trunk_yaw.size() == N_
-              ? rotate(measurement.trunk_yaw(stage), measurement.velocity_reference)
-              : Eigen::Vector2d(measurement.velocity_reference);
-      mean_velocity_target_.segment<2>(r) = reference;
+      mean_velocity_target_.segment<2>(r) = stage_reference_.col(stage);
       const int start = end - mean_velocity_lag_;  // < 0: a measured past position
       if (start < 0 && measurement.com_history.cols() == mean_velocity_lag_)
         mean_velocity_target_.segment<2>(r) +=
-            measurement.com_history.col(start + mean_velocity_lag_) / two_steps;
+            measurement.com_history.col(start + mean_velocity_lag_) / two_steps_;
     }
     condenser_.add_state_least_squares(mean_velocity_terms_, mean_velocity_target_,
                                        scenario_.weights.mean_velocity);

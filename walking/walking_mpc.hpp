@@ -22,6 +22,9 @@
 
 namespace stride::walking {
 
+/// v turned by `yaw` (a frame attached to the trunk or a foot → the world frame).
+Eigen::Vector2d rotate(double yaw, const Eigen::Vector2d& v);
+
 struct FootPose {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   double yaw = 0.0;
@@ -98,6 +101,8 @@ class WalkingMpc {
   std::vector<solvers::Condenser::StateTerm> mean_velocity_terms_;  // (2.29), if γ > 0
   Eigen::VectorXd mean_velocity_target_;
   int mean_velocity_lag_ = 0;
+  double two_steps_ = 0.0;            // 2 τ_step [s]
+  Eigen::Matrix2Xd stage_reference_;  // ċ_ref of stage k in the world frame [2 × N]
   MpcSolution solution_;
 };
 

@@ -11,14 +11,17 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-bool finite_side(double lower, double upper) { return std::isfinite(lower) || std::isfinite(upper); }
+bool finite_side(double lower, double upper) {
+  return std::isfinite(lower) || std::isfinite(upper);
+}
 }  // namespace
 
 Condenser::Condenser(int horizon, int nx, int nu, int nh) : N_(horizon), nx_(nx), nu_(nu), nh_(nh) {
   if (horizon < 1 || nx < 1 || nu < 1 || nh < 0)
-    throw std::invalid_argument("Condenser: needs N >= 1, nx >= 1, nu >= 1, nh >= 0 (got N = " +
-                                std::to_string(horizon) + ", nx = " + std::to_string(nx) + ", nu = " +
-                                std::to_string(nu) + ", nh = " + std::to_string(nh) + ")");
+    throw std::invalid_argument(
+        "Condenser: needs N >= 1, nx >= 1, nu >= 1, nh >= 0 (got N = " + std::to_string(horizon) +
+        ", nx = " + std::to_string(nx) + ", nu = " + std::to_string(nu) +
+        ", nh = " + std::to_string(nh) + ")");
   const int nU = N_ * nu_, nX = (N_ + 1) * nx_;
   M_.setZero(nX, nx_ + 1 + nU);
   W_.setZero(nX, nx_ + 1 + nU);
@@ -55,7 +58,8 @@ void Condenser::condense(const ocp::OcpQp& qp) {
   bool rows_changed = false, free_changed = false;
   std::size_t row = 0;
   const auto keep_row = [&](int stage, int index, bool path) {
-    if (row >= rows_.size() || rows_[row].stage != stage || rows_[row].index != index || rows_[row].path != path) {
+    if (row >= rows_.size() || rows_[row].stage != stage || rows_[row].index != index ||
+        rows_[row].path != path) {
       rows_.resize(row);
       rows_.push_back({stage, index, path});
       rows_changed = true;
@@ -92,7 +96,8 @@ void Condenser::condense(const ocp::OcpQp& qp) {
     free_.resize(free_count), fixed_.resize(n_fixed);
     free_changed = true;
   }
-  if (free_.empty()) throw std::invalid_argument("Condenser: every control is fixed by equal bounds");
+  if (free_.empty())
+    throw std::invalid_argument("Condenser: every control is fixed by equal bounds");
   const int m = n_rows(), nf = n_free();
   if (rows_changed || A_.rows() != m || A_.cols() != nU) {
     A_.setZero(m, nU);
@@ -130,7 +135,7 @@ void Condenser::condense(const ocp::OcpQp& qp) {
   else
     condense_rows(qp);
   reused_ = same_dynamics && same_rows;
-  if (!reused_) save_matrices(qp);
+  if (!reused_) save_matrices(qp, !same_dynamics);
 
   // Fixed-variable elimination: U = E z + u_fixed.
   u_fixed_.setZero();
@@ -158,7 +163,8 @@ void Condenser::condense(const ocp::OcpQp& qp) {
 }
 
 void Condenser::condense_matrices(const ocp::OcpQp& qp) {
-  // Forward: M_k = [Φ_k γ_k G_{k,0} … G_{k,k−1}], the sensitivity of Δx_k to (Δx_0, 1, Δu_0..Δu_{k−1}):
+  // Forward: M_k = [Φ_k γ_k G_{k,0} … G_{k,k−1}], the sensitivity of Δx_k to (Δx_0, 1,
+  // Δu_0..Δu_{k−1}):
   //   M_{k+1}[:, 0:c_k] = A_k M_k,   γ_{k+1} += b_k,   G_{k+1,k} = B_k   (c_k = nx + 1 + k·nu).
   const int p = nx_ + 1;  // the columns Φ, γ
   const auto width = [&](int k) { return p + k * nu_; };
@@ -173,7 +179,8 @@ void Condenser::condense_matrices(const ocp::OcpQp& qp) {
   }
 
   // Backward: W_k = Q_k M_k + A_kᵀ W_{k+1} (on M_k's columns), v_k = q_k + A_kᵀ v_{k+1}.
-  W_.block(N_ * nx_, 0, nx_, width(N_)).noalias() = qp[N_].Q * M_.block(N_ * nx_, 0, nx_, width(N_));
+  W_.block(N_ * nx_, 0, nx_, width(N_)).noalias() =
+      qp[N_].Q * M_.block(N_ * nx_, 0, nx_, width(N_));
   v_.segment(N_ * nx_, nx_) = qp[N_].q;
   for (int k = N_ - 1; k >= 1; --k) {
     const int r = k * nx_, c = width(k);
@@ -227,7 +234,6 @@ void Condenser::condense_rows(const ocp::OcpQp& qp) {
       ubA_(c) = s.ug(rw.index) - row(nx_);
     }
   }
-
 }
 
 void Condenser::condense_vectors(const ocp::OcpQp& qp) {
@@ -284,12 +290,13 @@ bool Condenser::same_matrices(const ocp::OcpQp& qp, bool constraints) const {
   return true;
 }
 
-void Condenser::save_matrices(const ocp::OcpQp& qp) {
+void Condenser::save_matrices(const ocp::OcpQp& qp, bool dynamics) {
   if (saved_.horizon != N_) saved_ = ocp::OcpQp(N_, nx_, nu_, nh_);
   for (int k = 0; k <= N_; ++k) {
     ocp::OcpQpStage& t = saved_[k];
     const ocp::OcpQpStage& s = qp[k];
-    t.A = s.A, t.B = s.B, t.Q = s.Q, t.S = s.S, t.R = s.R, t.C = s.C, t.D = s.D;
+    if (dynamics) t.A = s.A, t.B = s.B, t.Q = s.Q, t.S = s.S, t.R = s.R;
+    t.C = s.C, t.D = s.D;
   }
   matrices_valid_ = true;
 }
@@ -320,15 +327,20 @@ void Condenser::build_shift_maps() {
 }
 
 void Condenser::shift_working_set(const qp::WorkingSet& previous, qp::WorkingSet& shifted) const {
-  if (previous.bounds.size() != previous_free_.size() || previous.constraints.size() != previous_rows_.size())
+  if (previous.bounds.size() != previous_free_.size() ||
+      previous.constraints.size() != previous_rows_.size())
     throw std::invalid_argument(
         "Condenser::shift_working_set: the working set has another layout than the previous QP");
   shifted.bounds.resize(free_.size());
   shifted.constraints.resize(rows_.size());
   for (std::size_t a = 0; a < free_.size(); ++a)
-    shifted.bounds[a] = next_free_[a] < 0 ? qp::ActiveSide::Inactive : previous.bounds[static_cast<std::size_t>(next_free_[a])];
+    shifted.bounds[a] = next_free_[a] < 0
+                            ? qp::ActiveSide::Inactive
+                            : previous.bounds[static_cast<std::size_t>(next_free_[a])];
   for (std::size_t c = 0; c < rows_.size(); ++c)
-    shifted.constraints[c] = next_row_[c] < 0 ? qp::ActiveSide::Inactive : previous.constraints[static_cast<std::size_t>(next_row_[c])];
+    shifted.constraints[c] = next_row_[c] < 0
+                                 ? qp::ActiveSide::Inactive
+                                 : previous.constraints[static_cast<std::size_t>(next_row_[c])];
 }
 
 void Condenser::add_state_least_squares(const std::vector<StateTerm>& terms, const VectorXd& target,
@@ -342,9 +354,9 @@ void Condenser::add_state_least_squares(const std::vector<StateTerm>& terms, con
   ls_r_ = -target;
   for (const StateTerm& t : terms) {
     if (t.row < 0 || t.row >= rows || t.stage < 0 || t.stage > N_ || t.index < 0 || t.index >= nx_)
-      throw std::invalid_argument("Condenser::add_state_least_squares: term (row " + std::to_string(t.row) +
-                                  ", stage " + std::to_string(t.stage) + ", index " + std::to_string(t.index) +
-                                  ") is out of range");
+      throw std::invalid_argument("Condenser::add_state_least_squares: term (row " +
+                                  std::to_string(t.row) + ", stage " + std::to_string(t.stage) +
+                                  ", index " + std::to_string(t.index) + ") is out of range");
     // Δx_k[i] = M_k[i] · (Δx_0, 1, U), U = E z + u_fixed.
     const auto m = M_.row(t.stage * nx_ + t.index);
     ls_Jx0_.row(t.row) += t.coefficient * m.head(nx_);
@@ -359,7 +371,9 @@ void Condenser::add_state_least_squares(const std::vector<StateTerm>& terms, con
 
 void Condenser::embed(const Eigen::Ref<const VectorXd>& dx0) {
   if (!source_) throw std::logic_error("Condenser::embed before condense");
-  if (dx0.size() != nx_) throw std::invalid_argument("Condenser::embed: dx0 has " + std::to_string(dx0.size()) + " entries, needs nx = " + std::to_string(nx_));
+  if (dx0.size() != nx_)
+    throw std::invalid_argument("Condenser::embed: dx0 has " + std::to_string(dx0.size()) +
+                                " entries, needs nx = " + std::to_string(nx_));
   dx0_ = dx0;
   reduced_.g = gr_;
   reduced_.g.noalias() += Grx0_ * dx0;
@@ -422,8 +436,8 @@ void Condenser::expand_dual(const qp::QpResult& solution, const Eigen::Ref<const
     for (int c : fixed_) nu((c / nu_) * nz + nx_ + c % nu_) = stationarity_(c);
   }
   // Dynamics multipliers backwards from the states' stationarity:
-  //   λ_{k−1} = Q_k Δx_k + S_kᵀ Δu_k + q_k + A_kᵀ λ_k + C_kᵀ λ_h,k − ν_x,k,  λ_{N−1} = Q_N Δx_N + q_N − ν_x,N,
-  //   λ_init = −(Q_0 Δx_0 + S_0ᵀ Δu_0 + q_0 + A_0ᵀ λ_0 + C_0ᵀ λ_h,0).
+  //   λ_{k−1} = Q_k Δx_k + S_kᵀ Δu_k + q_k + A_kᵀ λ_k + C_kᵀ λ_h,k − ν_x,k,  λ_{N−1} = Q_N Δx_N +
+  //   q_N − ν_x,N, λ_init = −(Q_0 Δx_0 + S_0ᵀ Δu_0 + q_0 + A_0ᵀ λ_0 + C_0ᵀ λ_h,0).
   for (int k = N_; k >= 0; --k) {
     const ocp::OcpQpStage& s = (*source_)[k];
     lambda_next_.noalias() = s.Q * dw.segment(k * nz, nx_);

@@ -5,7 +5,8 @@
 // Frison & Jørgensen's "O(N²) condensing"):
 //
 //   Δx_k = Σ_{j<k} G_{k,j} Δu_j + Φ_k Δx_0 + γ_k,   G_{j+1,j} = B_j, G_{k+1,j} = A_k G_{k,j},
-//                                                    Φ_0 = I, Φ_{k+1} = A_k Φ_k, γ_{k+1} = A_k γ_k + b_k
+//                                                    Φ_0 = I, Φ_{k+1} = A_k Φ_k, γ_{k+1} = A_k γ_k
+//                                                    + b_k
 //   W_{N,j} = Q_N G_{N,j},  W_{k,j} = Q_k G_{k,j} + A_kᵀ W_{k+1,j}
 //   H_{ij} = δ_ij R_i + [i > j] S_i G_{i,j} + B_iᵀ W_{i+1,j}      (i ≥ j)
 //
@@ -93,27 +94,28 @@ class Condenser {
   int N_, nx_, nu_, nh_;
   const ocp::OcpQp* source_ = nullptr;
   std::vector<Row> rows_;
-  std::vector<int> free_, fixed_;    // control indices 0..N·nu−1
-  std::vector<Row> previous_rows_;   // the layout of the previous condense
+  std::vector<int> free_, fixed_;   // control indices 0..N·nu−1
+  std::vector<Row> previous_rows_;  // the layout of the previous condense
   std::vector<int> previous_free_;
-  std::vector<int> next_free_, next_row_;  // the previous layout's free variable / row one stage later, or −1
-  std::vector<int> previous_free_index_;   // control c → its index in previous_free_, or −1 [N·nu]
-  std::vector<int> previous_row_index_;    // (stage, kind, index) → position in previous_rows_, or −1
+  std::vector<int> next_free_,
+      next_row_;  // the previous layout's free variable / row one stage later, or −1
+  std::vector<int> previous_free_index_;  // control c → its index in previous_free_, or −1 [N·nu]
+  std::vector<int> previous_row_index_;  // (stage, kind, index) → position in previous_rows_, or −1
   void build_shift_maps();
-  void condense_matrices(const ocp::OcpQp& qp);  // M, W, H, ∂g/∂Δx_0, g: O(N² nx² nu)
-  void condense_vectors(const ocp::OcpQp& qp);   // only what b, q, r change: O(N nx²)
-  void condense_rows(const ocp::OcpQp& qp);      // the rows from M: O(m N nx nu)
+  void condense_matrices(const ocp::OcpQp& qp);     // M, W, H, ∂g/∂Δx_0, g: O(N² nx² nu)
+  void condense_vectors(const ocp::OcpQp& qp);      // only what b, q, r change: O(N nx²)
+  void condense_rows(const ocp::OcpQp& qp);         // the rows from M: O(m N nx nu)
   void condense_row_vectors(const ocp::OcpQp& qp);  // only the rows' bounds: O(m nx)
   // A, B, Q, S, R (constraints false) or C, D (true) equal to those of the last full condense.
   bool same_matrices(const ocp::OcpQp& qp, bool constraints) const;
-  void save_matrices(const ocp::OcpQp& qp);
-  ocp::OcpQp saved_;                 // the matrices of the last full condense
+  void save_matrices(const ocp::OcpQp& qp, bool dynamics);  // C, D, and A…R if `dynamics`
+  ocp::OcpQp saved_;  // the matrices of the last full condense
   bool matrices_valid_ = false, reused_ = false;
   // Row block k: M_k = [Φ_k γ_k G_{k,0} … G_{k,N−1}] [(N+1)nx × (nx + 1 + N·nu)], and W_k
   // = Q_k M_k + A_kᵀ W_{k+1} on the same columns (only the first nx + 1 + k·nu are used).
   Eigen::MatrixXd M_, W_;
-  Eigen::MatrixXd T_;                // one control block row of [∂g/∂Δx_0, g, H] [nu × (nx+1+N·nu)]
-  Eigen::VectorXd v_;                // v_k = q_k + A_kᵀ v_{k+1} [(N+1)nx]
+  Eigen::MatrixXd T_;  // one control block row of [∂g/∂Δx_0, g, H] [nu × (nx+1+N·nu)]
+  Eigen::VectorXd v_;  // v_k = q_k + A_kᵀ v_{k+1} [(N+1)nx]
   // Full condensed QP: g(Δx_0) = g_ + Gx0_ Δx_0; rows A_ U, bounds lbA_ − Ax0_ Δx_0.
   Eigen::MatrixXd H_, Gx0_, A_, Ax0_;
   Eigen::VectorXd g_, lb_, ub_, lbA_, ubA_, u_fixed_;

@@ -18,6 +18,9 @@ add_compile_options(-Wall -Wextra)
 if(STRIDE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen then asserts on any heap allocation while tests forbid it (test_allocations.cpp):
+  # Eigen allocates with malloc, which the tests' counting operator new does not see.
+  add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -161,12 +161,15 @@ const Sequence& sequence(int N) {
   return it->second;
 }
 
-void Solve(benchmark::State& state, int N, bool warm_start) {
+// same_matrices: solve_same_matrices, H and A neither compared nor read (they are those of the
+// previous solve in this sequence: the LTI case).
+void Solve(benchmark::State& state, int N, bool warm_start, bool same_matrices) {
   const Sequence& seq = sequence(N);
   DenseQpSolver solver(2 * N, 4 * N + 8);
   std::size_t i = 1;
   for (auto _ : state) {
-    const auto& r = solver.solve(seq.qps[i], warm_start ? &seq.warm[i] : nullptr);
+    const WorkingSet* warm = warm_start ? &seq.warm[i] : nullptr;
+    const auto& r = same_matrices ? solver.solve_same_matrices(seq.qps[i], warm) : solver.solve(seq.qps[i], warm);
     benchmark::DoNotOptimize(r.x.data());
     if (++i == seq.qps.size()) i = 1;
   }
@@ -193,8 +196,10 @@ void SolveSoft(benchmark::State& state, int N, bool infeasible, bool warm_start)
 int main(int argc, char** argv) {
   for (int N : {18, 32}) {
     const std::string size = std::to_string(2 * N) + "x" + std::to_string(4 * N + 8);
-    benchmark::RegisterBenchmark(("walking_qp_" + size + "/cold").c_str(), Solve, N, false)->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark(("walking_qp_" + size + "/warm").c_str(), Solve, N, true)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("walking_qp_" + size + "/cold").c_str(), Solve, N, false, false)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("walking_qp_" + size + "/warm").c_str(), Solve, N, true, false)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("walking_qp_" + size + "/warm_same_matrices").c_str(), Solve, N, true, true)
+        ->Unit(benchmark::kMicrosecond);
   }
   for (int N : {18, 32}) {
     const std::string size = std::to_string(2 * N) + "x" + std::to_string(4 * N + 8);
@@ -207,13 +212,15 @@ int main(int argc, char** argv) {
   }
   bench::MedianCollector reporter;
   bench::run_benchmarks(argc, argv, reporter);
-  std::printf("\nreceding-horizon walking QPs, median µs per solve over the sequence\n%-22s %10s %10s %8s %14s\n",
-              "size (n x m)", "cold", "warm", "warm/cold", "iterations c/w");
+  std::printf("\nreceding-horizon walking QPs, median µs per solve over the sequence (warm_same: solve_same_matrices)\n"
+              "%-22s %10s %10s %8s %10s %14s\n",
+              "size (n x m)", "cold", "warm", "warm/cold", "warm_same", "iterations c/w");
   for (int N : {18, 32}) {
     const std::string size = std::to_string(2 * N) + "x" + std::to_string(4 * N + 8);
     const double c = reporter.median("walking_qp_" + size + "/cold"), w = reporter.median("walking_qp_" + size + "/warm");
+    const double ws = reporter.median("walking_qp_" + size + "/warm_same_matrices");
     if (c <= 0) continue;
-    std::printf("%-22s %10.2f %10.2f %8.2f %7.1f/%-6.1f\n", size.c_str(), c, w, w / c,
+    std::printf("%-22s %10.2f %10.2f %8.2f %10.2f %7.1f/%-6.1f\n", size.c_str(), c, w, w / c, ws,
                 sequence(N).mean_cold_iterations, sequence(N).mean_warm_iterations);
   }
   std::printf("\nsoftened (SoftConstraintQpSolver, rho = %g), median µs per solve\n%-22s %10s %10s %12s %12s %8s\n",

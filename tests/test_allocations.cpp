@@ -2,6 +2,8 @@
 // after the first (STYLE.md: no allocation in a solver's per-sample loop). Counts every C++
 // heap allocation of this test binary; SUNDIALS allocates with malloc, which this does not see
 // (checked once by hand with an LD_PRELOAD malloc counter: zero calls after construction).
+// Eigen's temporaries are malloc'ed too: the sanitizer build (EIGEN_RUNTIME_NO_MALLOC) makes
+// Eigen assert on any heap allocation inside the measured loops.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -21,6 +23,19 @@
 
 namespace {
 std::atomic<long> g_allocations{0};
+
+// While alive, an Eigen heap allocation is an assertion failure (builds with
+// EIGEN_RUNTIME_NO_MALLOC; elsewhere it does nothing).
+struct EigenHeapForbidden {
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  EigenHeapForbidden() { Eigen::internal::set_is_malloc_allowed(false); }
+  ~EigenHeapForbidden() { Eigen::internal::set_is_malloc_allowed(true); }
+#else
+  EigenHeapForbidden() {}  // user-provided: no unused-variable warning
+#endif
+  EigenHeapForbidden(const EigenHeapForbidden&) = delete;
+  EigenHeapForbidden& operator=(const EigenHeapForbidden&) = delete;
+};
 }  // namespace
 
 void* operator new(std::size_t size) {
@@ -49,6 +64,7 @@ long allocations_over_a_horizon(const M& model, const char* method) {
   const Sensitivities s{A.data(), B.data(), P.data()};
   integrator->integrate(0, 0.1, pt.x.data(), pt.u.data(), pt.p.data(), next.data(), &s);  // warm-up
   const long before = g_allocations.load();
+  const EigenHeapForbidden no_eigen_heap;
   for (int stage = 1; stage <= 20; ++stage) {
     integrator->integrate(stage, 0.1, pt.x.data(), pt.u.data(), pt.p.data(), next.data(), &s);
     integrator->integrate(stage, 0.1, pt.x.data(), pt.u.data(), pt.p.data(), next.data());
@@ -80,7 +96,10 @@ TEST(Allocations, NonePerRealTimeIterationSample) {
   };
   for (int k = 0; k < 3; ++k) sample(k);  // warm-up: the first QP sizes the solver
   const long before = g_allocations.load();
-  for (int k = 3; k < 60; ++k) sample(k);
+  {
+    const EigenHeapForbidden no_eigen_heap;
+    for (int k = 3; k < 60; ++k) sample(k);
+  }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_EQ(rti.last_sample().status, solvers::SolveStatus::Solved);
 }
@@ -122,18 +141,22 @@ TEST(Allocations, NonePerQpSolveAfterTheFirst) {
   ASSERT_TRUE(soft.solve(infeasible).softened);
   const long before = g_allocations.load();
   int solved = 0;
-  for (const QpProblem& p : qps) {
-    solved += solver.solve(p).status == QpStatus::Solved;
-    solved += solver.solve(p, &warm).status == QpStatus::Solved;
-    solved += solver.solve(p, &solver.solve(p).working_set).status == QpStatus::Solved;  // same H, A: cached path
-    solved += soft.solve(p).status == QpStatus::Solved;
-  }
-  for (int i = 0; i < 5; ++i) {
-    solved += soft.solve(infeasible).status == QpStatus::Solved;
-    solved += soft.solve(infeasible, &soft_warm).status == QpStatus::Solved;
+  {
+    const EigenHeapForbidden no_eigen_heap;
+    for (const QpProblem& p : qps) {
+      solved += solver.solve(p).status == QpStatus::Solved;
+      solved += solver.solve(p, &warm).status == QpStatus::Solved;
+      solved += solver.solve(p, &solver.solve(p).working_set).status == QpStatus::Solved;  // same H, A: cached path
+      solved += solver.solve_same_matrices(p, &warm).status == QpStatus::Solved;
+      solved += soft.solve(p).status == QpStatus::Solved;
+    }
+    for (int i = 0; i < 5; ++i) {
+      solved += soft.solve(infeasible).status == QpStatus::Solved;
+      solved += soft.solve(infeasible, &soft_warm).status == QpStatus::Solved;
+    }
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
-  EXPECT_EQ(solved, 4 * 12 + 10);
+  EXPECT_EQ(solved, 5 * 12 + 10);
 }
 
 }  // namespace

@@ -688,6 +688,36 @@ TEST(DenseQp, WarmStartMultipliersAreAccurate) {
             << worst_cold << ", warm " << worst_warm << "\n";
 }
 
+TEST(DenseQp, SolveSameMatricesEqualsSolve) {
+  // solve_same_matrices trusts that H and A are the cached ones: for a sequence that changes only
+  // g and the bounds it gives solve()'s results bit for bit; on a fresh solver, and after a
+  // refused H, it checks and factorises as solve() does.
+  std::mt19937 rng(59);
+  const QpProblem base = random_qp(rng, 10, 18, {0.05, 0.2, 2});
+  DenseQpSolver trusting(10, 18), checking(10, 18);
+  for (int trial = 0; trial < 20; ++trial) {
+    QpProblem p = random_qp(rng, 10, 18, {0.05, 0.2, 2});
+    p.H = base.H;
+    p.A = base.A;
+    const QpResult a = trusting.solve_same_matrices(p, trial > 0 ? &checking.solve(p).working_set : nullptr);
+    const QpResult& b = checking.solve(p, trial > 0 ? &a.working_set : nullptr);
+    ASSERT_EQ(a.status, b.status) << trial;
+    if (a.status != QpStatus::Solved) continue;
+    EXPECT_LE((a.x - b.x).lpNorm<Eigen::Infinity>(), 1e-12 * (1.0 + b.x.lpNorm<Eigen::Infinity>())) << trial;
+    EXPECT_LE(a.kkt.max_scaled(), 1e-9) << trial;
+  }
+  QpProblem asymmetric = base;
+  asymmetric.H(0, 1) += 1.0;
+  EXPECT_FALSE(trusting.prepare(asymmetric));
+  EXPECT_EQ(trusting.solve_same_matrices(asymmetric).status, QpStatus::InvalidInput);  // checked: no cache trusted
+  QpProblem other = base;
+  other.H.diagonal().array() += 1.0;
+  const QpResult& c = trusting.solve_same_matrices(other);  // after a refusal: compared and factorised
+  DenseQpSolver fresh(10, 18);
+  ASSERT_EQ(c.status, fresh.solve(other).status);
+  EXPECT_LE((c.x - fresh.solve(other).x).lpNorm<Eigen::Infinity>(), 1e-12 * (1.0 + c.x.lpNorm<Eigen::Infinity>()));
+}
+
 TEST(DenseQp, PrepareCachesAsValidatedAsASolve) {
   // prepare() factorises ahead of the solve; the solve then skips the checks of that H and A, so
   // prepare() must have made them: an asymmetric H is refused, and the results equal unprepared ones.

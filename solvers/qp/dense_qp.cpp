@@ -1,6 +1,7 @@
 #include "solvers/qp/dense_qp.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -163,7 +164,7 @@ void DenseQpSolver::fail(QpStatus status, std::string message) {
   result_.message = std::move(message);
 }
 
-bool DenseQpSolver::validate_matrices(const QpProblem& p) {
+bool DenseQpSolver::validate_matrices(const QpProblem& p, bool same_matrices) {
   if (p.H.rows() != n_ || p.H.cols() != n_) {
     fail(QpStatus::InvalidInput, "QpProblem.H is " + dims(p.H.rows(), p.H.cols()) + ", expected " + dims(n_, n_));
     return false;
@@ -173,6 +174,12 @@ bool DenseQpSolver::validate_matrices(const QpProblem& p) {
     return false;
   }
   // An H or A equal to the cached one was validated when it was cached.
+  if (same_matrices && caches_last_) {
+    assert(same_matrix(p.H, factored_H_) && (m_ == 0 || same_matrix(p.A, cached_A_)) &&
+           "solve_same_matrices: H or A differs from the cached one");
+    same_H_ = same_A_ = true;
+    return true;
+  }
   same_H_ = factored_ && same_matrix(p.H, factored_H_);
   same_A_ = m_ == 0 || (A_cached_ && same_matrix(p.A, cached_A_));
   if ((!same_H_ && !all_finite("H", p.H)) || (!same_A_ && !all_finite("A", p.A))) return false;
@@ -191,7 +198,7 @@ bool DenseQpSolver::validate_matrices(const QpProblem& p) {
   return true;
 }
 
-bool DenseQpSolver::all_finite(const char* name, const Eigen::MatrixXd& M) {
+bool DenseQpSolver::all_finite(const char* name, Eigen::Ref<const Eigen::MatrixXd> M) {
   if (M.allFinite()) return true;
   for (Eigen::Index j = 0; j < M.cols(); ++j)
     for (Eigen::Index i = 0; i < M.rows(); ++i)
@@ -204,7 +211,7 @@ bool DenseQpSolver::all_finite(const char* name, const Eigen::MatrixXd& M) {
   return true;
 }
 
-bool DenseQpSolver::validate(const QpProblem& p, const WorkingSet* warm) {
+bool DenseQpSolver::validate(const QpProblem& p, const WorkingSet* warm, bool same_matrices) {
   const auto size = [&](const char* name, Eigen::Index got, int expected, const char* dim) {
     if (got == expected) return true;
     fail(QpStatus::InvalidInput, std::string("QpProblem.") + name + " has size " + std::to_string(got) +
@@ -215,7 +222,7 @@ bool DenseQpSolver::validate(const QpProblem& p, const WorkingSet* warm) {
   if (!size("g", p.g.size(), n_, "n") || !size("lb", p.lb.size(), n_, "n") || !size("ub", p.ub.size(), n_, "n") ||
       !size("lbA", p.lbA.size(), m_, "m") || !size("ubA", p.ubA.size(), m_, "m"))
     return false;
-  if (!validate_matrices(p) || !all_finite("g", p.g)) return false;
+  if (!validate_matrices(p, same_matrices) || !all_finite("g", p.g)) return false;
   // The bounds, and on the way which are equalities (the first candidates of start()).
   candidates_ = 0;
   const auto bounds = [&](const char* lo_name, const char* hi_name, const Eigen::VectorXd& lo,
@@ -267,7 +274,8 @@ void DenseQpSolver::new_gram_epoch() {
 bool DenseQpSolver::prepare(const QpProblem& p) {
   // The same checks as a solve's, so that what is cached here is as validated as what a solve
   // caches (a solve skips the checks of an H or A equal to the cached one).
-  return validate_matrices(p) && factorize(p);
+  caches_last_ = validate_matrices(p) && factorize(p);
+  return caches_last_;
 }
 
 bool DenseQpSolver::factorize(const QpProblem& p) {
@@ -285,8 +293,8 @@ bool DenseQpSolver::factorize(const QpProblem& p) {
       fail(QpStatus::NotConvex, "the Cholesky factorisation of H failed: H is not (numerically) positive definite");
       return false;
     }
-    // L⁻¹ explicitly (as G&I's J₀ = L⁻ᵀ): every product with it is then a GEMV, several times
-    // faster than a triangular solve at these sizes.
+    // L⁻¹ explicitly (as G&I's J₀ = L⁻ᵀ): every product with it is then a triangular
+    // matrix-vector product, several times faster than a triangular solve at these sizes.
     L_inverse_.setIdentity();
     llt_.matrixL().solveInPlace(L_inverse_);
     factored_H_ = p.H;
@@ -306,7 +314,7 @@ bool DenseQpSolver::factorize(const QpProblem& p) {
 
 const Eigen::VectorXd& DenseQpSolver::unconstrained_x() {
   if (!x0_current_) {
-    x_unconstrained_.noalias() = L_inverse_.transpose() * v_unconstrained_;
+    x_unconstrained_.noalias() = L_inverse_.triangularView<Eigen::Lower>().transpose() * v_unconstrained_;
     x0_current_ = true;
   }
   return x_unconstrained_;
@@ -318,7 +326,7 @@ Eigen::Ref<const Eigen::VectorXd> DenseQpSolver::transformed_normal(int c) {
     if (c < n_)
       column = L_inverse_.col(c);
     else
-      column.noalias() = L_inverse_ * At_.col(c - n_);
+      column.noalias() = L_inverse_.triangularView<Eigen::Lower>() * At_.col(c - n_);
     normal_norm_(c) = column.norm();
     normal_valid_[static_cast<std::size_t>(c)] = 1;
   }
@@ -453,7 +461,7 @@ bool DenseQpSolver::dependent() const {
 }
 
 void DenseQpSolver::take_step(double t) {
-  z_.noalias() = L_inverse_.transpose() * w_;  // z = L⁻ᵀw
+  z_.noalias() = L_inverse_.triangularView<Eigen::Lower>().transpose() * w_;  // z = L⁻ᵀw
   x_ += t * z_;
   Ax_current_ = false;
   // A slack coordinate of v is √(ηρ) s: s moves by t · w_s / √(ηρ) = t · β w_s.
@@ -557,7 +565,7 @@ void DenseQpSolver::solve_active_set() {
   }
   const double free_slack = soft_ ? -1.0 / soft_->regularization : 0.0;  // the minimiser of ρ(s + ½ηs²)
   auto u = u_.head(q);
-  u.noalias() = -(B_.leftCols(q).transpose() * v_unconstrained_);
+  u.noalias() = -B_.leftCols(q).transpose() * v_unconstrained_;
   u += active_bound_.head(q);
   for (int j = 0; j < q; ++j)
     if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0) {
@@ -568,7 +576,7 @@ void DenseQpSolver::solve_active_set() {
   R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(u);
   w_ = v_unconstrained_;
   w_.noalias() += B_.leftCols(q) * u;
-  x_.noalias() = L_inverse_.transpose() * w_;
+  x_.noalias() = L_inverse_.triangularView<Eigen::Lower>().transpose() * w_;
   for (int j = 0; j < q; ++j)  // s = s₀ + β (β u): a free slack's coordinate of v is s / β
     if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0) slack_(k) += slack_beta_(k) * slack_beta_(k) * u(j);
   x_norm_ = x_.lpNorm<Eigen::Infinity>();
@@ -581,7 +589,7 @@ void DenseQpSolver::refine_active_set(Eigen::Ref<Eigen::VectorXd> step) {
   R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(step);
   u_.head(q) += step;
   w_.noalias() = B_.leftCols(q) * step;
-  z_.noalias() = L_inverse_.transpose() * w_;
+  z_.noalias() = L_inverse_.triangularView<Eigen::Lower>().transpose() * w_;
   x_ += z_;
   Ax_current_ = false;
   for (int j = 0; j < q; ++j)
@@ -807,7 +815,12 @@ const QpResult& DenseQpSolver::solve(const QpProblem& p, const WorkingSet* warm_
   return solve_impl(p, warm_start, nullptr);
 }
 
-const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* warm_start, const Softening* soft) {
+const QpResult& DenseQpSolver::solve_same_matrices(const QpProblem& p, const WorkingSet* warm_start) {
+  return solve_impl(p, warm_start, nullptr, true);
+}
+
+const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* warm_start, const Softening* soft,
+                                          bool same_matrices) {
   result_.iterations = 0;
   result_.warm_start_dropped = 0;
   result_.message.clear();
@@ -828,7 +841,8 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
       slack_beta_(k) = std::isfinite(rho) ? 1.0 / std::sqrt(soft->regularization * rho) : 0.0;
     }
   }
-  if (!validate(p, warm_start)) {
+  if (!validate(p, warm_start, same_matrices)) {
+    caches_last_ = false;  // this problem's H and A may not be the cached ones
     soft_ = nullptr;
     result_.x.setZero();
     result_.y_bounds.setZero();
@@ -840,11 +854,13 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
     problem_ = nullptr;
     return result_;
   }
-  if (!factorize(p)) {
+  caches_last_ = factorize(p);
+  if (!caches_last_) {
     finish();
     return result_;
   }
-  v_unconstrained_.noalias() = -(L_inverse_ * p.g);  // v₀ = −L⁻¹g: the unconstrained minimiser in v
+  v_unconstrained_.noalias() = L_inverse_.triangularView<Eigen::Lower>() * p.g;
+  v_unconstrained_ = -v_unconstrained_;  // v₀ = −L⁻¹g: the unconstrained minimiser in v
   x0_current_ = false;
 
   // Warm start: the sides a previous solve reported, where that side has a finite bound; the

@@ -93,6 +93,13 @@ class DenseQpSolver {
   /// result lives in the solver and is overwritten by the next solve.
   const QpResult& solve(const QpProblem& problem, const WorkingSet* warm_start = nullptr);
 
+  /// As solve(), for a problem whose H and A are bitwise those of the last prepare() or solve()
+  /// — the caller's promise (the RTI feedback phase after prepare(); an LTI MPC whose matrices
+  /// do not change): they are then neither read nor compared, only g and the bounds are. Without
+  /// cached matrices of the last prepare() or solve() (a fresh solver, or invalid or not convex
+  /// last matrices) it is solve(). Builds without NDEBUG check the promise.
+  const QpResult& solve_same_matrices(const QpProblem& problem, const WorkingSet* warm_start = nullptr);
+
   /// Factorises H and caches A ahead of solves of problems with this H and A (the RTI
   /// preparation phase: only g and the bounds change at feedback time, and the solve then finds
   /// its factors ready). False if the sizes are wrong, H or A is not finite, H is not symmetric
@@ -116,12 +123,15 @@ class DenseQpSolver {
     double regularization = 1e-6;                         // η > 0
     const std::vector<std::uint8_t>* released = nullptr;  // warm start [m]: slack free, or null
   };
-  const QpResult& solve_impl(const QpProblem& problem, const WorkingSet* warm_start, const Softening* soft);
+  const QpResult& solve_impl(const QpProblem& problem, const WorkingSet* warm_start, const Softening* soft,
+                             bool same_matrices = false);
   void reserve_active(int capacity);  // sizes the active-set workspace for `capacity` constraints
 
-  bool validate(const QpProblem& problem, const WorkingSet* warm_start);
-  bool validate_matrices(const QpProblem& problem);  // sizes, finiteness, symmetry of H and A; sets same_H_, same_A_
-  bool all_finite(const char* name, const Eigen::MatrixXd& M);  // else fail(), naming the entry
+  bool validate(const QpProblem& problem, const WorkingSet* warm_start, bool same_matrices);
+  // Sizes, finiteness, symmetry of H and A; sets same_H_, same_A_ (without comparing them if
+  // `same_matrices`, the caller's promise, and the caches exist).
+  bool validate_matrices(const QpProblem& problem, bool same_matrices = false);
+  bool all_finite(const char* name, Eigen::Ref<const Eigen::MatrixXd> M);  // else fail(), naming the entry
   void fail(QpStatus status, std::string message);
   bool factorize(const QpProblem& problem);  // H = LLᵀ and the caches of H and A; false: NotConvex
   // Constraint c: 0..n−1 the bounds x_c, n..n+m−1 the rows A_(c−n), n+m..n+2m−1 the slack
@@ -186,6 +196,8 @@ class DenseQpSolver {
   bool A_cached_ = false;
   bool same_H_ = false, same_A_ = false; // this solve's H, A equal the cached ones (validate)
   bool caches_current_ = false;          // llt_, L_inverse_, At_ belong to this solve's H, A
+  bool caches_last_ = false;             // they belong to the H, A of the last prepare() or solve():
+                                         // what solve_same_matrices may trust
   Eigen::MatrixXd normals_;              // L⁻¹n_c per column c [n × (n + m)], valid where normal_valid_
   std::vector<char> normal_valid_;       // [n + m], reset when H or A changes
   Eigen::VectorXd normal_norm_;          // ‖L⁻¹n_c‖ [n + m]

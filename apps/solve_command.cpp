@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "models/standard_problems.hpp"
+#include "solvers/ipopt/ipopt_options_file.hpp"
 #include "solvers/ipopt/ipopt_solver.hpp"
 #include "solvers/qp/qp_file.hpp"
 #include "solvers/sqp/real_time_iteration.hpp"
@@ -106,6 +107,7 @@ class Runner {
       solvers::IpoptOptions o;
       if (c.max_iterations >= 0) o.set("max_iter", c.max_iterations);
       if (c.verbose) o.set("print_level", 5);
+      if (!c.ipopt_file.empty()) solvers::read_ipopt_options(c.ipopt_file, o);
       for (const std::string& option : c.ipopt_options) set_ipopt_option(o, option);
       // Ipopt has no Gauss-Newton mode: its exact Hessian when the integrator provides second
       // derivatives (erk), else limited memory (cvodes).
@@ -276,8 +278,8 @@ int run_solve(const SolveCommand& c) {
   check_choice("--backend", c.backend, {"jit", "interpreter"});
   if (c.closed_loop < 0) throw std::invalid_argument("--closed-loop must be >= 0");
   if (c.rti_iterations < 1) throw std::invalid_argument("--rti-iterations must be >= 1");
-  if (!c.ipopt_options.empty() && c.solver != "ipopt")
-    throw std::invalid_argument("--ipopt options need --solver ipopt");
+  if ((!c.ipopt_options.empty() || !c.ipopt_file.empty()) && c.solver != "ipopt")
+    throw std::invalid_argument("--ipopt and --ipopt-file options need --solver ipopt");
   if (!c.dump_qps.empty() && c.solver == "ipopt")
     throw std::invalid_argument("--dump-qps: ipopt solves no QPs; use --solver sqp or rti");
 

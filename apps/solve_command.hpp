@@ -29,7 +29,8 @@ struct SolveCommand {
   int rti_iterations = 1;   // SQP iterations per closed-loop sample for rti
   int closed_loop = 0;      // samples; 0: open loop
   std::string dump_qps;
-  std::vector<std::string> ipopt_options;  // NAME=VALUE, e.g. mu_strategy=adaptive
+  std::string ipopt_file;                  // YAML NAME: VALUE (ipopt_options_file.hpp), read first
+  std::vector<std::string> ipopt_options;  // NAME=VALUE, e.g. mu_strategy=adaptive; after the file
   std::string out;
   bool verbose = false;
 };

@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   solve->add_option("--closed-loop", sc.closed_loop, "run SAMPLES closed-loop samples on the plant instead of one solve");
   solve->add_option("--rti-iterations", sc.rti_iterations, "rti: SQP iterations per closed-loop sample")->capture_default_str();
   solve->add_option("--dump-qps", sc.dump_qps, "write every condensed QP to DIR (stride-dense-qp JSON)");
+  solve->add_option("--ipopt-file", sc.ipopt_file, "Ipopt options from a YAML file of NAME: VALUE lines (before --ipopt)");
   solve->add_option("--ipopt", sc.ipopt_options, "an Ipopt option NAME=VALUE (repeatable), e.g. mu_strategy=adaptive")
       ->allow_extra_args(false);
   solve->add_option("--out", sc.out, "output folder (default results/solve_PROBLEM)");

@@ -15,6 +15,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 target_sources(stride_solvers PRIVATE ipopt/ipopt_solver.cpp ipopt/qp_nlp.cpp)
 target_link_libraries(stride_solvers PRIVATE PkgConfig::IPOPT)
+# ipopt/ipopt_options_file.*: Ipopt options from YAML (Debian's libyaml-cpp-dev).
+find_package(yaml-cpp REQUIRED)
+target_sources(stride_solvers PRIVATE ipopt/ipopt_options_file.cpp)
+target_link_libraries(stride_solvers PRIVATE yaml-cpp)
 
 # condensing/, sqp/: the condensed QP of the multiple-shooting OCP, SQP and real-time iteration.
 add_library(stride_sqp STATIC condensing/condenser.cpp sqp/sqp_step.cpp sqp/sqp_solver.cpp

@@ -90,6 +90,14 @@ add_test(NAME cli.solve_ipopt_unknown_option
   COMMAND ${expect} 1 "unknown Ipopt option \"no_such_option\""
           $<TARGET_FILE:stride> solve cart_pole --solver ipopt --ipopt no_such_option=1 --backend interpreter
           --out ${solve_out}/ipopt-bad)
+add_test(NAME cli.solve_ipopt_options_file
+  COMMAND ${expect} 1 "cart_pole by ipopt: iteration_limit, objective [0-9.]+, 3 iterations"
+          $<TARGET_FILE:stride> solve cart_pole --solver ipopt --backend interpreter
+          --ipopt-file ${PROJECT_SOURCE_DIR}/tests/data/ipopt/three_iterations.yaml --out ${solve_out}/ipopt-file)
+add_test(NAME cli.solve_ipopt_options_file_malformed
+  COMMAND ${expect} 2 "nested.yaml:3:1: linear_solver: needs a single value"
+          $<TARGET_FILE:stride> solve cart_pole --solver ipopt --backend interpreter
+          --ipopt-file ${PROJECT_SOURCE_DIR}/tests/data/ipopt/nested.yaml --out ${solve_out}/ipopt-nested)
 
 # stride run: the walking scenarios.
 set(scenarios ${PROJECT_SOURCE_DIR}/scenarios)

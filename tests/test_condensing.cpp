@@ -197,6 +197,39 @@ TEST(Condensing, StateLeastSquaresAcrossStagesIsTheCostOfTheExpandedStates) {
   }
 }
 
+TEST(Condensing, LayoutChangesGiveTheQpOfAFreshCondenser) {
+  // A condenser keeps H, the predictions and every row it computed while A, B, Q, S, R, C, D
+  // repeat, and numbers the layouts it sees: cycling between two layouts (a row dropped, a
+  // control fixed), with new vectors each time and once with a changed C, each QP is bit for
+  // bit (g to rounding) that of a condenser that never saw another.
+  std::mt19937 rng(17);
+  const RandomOcpQp r = random_ocp_qp(rng, 6, 3, 2, 3, 0.2);
+  ocp::OcpQp a = r.qp, b = r.qp;
+  b[2].lg(1) = -kInf;
+  b[2].ug(1) = kInf;
+  b[3].lbu(0) = b[3].ubu(0) = 0.1;
+  Condenser cycling(6, 3, 2, 3);
+  const auto same = [](const MatrixXd& x, const MatrixXd& y) { return x.rows() == y.rows() && x.cols() == y.cols() && x == y; };
+  for (int round = 0; round < 6; ++round) {
+    ocp::OcpQp& qp = round % 2 ? b : a;
+    qp[1].q(0) += 0.1 * round;  // vectors change every round
+    qp[4].b(2) -= 0.05 * round;
+    if (round == 4) qp[2].C(0, 1) += 0.5;  // and a constraint matrix once
+    cycling.condense(qp);
+    cycling.embed(r.dx0);
+    Condenser fresh(6, 3, 2, 3);
+    fresh.condense(qp);
+    fresh.embed(r.dx0);
+    const qp::QpProblem &x = cycling.qp(), &y = fresh.qp();
+    EXPECT_EQ(cycling.layout_id(), round % 2) << round;
+    EXPECT_TRUE(same(x.H, y.H) && same(x.A, y.A)) << round;
+    // (g to rounding: with H reused only the vectors' recursion runs, which sums in another order)
+    EXPECT_LE((x.g - y.g).lpNorm<Eigen::Infinity>(), 1e-12 * (1.0 + y.g.lpNorm<Eigen::Infinity>())) << round;
+    EXPECT_TRUE(same(x.lb, y.lb) && same(x.ub, y.ub)) << round;
+    EXPECT_TRUE(same(x.lbA, y.lbA) && same(x.ubA, y.ubA)) << round;
+  }
+}
+
 TEST(Condensing, FixedControlsAreEliminated) {
   std::mt19937 rng(1);
   const RandomOcpQp r = random_ocp_qp(rng, 5, 3, 2, 0, 0.0);

@@ -90,20 +90,23 @@ WalkingMpc::WalkingMpc(const Scenario& scenario)
   h_upper_.setZero(nh);
 }
 
-WalkingMpc::SizedSolver& WalkingMpc::solver_for(int n, int m) {
+WalkingMpc::SizedSolver& WalkingMpc::solver_for(int layout, int n, int m) {
   for (SizedSolver& s : solvers_)
-    if (s.n == n && s.m == m) return s;
+    if (s.layout == layout && s.n == n && s.m == m) return s;
   solvers::qp::QpSettings settings;
   settings.max_iterations = scenario_.controller.max_qp_iterations;
-  SizedSolver s{n, m, std::make_unique<solvers::qp::DenseQpSolver>(n, m, settings), nullptr};
-  if (scenario_.controller.soft_constraint_penalty > 0) {
+  solvers_.push_back({layout, n, m, std::make_unique<solvers::qp::DenseQpSolver>(n, m, settings), nullptr});
+  return solvers_.back();
+}
+
+solvers::qp::SoftConstraintQpSolver* WalkingMpc::soft_solver(SizedSolver& s) {
+  if (!s.soft && scenario_.controller.soft_constraint_penalty > 0) {
     solvers::qp::SoftConstraintSettings soft;
     soft.penalty = scenario_.controller.soft_constraint_penalty;
-    soft.qp = settings;
-    s.soft = std::make_unique<solvers::qp::SoftConstraintQpSolver>(n, m, soft);
+    soft.qp.max_iterations = scenario_.controller.max_qp_iterations;
+    s.soft = std::make_unique<solvers::qp::SoftConstraintQpSolver>(s.n, s.m, soft);
   }
-  solvers_.push_back(std::move(s));
-  return solvers_.back();
+  return s.soft.get();
 }
 
 void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& in) {
@@ -219,7 +222,7 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
   condenser_.embed(x0_);
   const qp::QpProblem& problem = condenser_.qp();
   const int n = problem.n(), m = problem.m();
-  SizedSolver& solver = solver_for(n, m);
+  SizedSolver& solver = solver_for(condenser_.layout_id(), n, m);
   out.qp_variables = n;
   out.qp_constraints = m;
   const Clock::time_point built = Clock::now();
@@ -235,9 +238,9 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
   if (result->status != qp::QpStatus::Solved) {
     out.infeasible = true;
     result = nullptr;
-    if (solver.soft) {
+    if (qp::SoftConstraintQpSolver* softened = soft_solver(solver)) {
       const qp::SoftQpResult& soft =
-          solver.soft->solve(problem, static_cast<const qp::WorkingSet*>(nullptr));
+          softened->solve(problem, static_cast<const qp::WorkingSet*>(nullptr));
       out.qp_iterations += soft.iterations;
       out.status = soft.status;
       if (soft.status == qp::QpStatus::Solved) {

@@ -76,12 +76,17 @@ class WalkingMpc {
   const Eigen::VectorXd& plan() const { return plan_; }
 
  private:
+  // QP solvers per layout of the condensed QP (Condenser::layout_id; −1: one per size for
+  // layouts beyond the condenser's count): the gait cycles through a few layouts, and with the
+  // same matrices as one cycle earlier a layout's solver finds H factorised and its inner
+  // products cached. The softened solver, rarely needed, is made on first use.
   struct SizedSolver {
-    int n, m;
+    int layout, n, m;
     std::unique_ptr<solvers::qp::DenseQpSolver> hard;
     std::unique_ptr<solvers::qp::SoftConstraintQpSolver> soft;
   };
-  SizedSolver& solver_for(int n, int m);
+  SizedSolver& solver_for(int layout, int n, int m);
+  solvers::qp::SoftConstraintQpSolver* soft_solver(SizedSolver& s);
   void set_stage_data(const GaitSchedule& gait, const MpcMeasurement& measurement);
 
   Scenario scenario_;

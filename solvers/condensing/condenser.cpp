@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -44,6 +45,10 @@ Condenser::Condenser(int horizon, int nx, int nu, int nh) : N_(horizon), nx_(nx)
   next_row_.reserve(max_rows);
   previous_free_index_.assign(static_cast<std::size_t>(nU), -1);
   previous_row_index_.assign(max_rows, -1);
+  bank_A_.setZero(static_cast<Eigen::Index>(max_rows), nU);
+  bank_Ax0_.setZero(static_cast<Eigen::Index>(max_rows), nx_);
+  bank_valid_.assign(max_rows, 0);
+  layouts_.reserve(kMaxLayouts);
 }
 
 void Condenser::condense(const ocp::OcpQp& qp) {
@@ -119,23 +124,25 @@ void Condenser::condense(const ocp::OcpQp& qp) {
     reduced_.ubA.setZero(m);
   }
   build_shift_maps();
+  if (rows_changed || free_changed || layout_id_ < 0) identify_layout();
 
   // H and the state predictions depend only on A, B, Q, S, R, the rows also on C, D and on
   // which rows there are; which controls are fixed matters only for the reduction below. When
   // none of them changed (an LTI model with a quadratic cost: the linear special case; a gait
   // schedule that only moves which step displacements are free), only vectors are recomputed.
   const bool same_dynamics = matrices_valid_ && same_matrices(qp, false);
-  const bool same_rows = same_dynamics && !rows_changed && same_matrices(qp, true);
+  const bool same_constraints = same_dynamics && same_matrices(qp, true);
   if (same_dynamics)
     condense_vectors(qp);
   else
     condense_matrices(qp);
-  if (same_rows)
+  if (!same_constraints) std::fill(bank_valid_.begin(), bank_valid_.end(), 0);
+  if (same_constraints && !rows_changed)
     condense_row_vectors(qp);
   else
     condense_rows(qp);
-  reused_ = same_dynamics && same_rows;
-  if (!reused_) save_matrices(qp, !same_dynamics);
+  reused_ = same_constraints && !rows_changed;
+  if (!same_constraints) save_matrices(qp, !same_dynamics);
 
   // Fixed-variable elimination: U = E z + u_fixed.
   u_fixed_.setZero();
@@ -210,30 +217,36 @@ void Condenser::condense_matrices(const ocp::OcpQp& qp) {
 }
 
 void Condenser::condense_rows(const ocp::OcpQp& qp) {
-  // Rows: state bounds read M_k's rows, path constraints C_k M_k + D_k on Δu_k.
+  // Rows: state bounds read M_k's rows, path constraints C_k M_k + D_k on Δu_k; a row computed
+  // since A, B, C, D last changed is copied from the bank.
   const int m = n_rows(), p = nx_ + 1;
   const auto width = [&](int k) { return p + k * nu_; };
   for (int c = 0; c < m; ++c) {
     const Row& rw = rows_[static_cast<std::size_t>(c)];
-    const int k = rw.stage, r = k * nx_;
-    const ocp::OcpQpStage& s = qp[k];
-    A_.row(c).setZero();
-    if (!rw.path) {
-      const auto row = M_.row(r + rw.index);
-      A_.row(c).head(k * nu_) = row.segment(p, k * nu_);
-      Ax0_.row(c) = row.head(nx_);
-      lbA_(c) = s.lbx(rw.index) - row(nx_);
-      ubA_(c) = s.ubx(rw.index) - row(nx_);
-    } else {
-      auto row = T_.row(0).head(width(k));
-      row.noalias() = s.C.row(rw.index) * M_.block(r, 0, nx_, width(k));
-      A_.row(c).head(k * nu_) = row.segment(p, k * nu_);
-      A_.row(c).segment(k * nu_, nu_) = s.D.row(rw.index);
-      Ax0_.row(c) = row.head(nx_);
-      lbA_(c) = s.lg(rw.index) - row(nx_);
-      ubA_(c) = s.ug(rw.index) - row(nx_);
+    const std::size_t key = row_key(rw);
+    const auto bank_row = static_cast<Eigen::Index>(key);
+    if (!bank_valid_[key]) {
+      const int k = rw.stage, r = k * nx_;
+      auto A = bank_A_.row(bank_row);
+      A.setZero();
+      if (!rw.path) {
+        const auto row = M_.row(r + rw.index);
+        A.head(k * nu_) = row.segment(p, k * nu_);
+        bank_Ax0_.row(bank_row) = row.head(nx_);
+      } else {
+        const ocp::OcpQpStage& s = qp[k];
+        auto row = T_.row(0).head(width(k));
+        row.noalias() = s.C.row(rw.index) * M_.block(r, 0, nx_, width(k));
+        A.head(k * nu_) = row.segment(p, k * nu_);
+        A.segment(k * nu_, nu_) = s.D.row(rw.index);
+        bank_Ax0_.row(bank_row) = row.head(nx_);
+      }
+      bank_valid_[key] = 1;
     }
+    A_.row(c) = bank_A_.row(bank_row);
+    Ax0_.row(c) = bank_Ax0_.row(bank_row);
   }
+  condense_row_vectors(qp);
 }
 
 void Condenser::condense_vectors(const ocp::OcpQp& qp) {
@@ -281,10 +294,16 @@ void Condenser::condense_row_vectors(const ocp::OcpQp& qp) {
 }
 
 bool Condenser::same_matrices(const ocp::OcpQp& qp, bool constraints) const {
+  // Bitwise (memcmp: several times faster than a coefficient-wise compare); a −0.0 vs 0.0
+  // difference only costs a recomputation.
+  const auto same = [](const MatrixXd& a, const MatrixXd& b) {
+    return a.size() == b.size() &&
+           std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+  };
   for (int k = 0; k <= N_; ++k) {
     const ocp::OcpQpStage &a = qp[k], &b = saved_[k];
-    if (constraints ? !(a.C == b.C && a.D == b.D)
-                    : !(a.A == b.A && a.B == b.B && a.Q == b.Q && a.S == b.S && a.R == b.R))
+    if (constraints ? !(same(a.C, b.C) && same(a.D, b.D))
+                    : !(same(a.A, b.A) && same(a.B, b.B) && same(a.Q, b.Q) && same(a.S, b.S) && same(a.R, b.R)))
       return false;
   }
   return true;
@@ -301,11 +320,22 @@ void Condenser::save_matrices(const ocp::OcpQp& qp, bool dynamics) {
   matrices_valid_ = true;
 }
 
+void Condenser::identify_layout() {
+  for (std::size_t id = 0; id < layouts_.size(); ++id)
+    if (layouts_[id].free == free_ && layouts_[id].rows == rows_) {
+      layout_id_ = static_cast<int>(id);
+      return;
+    }
+  if (layouts_.size() == static_cast<std::size_t>(kMaxLayouts)) {
+    layout_id_ = -1;
+    return;
+  }
+  layouts_.push_back({free_, rows_});  // allocates, once per new layout
+  layout_id_ = static_cast<int>(layouts_.size()) - 1;
+}
+
 // Entry (stage k, index i) of this layout ← entry (k + 1, i) of the previous condense's layout.
 void Condenser::build_shift_maps() {
-  const auto row_key = [&](const Row& r) {
-    return static_cast<std::size_t>(r.stage * (nx_ + nh_) + (r.path ? nx_ : 0) + r.index);
-  };
   std::fill(previous_free_index_.begin(), previous_free_index_.end(), -1);
   for (std::size_t a = 0; a < previous_free_.size(); ++a)
     previous_free_index_[static_cast<std::size_t>(previous_free_[a])] = static_cast<int>(a);

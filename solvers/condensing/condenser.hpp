@@ -59,6 +59,12 @@ class Condenser {
   bool reused_matrices() const { return reused_; }
   int n_free() const { return static_cast<int>(free_.size()); }
   int n_rows() const { return static_cast<int>(rows_.size()); }
+  /// Which layout (free controls and rows) the last condense had: one number per distinct
+  /// layout seen, 0, 1, …, for up to kMaxLayouts of them, −1 for layouts beyond. A gait cycles
+  /// through a few layouts, and a QP solver kept per layout finds its factorisation cached
+  /// when the matrices repeat with it.
+  int layout_id() const { return layout_id_; }
+  static constexpr int kMaxLayouts = 64;
 
   /// The full step from the QP's solution: Δw [N(nx+nu)+nx] in multiple-shooting layout.
   void expand_primal(const qp::QpResult& solution, Eigen::Ref<Eigen::VectorXd> dw) const;
@@ -90,6 +96,11 @@ class Condenser {
   struct Row {
     int stage, index;
     bool path;  // a path constraint (else a state bound)
+    bool operator==(const Row&) const = default;
+  };
+  struct Layout {
+    std::vector<int> free;
+    std::vector<Row> rows;
   };
   int N_, nx_, nu_, nh_;
   const ocp::OcpQp* source_ = nullptr;
@@ -102,9 +113,20 @@ class Condenser {
   std::vector<int> previous_free_index_;  // control c → its index in previous_free_, or −1 [N·nu]
   std::vector<int> previous_row_index_;  // (stage, kind, index) → position in previous_rows_, or −1
   void build_shift_maps();
+  void identify_layout();  // layout_id_ of (free_, rows_), registering a new one
+  std::vector<Layout> layouts_;
+  int layout_id_ = -1;
+  // Every row the dense QP may have, (stage, kind, index) → A row and Ax0 row, kept while
+  // A, B and the C, D of the stages do not change: a layout change then copies rows instead of
+  // recomputing them.
+  std::size_t row_key(const Row& r) const {
+    return static_cast<std::size_t>(r.stage * (nx_ + nh_) + (r.path ? nx_ : 0) + r.index);
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> bank_A_, bank_Ax0_;
+  std::vector<char> bank_valid_;
   void condense_matrices(const ocp::OcpQp& qp);     // M, W, H, ∂g/∂Δx_0, g: O(N² nx² nu)
   void condense_vectors(const ocp::OcpQp& qp);      // only what b, q, r change: O(N nx²)
-  void condense_rows(const ocp::OcpQp& qp);         // the rows from M: O(m N nx nu)
+  void condense_rows(const ocp::OcpQp& qp);         // the rows from M (or the bank): O(m N nx nu)
   void condense_row_vectors(const ocp::OcpQp& qp);  // only the rows' bounds: O(m nx)
   // A, B, Q, S, R (constraints false) or C, D (true) equal to those of the last full condense.
   bool same_matrices(const ocp::OcpQp& qp, bool constraints) const;

@@ -1,10 +1,23 @@
 #include "ocp/multiple_shooting.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <stdexcept>
 
 namespace stride::ocp {
+
+namespace {
+// The layout of linearize's memo key: x, u, p, the weights (the longer of stage and terminal),
+// duration, Hessian kind, and a stage's multipliers (defect and path rows).
+struct DimsKey {
+  int weights, size;
+};
+DimsKey memo_key_size(const OcpDimensions& d) {
+  const int weights = std::max(d.nr, d.nr_terminal);
+  return {weights, d.nx + d.nu + d.np + weights + 2 + d.nx + d.nh};
+}
+}  // namespace
 
 namespace {
 using Eigen::Map;
@@ -66,6 +79,20 @@ MultipleShooting::MultipleShooting(ProblemData problem, std::shared_ptr<OcpFunct
   hessian_.setZero(nz, nz);
   dynamics_hessian_.setZero(nz, nz);
   h_jacobian_.setZero(nh, nz);
+  const DimsKey key = memo_key_size(dims());
+  memo_key_.setZero(key.size);
+  memo_.resize(static_cast<std::size_t>(N + 1));
+  for (int k = 0; k <= N; ++k) {
+    StageMemo& m = memo_[static_cast<std::size_t>(k)];
+    m.inputs.setZero(key.size);
+    m.next.setZero(nx);
+    m.gradient.setZero(nz);
+    m.h.setZero(nh);
+    m.A.setZero(nx, nx);
+    m.B.setZero(nx, nu);
+    m.hessian.setZero(nz, nz);
+    m.h_jacobian.setZero(nh, nz);
+  }
   initial_guess_ = constant_guess(problem_.x0, VectorXd::Zero(nu));
   for (int k = 0; k < N; ++k)
     initial_guess_.segment(u_offset(k), nu) =
@@ -286,18 +313,45 @@ void MultipleShooting::hessian_values(const double* w, double sigma, const doubl
     for (int r = c; r < nx; ++r) *v++ = terminal(r, c);
 }
 
+bool MultipleShooting::memo_hit(int k, const double* w, HessianKind hessian, const VectorXd* lambda) {
+  const OcpDimensions& d = dims();
+  const int N = horizon();
+  const DimsKey key = memo_key_size(d);
+  double* out = memo_key_.data();
+  out = std::copy_n(w + x_offset(k), d.nx, out);
+  out = k < N ? std::copy_n(w + u_offset(k), d.nu, out) : std::fill_n(out, d.nu, 0.0);
+  out = std::copy_n(parameters(k), d.np, out);
+  const double* weights = k < N ? problem_.stage_weights.col(k).data() : problem_.terminal_weights.data();
+  const int n_weights = k < N ? d.nr : d.nr_terminal;
+  out = std::fill_n(std::copy_n(weights, n_weights, out), key.weights - n_weights, 0.0);
+  *out++ = k < N ? problem_.durations(k) : 0.0;
+  *out++ = hessian == HessianKind::Exact ? 1.0 : 0.0;
+  const bool multipliers = hessian == HessianKind::Exact && k < N;
+  if (multipliers)
+    std::copy_n(lambda->data() + stage_row(k), d.nx + d.nh, out);
+  else
+    std::fill_n(out, d.nx + d.nh, 0.0);
+  StageMemo& m = memo_[static_cast<std::size_t>(k)];
+  if (m.valid && std::memcmp(m.inputs.data(), memo_key_.data(), sizeof(double) * static_cast<std::size_t>(key.size)) == 0)
+    return true;
+  m.valid = false;  // until this evaluation completes
+  m.inputs = memo_key_;
+  return false;
+}
+
 void MultipleShooting::linearize(const VectorXd& w, HessianKind hessian, const VectorXd* lambda,
                                  OcpQp& qp) {
   const int N = horizon(), nx = dims().nx, nu = dims().nu, nh = dims().nh;
   if (qp.horizon != N || qp.nx != nx || qp.nu != nu || qp.nh != nh) qp = OcpQp(N, nx, nu, nh);
   if (hessian == HessianKind::Exact && !lambda)
     throw std::invalid_argument(name() + ": the exact Hessian needs constraint multipliers");
-  simulate(w.data(), true);
   const double* wp = w.data();
   for (int k = 0; k <= N; ++k) {
     OcpQpStage& s = qp[k];
+    StageMemo& m = memo_[static_cast<std::size_t>(k)];
     const double* x = wp + x_offset(k);
     const Map<const VectorXd> xk(x, nx);
+    const bool hit = memo_hit(k, wp, hessian, lambda);
     if (k == 0) {
       s.lbx.setConstant(-kInfinity);
       s.ubx.setConstant(kInfinity);
@@ -306,39 +360,51 @@ void MultipleShooting::linearize(const VectorXd& w, HessianKind hessian, const V
       s.ubx = problem_.x_upper.col(k) - xk;
     }
     if (k == N) {
-      functions_->terminal_gauss_newton(x, parameters(N), problem_.terminal_weights.data(),
-                                        s.q.data(), s.Q.data());
-      if (hessian == HessianKind::Exact)
-        functions_->terminal_hessian(x, parameters(N), problem_.terminal_weights.data(), 1.0,
-                                     s.Q.data());
+      if (!hit) {
+        functions_->terminal_gauss_newton(x, parameters(N), problem_.terminal_weights.data(),
+                                          m.gradient.data(), m.hessian.data());
+        if (hessian == HessianKind::Exact)
+          functions_->terminal_hessian(x, parameters(N), problem_.terminal_weights.data(), 1.0,
+                                       m.hessian.data());
+        m.valid = true;
+      }
+      // The terminal functions write nx and nx × nx values, packed.
+      s.q = m.gradient.head(nx);
+      s.Q = Map<const MatrixXd>(m.hessian.data(), nx, nx);
       break;
     }
     const double* u = wp + u_offset(k);
     const Map<const VectorXd> uk(u, nu);
-    s.A = A_[static_cast<std::size_t>(k)];
-    s.B = B_[static_cast<std::size_t>(k)];
-    s.b = next_.col(k) - Map<const VectorXd>(wp + x_offset(k + 1), nx);
-    functions_->stage_gauss_newton(x, u, parameters(k), problem_.stage_weights.col(k).data(),
-                                   gradient_.data(), hessian_.data());
-    if (hessian == HessianKind::Exact) {
-      const double* lambda_h = lambda->data() + stage_row(k) + nx;
-      functions_->stage_hessian(x, u, parameters(k), problem_.stage_weights.col(k).data(), 1.0,
-                                nh > 0 ? lambda_h : nullptr, hessian_.data());
-      integrator_->hessian(k, problem_.durations(k), x, u, parameters(k),
-                           lambda->data() + stage_row(k), dynamics_hessian_.data());
-      hessian_ += dynamics_hessian_;
+    if (!hit) {
+      const integrators::Sensitivities sensitivities{m.A.data(), m.B.data(), nullptr};
+      integrator_->integrate(k, problem_.durations(k), x, u, parameters(k), m.next.data(),
+                             &sensitivities);
+      functions_->stage_gauss_newton(x, u, parameters(k), problem_.stage_weights.col(k).data(),
+                                     m.gradient.data(), m.hessian.data());
+      if (hessian == HessianKind::Exact) {
+        const double* lambda_h = lambda->data() + stage_row(k) + nx;
+        functions_->stage_hessian(x, u, parameters(k), problem_.stage_weights.col(k).data(), 1.0,
+                                  nh > 0 ? lambda_h : nullptr, m.hessian.data());
+        integrator_->hessian(k, problem_.durations(k), x, u, parameters(k),
+                             lambda->data() + stage_row(k), dynamics_hessian_.data());
+        m.hessian += dynamics_hessian_;
+      }
+      if (nh > 0) functions_->path_constraints(x, u, parameters(k), m.h.data(), m.h_jacobian.data());
+      m.valid = true;
     }
-    s.Q = hessian_.topLeftCorner(nx, nx);
-    s.S = hessian_.bottomLeftCorner(nu, nx);
-    s.R = hessian_.bottomRightCorner(nu, nu);
-    s.q = gradient_.head(nx);
-    s.r = gradient_.tail(nu);
+    s.A = m.A;
+    s.B = m.B;
+    s.b = m.next - Map<const VectorXd>(wp + x_offset(k + 1), nx);
+    s.Q = m.hessian.topLeftCorner(nx, nx);
+    s.S = m.hessian.bottomLeftCorner(nu, nx);
+    s.R = m.hessian.bottomRightCorner(nu, nu);
+    s.q = m.gradient.head(nx);
+    s.r = m.gradient.tail(nu);
     if (nh > 0) {
-      functions_->path_constraints(x, u, parameters(k), h_.data(), h_jacobian_.data());
-      s.C = h_jacobian_.leftCols(nx);
-      s.D = h_jacobian_.rightCols(nu);
-      s.lg = problem_.h_lower.col(k) - h_;
-      s.ug = problem_.h_upper.col(k) - h_;
+      s.C = m.h_jacobian.leftCols(nx);
+      s.D = m.h_jacobian.rightCols(nu);
+      s.lg = problem_.h_lower.col(k) - m.h;
+      s.ug = problem_.h_upper.col(k) - m.h;
     }
     s.lbu = problem_.u_lower.col(k) - uk;
     s.ubu = problem_.u_upper.col(k) - uk;

@@ -76,6 +76,9 @@ class MultipleShooting : public Nlp {
   /// The structured QP of one SQP iteration at w (deltas; see ocp_qp.hpp). With
   /// HessianKind::Exact, `lambda` (Nlp constraint multipliers, Ipopt's sign) weighs the
   /// constraint curvature. Bounds are shifted to the step: lbu − u_k ≤ Δu_k ≤ ubu − u_k, etc.
+  /// A stage whose inputs (x_k, u_k, p_k, weights, duration, Hessian kind, multipliers) are
+  /// bitwise those of its previous linearisation is not evaluated again: its derivatives are
+  /// copied (a linear MPC linearises at w = 0 with references that rarely change).
   void linearize(const Eigen::VectorXd& w, HessianKind hessian, const Eigen::VectorXd* lambda,
                  OcpQp& qp);
 
@@ -113,6 +116,17 @@ class MultipleShooting : public Nlp {
   std::vector<Eigen::MatrixXd> A_, B_;
   Eigen::VectorXd cached_w_;
   bool cached_values_ = false, cached_sensitivities_ = false;
+  // linearize's memo per stage k = 0..N: the inputs of its last evaluation and their results.
+  struct StageMemo {
+    Eigen::VectorXd inputs;  // [x, u, p, weights, duration, Hessian kind, multipliers]
+    bool valid = false;
+    Eigen::VectorXd next, gradient, h;       // F(x, u), the cost gradient, h(x, u)
+    Eigen::MatrixXd A, B, hessian, h_jacobian;
+  };
+  std::vector<StageMemo> memo_;
+  Eigen::VectorXd memo_key_;  // scratch: this linearisation's inputs of one stage
+  // Writes stage k's inputs into memo_key_; true if they equal the memo's (which is then valid).
+  bool memo_hit(int k, const double* w, HessianKind hessian, const Eigen::VectorXd* lambda);
   // Scratch.
   Eigen::VectorXd gradient_, h_, mu_;
   Eigen::MatrixXd hessian_, dynamics_hessian_, h_jacobian_;

@@ -151,6 +151,56 @@ TYPED_TEST(MultipleShootingTest, LinearizationEqualsTheNlpDerivatives) {
   }
 }
 
+// Every block of two structured QPs bit for bit.
+void expect_same_qp(const OcpQp& a, const OcpQp& b, const char* what) {
+  for (int k = 0; k <= a.horizon; ++k) {
+    const OcpQpStage &s = a[k], &t = b[k];
+    for (const auto& [x, y] : {std::pair{&s.A, &t.A}, {&s.B, &t.B}, {&s.Q, &t.Q}, {&s.S, &t.S}, {&s.R, &t.R},
+                               {&s.C, &t.C}, {&s.D, &t.D}})
+      EXPECT_TRUE(*x == *y) << what << ", stage " << k;
+    for (const auto& [x, y] : {std::pair{&s.b, &t.b}, {&s.q, &t.q}, {&s.r, &t.r}, {&s.lg, &t.lg}, {&s.ug, &t.ug},
+                               {&s.lbu, &t.lbu}, {&s.lbx, &t.lbx}})
+      EXPECT_TRUE(*x == *y) << what << ", stage " << k;
+  }
+}
+
+TYPED_TEST(MultipleShootingTest, LinearizationMemoFollowsEveryInput) {
+  // linearize re-evaluates only stages whose inputs changed: after each change (a parameter,
+  // a state, a multiplier, the Hessian kind, a weight) its QP equals that of a transcription
+  // that never linearised before.
+  const TypeParam model;
+  auto ms = transcription(model, 3);
+  std::mt19937 rng(7);
+  VectorXd w = random_w(model, *ms, rng);
+  VectorXd lambda = VectorXd::NullaryExpr(ms->n_constraints(), [&] { return models::uniform(rng, -1, 1); });
+  const auto p1 = models::random_point(model, rng);
+  const VectorXd p(Eigen::Map<const VectorXd>(p1.p.data(), TypeParam::np));
+  OcpQp memo, fresh;
+  const auto check = [&](HessianKind kind, const char* what) {
+    ms->linearize(w, kind, &lambda, memo);
+    auto other = transcription(model, 3);
+    if (TypeParam::np > 0) other->set_parameters(1, ms->problem().parameters.col(1));
+    other->linearize(w, kind, &lambda, fresh);
+    expect_same_qp(memo, fresh, what);
+  };
+  check(HessianKind::Exact, "first");
+  check(HessianKind::Exact, "repeated");
+  if (TypeParam::np > 0) {
+    ms->set_parameters(1, p);
+    check(HessianKind::Exact, "parameter of stage 1");
+  }
+  w(ms->x_offset(2)) += 0.25;
+  check(HessianKind::Exact, "state of stage 2");
+  lambda(ms->stage_row(0)) += 0.5;
+  check(HessianKind::Exact, "multiplier of stage 0");
+  check(HessianKind::GaussNewton, "Gauss-Newton");
+  w(ms->u_offset(0)) -= 0.5;
+  check(HessianKind::GaussNewton, "control of stage 0");
+  lambda.setZero();  // the kind alone tells exact from Gauss-Newton (cost curvature)
+  check(HessianKind::Exact, "exact, zero multipliers");
+  check(HessianKind::GaussNewton, "Gauss-Newton, zero multipliers");
+}
+
 TYPED_TEST(MultipleShootingTest, PatternsHaveNoDuplicatesAndTheHessianIsLower) {
   auto ms = transcription(TypeParam{}, 4);
   for (const Triplets* t : {&ms->jacobian_pattern(), &ms->hessian_pattern()}) {

@@ -49,6 +49,7 @@ Condenser::Condenser(int horizon, int nx, int nu, int nh) : N_(horizon), nx_(nx)
   bank_Ax0_.setZero(static_cast<Eigen::Index>(max_rows), nx_);
   bank_valid_.assign(max_rows, 0);
   layouts_.reserve(kMaxLayouts);
+  parked_.reserve(kMaxLayouts);
 }
 
 void Condenser::condense(const ocp::OcpQp& qp) {
@@ -104,27 +105,34 @@ void Condenser::condense(const ocp::OcpQp& qp) {
   if (free_.empty())
     throw std::invalid_argument("Condenser: every control is fixed by equal bounds");
   const int m = n_rows(), nf = n_free();
-  if (rows_changed || A_.rows() != m || A_.cols() != nU) {
-    A_.setZero(m, nU);
-    Ax0_.setZero(m, nx_);
-    lbA_.setZero(m);
-    ubA_.setZero(m);
-  }
-  if (rows_changed || free_changed || reduced_.A.rows() != m || reduced_.H.rows() != nf) {
-    Grx0_.setZero(nf, nx_);
-    gr_.setZero(nf);
-    lbAr_.setZero(m);
-    ubAr_.setZero(m);
-    reduced_.H.setZero(nf, nf);
-    reduced_.g.setZero(nf);
-    reduced_.A.setZero(m, nf);
-    reduced_.lb.setZero(nf);
-    reduced_.ub.setZero(nf);
-    reduced_.lbA.setZero(m);
-    reduced_.ubA.setZero(m);
-  }
-  build_shift_maps();
+  // The storage whose size follows the layout: one set per layout, swapped in (no allocation
+  // once each layout was seen); every entry is written below, so it is only sized here.
+  const int previous_layout = layout_id_;
   if (rows_changed || free_changed || layout_id_ < 0) identify_layout();
+  if (layout_id_ != previous_layout) {
+    swap_layout_storage(previous_layout);
+    swap_layout_storage(layout_id_);
+    rows_changed = true;  // the swapped-in rows are of that layout's last condense
+  }
+  const auto size = [](auto& matrix, int rows, int cols) {
+    if (matrix.rows() != rows || matrix.cols() != cols) matrix.resize(rows, cols);
+  };
+  size(A_, m, nU);
+  size(Ax0_, m, nx_);
+  size(lbA_, m, 1);
+  size(ubA_, m, 1);
+  size(Grx0_, nf, nx_);
+  size(gr_, nf, 1);
+  size(lbAr_, m, 1);
+  size(ubAr_, m, 1);
+  size(reduced_.H, nf, nf);
+  size(reduced_.g, nf, 1);
+  size(reduced_.A, m, nf);
+  size(reduced_.lb, nf, 1);
+  size(reduced_.ub, nf, 1);
+  size(reduced_.lbA, m, 1);
+  size(reduced_.ubA, m, 1);
+  build_shift_maps();
 
   // H and the state predictions depend only on A, B, Q, S, R, the rows also on C, D and on
   // which rows there are; which controls are fixed matters only for the reduction below. When
@@ -144,28 +152,29 @@ void Condenser::condense(const ocp::OcpQp& qp) {
   reused_ = same_constraints && !rows_changed;
   if (!same_constraints) save_matrices(qp, !same_dynamics);
 
-  // Fixed-variable elimination: U = E z + u_fixed.
+  // Fixed-variable elimination: U = E z + u_fixed (column by column: the matrices are
+  // column-major).
   u_fixed_.setZero();
-  for (int c : fixed_) u_fixed_(c) = lb_(c);
-  stationarity_.noalias() = H_ * u_fixed_;  // H u_fixed
-  for (int a = 0; a < nf; ++a) {
-    const int ca = free_[static_cast<std::size_t>(a)];
-    for (int b = 0; b < nf; ++b) reduced_.H(a, b) = H_(ca, free_[static_cast<std::size_t>(b)]);
-    gr_(a) = g_(ca) + stationarity_(ca);
-    Grx0_.row(a) = Gx0_.row(ca);
-    reduced_.lb(a) = lb_(ca);
-    reduced_.ub(a) = ub_(ca);
-    reduced_.A.col(a) = A_.col(ca);
-  }
+  stationarity_.setZero();  // H u_fixed
   lbAr_ = lbA_;
   ubAr_ = ubA_;
-  if (!fixed_.empty()) {
-    for (int c = 0; c < m; ++c) {
-      double shift = 0.0;
-      for (int f : fixed_) shift += A_(c, f) * u_fixed_(f);
-      lbAr_(c) -= shift;
-      ubAr_(c) -= shift;
-    }
+  for (int f : fixed_) {
+    const double value = u_fixed_(f) = lb_(f);
+    if (value == 0.0) continue;
+    stationarity_.noalias() += value * H_.col(f);
+    lbAr_.noalias() -= value * A_.col(f);
+    ubAr_.noalias() -= value * A_.col(f);
+  }
+  for (int b = 0; b < nf; ++b) {
+    const int cb = free_[static_cast<std::size_t>(b)];
+    const auto column = H_.col(cb);
+    auto reduced = reduced_.H.col(b);
+    for (int a = 0; a < nf; ++a) reduced(a) = column(free_[static_cast<std::size_t>(a)]);
+    gr_(b) = g_(cb) + stationarity_(cb);
+    Grx0_.row(b) = Gx0_.row(cb);
+    reduced_.lb(b) = lb_(cb);
+    reduced_.ub(b) = ub_(cb);
+    reduced_.A.col(b) = A_.col(cb);
   }
 }
 
@@ -318,6 +327,17 @@ void Condenser::save_matrices(const ocp::OcpQp& qp, bool dynamics) {
     t.C = s.C, t.D = s.D;
   }
   matrices_valid_ = true;
+}
+
+void Condenser::swap_layout_storage(int layout) {
+  if (layout < 0) return;
+  if (parked_.size() <= static_cast<std::size_t>(layout)) parked_.resize(static_cast<std::size_t>(layout) + 1);
+  LayoutStorage& p = parked_[static_cast<std::size_t>(layout)];
+  A_.swap(p.A), Ax0_.swap(p.Ax0), Grx0_.swap(p.Grx0);
+  lbA_.swap(p.lbA), ubA_.swap(p.ubA), gr_.swap(p.gr), lbAr_.swap(p.lbAr), ubAr_.swap(p.ubAr);
+  qp::QpProblem& r = p.reduced;
+  reduced_.H.swap(r.H), reduced_.g.swap(r.g), reduced_.A.swap(r.A), reduced_.lb.swap(r.lb);
+  reduced_.ub.swap(r.ub), reduced_.lbA.swap(r.lbA), reduced_.ubA.swap(r.ubA);
 }
 
 void Condenser::identify_layout() {

@@ -116,6 +116,15 @@ class Condenser {
   void identify_layout();  // layout_id_ of (free_, rows_), registering a new one
   std::vector<Layout> layouts_;
   int layout_id_ = -1;
+  // The members sized by a layout (A_ … reduced_ below), parked per layout while another is in
+  // use; swap_layout_storage exchanges a layout's parked set with the members (O(1)).
+  struct LayoutStorage {
+    Eigen::MatrixXd A, Ax0, Grx0;
+    Eigen::VectorXd lbA, ubA, gr, lbAr, ubAr;
+    qp::QpProblem reduced;
+  };
+  std::vector<LayoutStorage> parked_;
+  void swap_layout_storage(int layout);  // no-op for −1
   // Every row the dense QP may have, (stage, kind, index) → A row and Ax0 row, kept while
   // A, B and the C, D of the stages do not change: a layout change then copies rows instead of
   // recomputing them.

@@ -307,7 +307,8 @@ bool Condenser::same_matrices(const ocp::OcpQp& qp, bool constraints) const {
   // difference only costs a recomputation.
   const auto same = [](const MatrixXd& a, const MatrixXd& b) {
     return a.size() == b.size() &&
-           std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+           (a.size() == 0 ||  // (memcmp of a null pointer, even for 0 bytes, is undefined)
+            std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0);
   };
   for (int k = 0; k <= N_; ++k) {
     const ocp::OcpQpStage &a = qp[k], &b = saved_[k];

@@ -1,6 +1,7 @@
 // walking::plan_orientations (§2.4, §2.8.5): rest stays rest, a small reference is tracked with
 // the feet aligned to the trunk mid-support, large references respect (2.31)–(2.33) and the
-// feet's relative yaw (checked here from the outputs alone), re-planning one sample later is
+// feet's relative yaw, the swing hip rate and the reach of one aligning step (points 7–9,
+// checked here from the outputs alone), re-planning one sample later is
 // continuous, and bad input throws.
 #include <gtest/gtest.h>
 
@@ -8,9 +9,11 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "walking/orientation.hpp"
 #include "test_support.hpp"
@@ -62,13 +65,34 @@ void expect_limits_hold(const OrientationInput& in, const OrientationPlan& plan)
     }
   }
   double previous_foot = in.support_foot_yaw;
+  std::vector<double> yaws;  // of the supports so far, the current one first
   for (std::size_t k = 0; k <= in.steps.size(); ++k) {
     const double foot = k == 0 ? in.support_foot_yaw : plan.support_foot_yaw[k - 1];
     const auto [first, last] = support_samples(in, k);
     for (int i = first; i <= last; ++i)  // (2.31)
       EXPECT_LE(std::abs(foot - plan.trunk_yaw(i)), lim.trunk_foot_yaw + kSlack)
           << "foot " << k << " sample " << i;
-    EXPECT_LE(std::abs(foot - previous_foot), lim.feet_yaw + kSlack) << "foot " << k;
+    if (k > 0) {
+      const SupportPhase& step = in.steps[k - 1];
+      // Points 8, 9: apart by at most max_feet_yaw, and by what one swing over this support
+      // at the maximal hip rate (a cubic: peak rate 1.5 Δψ / duration) turns back.
+      const double support = (step.last_sample - step.first_sample + 1) * T;
+      EXPECT_LE(std::abs(foot - previous_foot), std::min(lim.feet_yaw, support * lim.trunk_foot_yaw_rate / 1.5) + kSlack)
+          << "foot " << k;
+      // Point 7: over its swing the foot turned at most what the hip rate allows on top of
+      // the trunk's fastest rate there.
+      // The same foot's yaw before this step: the foot in the air now, or two supports back.
+      const std::optional<double> own_previous = k == 1 ? in.other_foot_yaw : std::optional(yaws[k - 2]);
+      if (own_previous) {
+        const int swing_first = k == 1 ? 0 : in.steps[k - 2].first_sample, swing_last = step.first_sample - 1;
+        double trunk_rate = 0.0;
+        for (int i = swing_first; i <= swing_last; ++i) trunk_rate = std::max(trunk_rate, std::abs(plan.trunk_yaw_rate(i)));
+        EXPECT_LE(std::abs(foot - *own_previous),
+                  (swing_last - swing_first) * T * (trunk_rate + lim.trunk_foot_yaw_rate) / 1.5 + kSlack)
+            << "foot " << k;
+      }
+    }
+    yaws.push_back(foot);
     previous_foot = foot;
   }
 }
@@ -154,6 +178,37 @@ TEST(OrientationLargeReference, TighterLimitsAreRespected) {
   EXPECT_TRUE(plan.feasible);
   expect_limits_hold(in, plan);
   EXPECT_GT(plan.target_yaw_rate, 0.0);
+}
+
+TEST(OrientationSwing, TheHipRateLimitsTheLandingYaw) {
+  // §2.8.5 point 7: the right foot is in the air at 0.3 rad and lands in 0.3 s (sample 4)
+  // while the still trunk wants it at 0. A cubic at rest at both ends peaks at 1.5 Δψ / 0.3 s,
+  // so with Δθ̇_max = 0.5 rad/s the foot turns by 0.1 rad at most: it lands at 0.2.
+  OrientationInput in = walking_input(0.0);
+  in.limits.trunk_foot_yaw_rate = 0.5;
+  in.other_foot_yaw = 0.3;
+  const OrientationPlan plan = plan_orientations(in);
+  EXPECT_TRUE(plan.feasible);
+  EXPECT_NEAR(plan.support_foot_yaw[0], 0.2, 1e-12);
+  expect_limits_hold(in, plan);
+  // With the default 2 rad/s the same swing may turn 0.4 rad: the foot aligns with the trunk.
+  in.limits.trunk_foot_yaw_rate = 2.0;
+  EXPECT_NEAR(plan_orientations(in).support_foot_yaw[0], 0.0, 1e-12);
+  // A foot landing at the next sample has no time to turn: it keeps its yaw.
+  in.steps = {{1, 8, Foot::Right}, {9, 16, Foot::Left}};
+  EXPECT_DOUBLE_EQ(plan_orientations(in).support_foot_yaw[0], 0.3);
+}
+
+TEST(OrientationSwing, FeetStayWithinOneSwingOfAlignment) {
+  // Point 9: with a slow hip (0.3 rad/s) and generous self-collision room, a fast turn keeps
+  // each foot within 0.8 s · 0.3 / 1.5 = 0.16 rad of the other, so that a single step can
+  // always bring the feet parallel for a rectangular double support.
+  OrientationInput in = walking_input(0.3);
+  in.limits = {0.5, 0.3, 10.0, 1.0};
+  const OrientationPlan plan = plan_orientations(in);
+  expect_limits_hold(in, plan);
+  EXPECT_GT(plan.target_yaw_rate, 0.0);
+  EXPECT_LE(std::abs(plan.support_foot_yaw[0] - in.support_foot_yaw), 0.16 + 1e-12);
 }
 
 TEST(OrientationLargeReference, InfeasibleStartIsFlagged) {

@@ -86,7 +86,8 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
   const Robot& robot = scenario.robot;
 
   WalkingMpc mpc(scenario);
-  GaitSchedule gait(P, scenario.gait.first_step_right ? Support::Left : Support::Right, delay);
+  GaitSchedule gait(P, scenario.gait.first_step_right ? Support::Left : Support::Right, delay,
+                    scenario.gait.steps_before_stop);
   MpcMeasurement in;
   in.left.position = {0.0, 0.5 * robot.feet_distance};
   in.right.position = {0.0, -0.5 * robot.feet_distance};
@@ -128,6 +129,11 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
     yaw_input.support_foot = support == Support::Right ? Foot::Right : Foot::Left;
     yaw_input.support_foot_yaw =
         support == Support::Double ? 0.5 * (in.left.yaw + in.right.yaw) : now_pose.yaw;
+    yaw_input.other_foot_yaw.reset();  // standing: both feet are the "support" above
+    if (support != Support::Double)    // the swing foot: in the air, or lifting off now
+      yaw_input.other_foot_yaw = gait.sample_in_support() > 0 ? swing.at(t).yaw
+                                 : support == Support::Right  ? in.left.yaw
+                                                              : in.right.yaw;
     yaw_input.steps.clear();
     bool standing_after = false;
     for (int k = 0; k < N; ++k) {

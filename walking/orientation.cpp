@@ -18,15 +18,20 @@
 //  4–5. The peak acceleration of a phase from rest, 1.5 |ω_t − ω_c| / duration in its middle,
 //       bounds |ω_t − ω_c|; the exact peak (any α_c) is verified with the rest.
 //  6.   Each previewed support foot is aligned with the trunk at the middle of its phase.
-//  8.   It is then clamped to within max_feet_yaw of the latest yaw of the other foot.
+//  7.   Its yaw moves over the swing (from the lift-off, or from now for the foot in the air, to
+//       the touchdown) along a cubic at rest at both ends, whose rate peaks at 1.5 Δψ / T_s
+//       mid-swing; the hip's rate there, that minus the trunk's, is kept within Δθ̇_max by
+//       clamping the landing yaw (a foot landing now keeps its yaw).
+//  8.   It is then clamped to within max_feet_yaw of the latest yaw of the other foot,
+//  9.   and to within what one swing at the maximal hip rate turns over its own support
+//       (1.5⁻¹ T_support Δθ̇_max), so that the next step can always align the feet for a
+//       rectangular double support.
 //  3,10. (2.31)–(2.33) are verified in continuous time against every foot while it is on the
 //       ground, i.e. over its support samples widened by the adjacent double supports; on a
 //       violation the whole plan restarts with a reduced ω_t. The reduction is a bisection on
 //       the segment from the bounded ω_ref to the most conservative target (0, or as close to
 //       it as the acceleration limit allows), so the result is feasible whenever that
 //       conservative target is and turns as much as the bisection resolution allows.
-//  7, 9 (swing-hip rate of the cubic foot-yaw interpolation; rectangular double support at
-//       maximal rate) are not modelled: they need the swing foot's yaw and the leg geometry.
 
 #include "ocp/format_number.hpp"
 
@@ -227,7 +232,7 @@ struct Candidate {
   bool feasible;
 };
 
-// The plan for target rate ω_t: trunk, feet (points 6, 8) and the verification (2.31)–(2.33)
+// The plan for target rate ω_t: trunk, feet (points 6–9) and the verification (2.31)–(2.33)
 // of points 3 and 10.
 Candidate evaluate(const OrientationInput& in, double target_rate) {
   const double T = in.sample_time;
@@ -255,12 +260,28 @@ Candidate evaluate(const OrientationInput& in, double target_rate) {
 
   std::array<std::optional<double>, 2> latest_yaw;  // per foot (Left, Right)
   latest_yaw[static_cast<int>(in.support_foot)] = in.support_foot_yaw;
+  latest_yaw[in.support_foot == Foot::Left ? 1 : 0] = in.other_foot_yaw;
   c.feet.reserve(in.steps.size());
-  for (const SupportPhase& step : in.steps) {
+  for (std::size_t j = 0; j < in.steps.size(); ++j) {
+    const SupportPhase& step = in.steps[j];
     double yaw = c.trunk.yaw(0.5 * (step.first_sample + step.last_sample) * T);  // point 6
+    if (const auto& own = latest_yaw[static_cast<int>(step.foot)]) {  // point 7
+      const double swing_start = j == 0 ? 0.0 : in.steps[j - 1].first_sample * T;
+      const double swing = (step.first_sample - 1) * T - swing_start;
+      if (swing <= 0.0) {
+        yaw = *own;
+      } else {
+        const double trunk_rate = c.trunk.rate(swing_start + 0.5 * swing);
+        yaw = std::clamp(yaw, *own + swing * (trunk_rate - limits.trunk_foot_yaw_rate) / 1.5,
+                         *own + swing * (trunk_rate + limits.trunk_foot_yaw_rate) / 1.5);
+      }
+    }
     const auto& other = latest_yaw[step.foot == Foot::Left ? 1 : 0];
-    if (other)  // point 8
-      yaw = std::clamp(yaw, *other - limits.feet_yaw, *other + limits.feet_yaw);
+    if (other) {  // points 8, 9
+      const double support = (step.last_sample - step.first_sample + 1) * T;
+      const double apart = std::min(limits.feet_yaw, support * limits.trunk_foot_yaw_rate / 1.5);
+      yaw = std::clamp(yaw, *other - apart, *other + apart);
+    }
     latest_yaw[static_cast<int>(step.foot)] = yaw;
     c.feet.push_back(yaw);
     // On the ground from its touchdown (the start of the double support before its phase)

@@ -7,10 +7,13 @@
 // The trunk yaw c^θ(t), t = 0 at sample 0, is a quartic acceleration phase from the current
 // (θ_c, ω_c, α_c) to a constant target rate ω_t reached with zero acceleration, then constant
 // rate until the end of the horizon (§2.8.5, first paragraph and point 1). Every previewed
-// support foot is aligned with the trunk at the middle of its support period (point 6), then
-// clamped against the other foot for self-collision (point 8). ω_t is the reference rate,
+// support foot is aligned with the trunk at the middle of its support period (point 6), its
+// yaw change over the swing limited by the hip's yaw rate (point 7), then clamped against the
+// other foot for self-collision and for a rectangular double support reachable in one swing
+// (points 8, 9). ω_t is the reference rate,
 // reduced until the trunk-foot limits (2.31)–(2.33) hold against every foot on the ground
 // (points 2–5 and 10). Plain data in and out; no dependency on the rest of walking/.
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,6 +53,9 @@ struct OrientationInput {
   // The support foot now; it supports until the first previewed step (or the horizon's end).
   double support_foot_yaw = 0.0;  // [rad]
   Foot support_foot = Foot::Left;
+  // The other foot now (in the air, or on the ground in double support) [rad]; unset: the
+  // first step's swing is not checked against the hip rate (point 7).
+  std::optional<double> other_foot_yaw;
   // The previewed steps in time order, not overlapping (usually alternating feet, with one
   // sample of double support in between: last_sample + 1 == next first_sample).
   std::vector<SupportPhase> steps;

@@ -36,9 +36,10 @@ TEST(GaitSchedule, StartsAfterTheDelayAndAlternatesEveryStepPeriod) {
 TEST(GaitSchedule, PreviewIsWhatHappensWhileTheReferenceHolds) {
   // Whatever the history, with the reference unchanged over the horizon the preview's supports
   // and transitions are those the schedule then goes through.
-  for (int pattern = 0; pattern < 4; ++pattern) {
+  for (int pattern = 0; pattern < 8; ++pattern) {
+    const int steps_before_stop = pattern / 4 * 2;  // 0, then the thesis' sl = 2
     const auto zero = [&](int i) {
-      switch (pattern) {
+      switch (pattern % 4) {
         case 0:
           return false;
         case 1:
@@ -49,7 +50,7 @@ TEST(GaitSchedule, PreviewIsWhatHappensWhileTheReferenceHolds) {
           return (i / 13) % 2 == 1;  // switching often, stops cancelled mid-support
       }
     };
-    GaitSchedule gait(kP, Support::Right, 8);
+    GaitSchedule gait(kP, Support::Right, 8, steps_before_stop);
     for (int t = 0; t < 120; ++t) {
       const bool z = zero(t);
       std::vector<PreviewStage> preview(kN);
@@ -101,6 +102,30 @@ TEST(GaitSchedule, StopsWithOneFreeLandingThenOneAlignedStep) {
   EXPECT_EQ(s.back(), Support::Double);  // and stays there
 }
 
+TEST(GaitSchedule, StopsAfterFreeStepsBeforeTheAlignedOne) {
+  // sl = 2 (figure 2.9): as above, but two more steps land freely before the aligned one.
+  GaitSchedule gait(kP, Support::Left, 1, 2);
+  for (int i = 0; i < 4; ++i) gait.advance(false);
+  std::vector<PreviewStage> preview(kN);
+  gait.preview(true, preview);
+  EXPECT_EQ(preview[4].transition, Transition::Landing);
+  EXPECT_FALSE(preview[4].aligned_landing_after);
+  EXPECT_EQ(preview[4 + kP].transition, Transition::Landing);  // a free step, not the stop
+  std::vector<Support> s = realised(gait, 60, [](int) { return true; });
+  EXPECT_EQ(s[4], Support::Right);
+  EXPECT_EQ(s[4 + kP], Support::Left);
+  EXPECT_EQ(s[4 + 2 * kP], Support::Right);  // the last support: its swing foot lands aligned
+  EXPECT_EQ(s[4 + 3 * kP - 1], Support::Right);
+  EXPECT_EQ(s[4 + 3 * kP], Support::Double);
+  // A reference in between resets the count: zero from sample 4 but for sample 12, the
+  // supports from samples 9 (free, one left), 17 and 25 (free, the count restarted at 12) and
+  // 33 (the last) are walked, D from 41 — without the reset, D from 33.
+  GaitSchedule again(kP, Support::Left, 1, 2);
+  s = realised(again, 80, [](int i) { return i >= 4 && i != 12; });
+  EXPECT_EQ(s[39], Support::Left);   // sample 40
+  EXPECT_EQ(s[40], Support::Double);  // sample 41
+}
+
 TEST(GaitSchedule, RestartsAfterTheDelayWhenTheReferenceReturns) {
   GaitSchedule gait(kP, Support::Left, 5);
   std::vector<Support> s = realised(gait, 60, [](int i) { return i < 40; });
@@ -119,6 +144,7 @@ TEST(GaitSchedule, RejectsBadArguments) {
   EXPECT_THROW(GaitSchedule(1, Support::Left, 1), std::invalid_argument);
   EXPECT_THROW(GaitSchedule(8, Support::Left, 0), std::invalid_argument);
   EXPECT_THROW(GaitSchedule(8, Support::Double, 1), std::invalid_argument);
+  EXPECT_THROW(GaitSchedule(8, Support::Left, 1, -1), std::invalid_argument);
 }
 
 }  // namespace

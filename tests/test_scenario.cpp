@@ -316,6 +316,7 @@ TEST(ScenarioErrors, DurationsAndHorizon) {
                "2:19: gait.double_support: ", "must be positive, not -0.1");
   expect_error("horizon: {sample_time: 0}\n", "1:24: horizon.sample_time: ", "must be positive");
   expect_error("horizon: {samples: 0}\n", "1:20: horizon.samples: ", "must be at least 1, not 0");
+  expect_error("gait: {steps_before_stop: -1}\n", "1:27: gait.steps_before_stop: ", "must be at least 0, not -1");
   expect_error("robot: {com_height: -0.8}\n", "1:21: robot.com_height: ", "must be positive");
 }
 

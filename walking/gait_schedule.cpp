@@ -17,9 +17,12 @@ const char* to_string(Support support) {
   return "?";
 }
 
-GaitSchedule::GaitSchedule(int samples_per_support, Support first_support, int start_delay_samples)
+GaitSchedule::GaitSchedule(int samples_per_support, Support first_support, int start_delay_samples,
+                           int steps_before_stop)
     : samples_per_support_(samples_per_support),
       start_delay_(start_delay_samples),
+      steps_before_stop_(steps_before_stop),
+      free_steps_left_(steps_before_stop),
       start_in_(start_delay_samples),
       next_first_support_(first_support) {
   if (samples_per_support < 2)
@@ -30,6 +33,21 @@ GaitSchedule::GaitSchedule(int samples_per_support, Support first_support, int s
                                 std::to_string(start_delay_samples));
   if (first_support == Support::Double)
     throw std::invalid_argument("GaitSchedule: the first support must be a foot");
+  if (steps_before_stop < 0)
+    throw std::invalid_argument("GaitSchedule: steps before a stop must be >= 0, got " +
+                                std::to_string(steps_before_stop));
+}
+
+bool GaitSchedule::begins_last_support(bool reference_is_zero, int& free_steps_left) const {
+  if (!reference_is_zero) {
+    free_steps_left = steps_before_stop_;
+    return false;
+  }
+  if (free_steps_left > 0) {
+    --free_steps_left;
+    return false;
+  }
+  return true;
 }
 
 void GaitSchedule::preview(bool reference_is_zero, std::span<PreviewStage> out) const {
@@ -44,6 +62,7 @@ void GaitSchedule::preview(bool reference_is_zero, std::span<PreviewStage> out) 
   // Walking supports from `support` on, the first one ending after `remaining` more stages
   // (its transition at stage `remaining`), the first Landing being the foot in the air if
   // `in_air`. A stop plan (reference zero) ends after the support that lands aligned.
+  int free_steps_left = free_steps_left_;
   const auto walk = [&](int remaining, bool in_air, bool this_is_last) {
     bool last = this_is_last;
     bool first_landing = true;
@@ -56,7 +75,8 @@ void GaitSchedule::preview(bool reference_is_zero, std::span<PreviewStage> out) 
         break;
       }
       const bool landed = first_landing && in_air && remaining == 0;
-      const bool next_last = reference_is_zero;  // the next support lands its swing foot aligned
+      // Whether the next support lands its swing foot aligned.
+      const bool next_last = begins_last_support(reference_is_zero, free_steps_left);
       support = other(support);
       emit(support, landed ? Transition::Landed : Transition::Landing,
            first_landing && in_air && !landed, next_last);
@@ -75,8 +95,9 @@ void GaitSchedule::preview(bool reference_is_zero, std::span<PreviewStage> out) 
       emit(Support::Double, Transition::None, false, false);
     if (stage >= n) return;
     support = next_first_support_;
-    emit(support, Transition::StartWalking, false, reference_is_zero);
-    walk(P - 1, false, reference_is_zero);
+    const bool first_is_last = begins_last_support(reference_is_zero, free_steps_left);
+    emit(support, Transition::StartWalking, false, first_is_last);
+    walk(P - 1, false, first_is_last);
     return;
   }
   walk(P - 1 - sample_in_support_, true, last_support_ && reference_is_zero);
@@ -92,11 +113,12 @@ void GaitSchedule::advance(bool reference_is_zero) {
     if (--start_in_ == 0) {
       support_ = next_first_support_;
       sample_in_support_ = 0;
-      last_support_ = reference_is_zero;
+      last_support_ = begins_last_support(reference_is_zero, free_steps_left_);
     }
     return;
   }
   // A stop is cancelled while the aligned step has not landed.
+  if (!reference_is_zero) free_steps_left_ = steps_before_stop_;
   if (last_support_ && !reference_is_zero && sample_in_support_ < P - 1) last_support_ = false;
   if (++sample_in_support_ < P) return;
   if (last_support_) {  // the aligned foot landed: stand, restart with the foot that did not stop
@@ -108,7 +130,7 @@ void GaitSchedule::advance(bool reference_is_zero) {
   }
   support_ = other(support_);
   sample_in_support_ = 0;
-  last_support_ = reference_is_zero;
+  last_support_ = begins_last_support(reference_is_zero, free_steps_left_);
 }
 
 }  // namespace stride::walking

@@ -11,7 +11,8 @@
 //
 // Start: standing in D, the first single support begins `start_delay_samples` later; the QPs
 // before it already preview it (DESIGN.md: from a centred CoM nothing else is viable).
-// Stop (reference zero): the foot in the air lands freely, the next step lands aligned with the
+// Stop (reference zero): the foot in the air lands freely, `steps_before_stop` more steps land
+// freely (the thesis' sl, figure 2.9: 0 by default), the next step lands aligned with the
 // support foot, then D (figure 2.9, right). A reference that becomes non-zero again cancels a
 // stop whose last step has not landed yet; from D, walking restarts `start_delay_samples` later.
 #include <cstdint>
@@ -44,8 +45,10 @@ struct PreviewStage {
 
 class GaitSchedule {
  public:
-  /// P samples per support (≥ 2), the first support foot, the start delay in samples (≥ 1).
-  GaitSchedule(int samples_per_support, Support first_support, int start_delay_samples);
+  /// P samples per support (≥ 2), the first support foot, the start delay in samples (≥ 1),
+  /// the free steps a stop makes before its aligned one (≥ 0, the thesis' sl).
+  GaitSchedule(int samples_per_support, Support first_support, int start_delay_samples,
+               int steps_before_stop = 0);
 
   Support current_support() const { return support_; }
   bool standing() const { return support_ == Support::Double; }
@@ -65,8 +68,14 @@ class GaitSchedule {
   void advance(bool reference_is_zero);
 
  private:
+  // Whether a support that begins now with the reference `reference_is_zero` is the last,
+  // counting down `free_steps_left` (the free supports a stop still makes).
+  bool begins_last_support(bool reference_is_zero, int& free_steps_left) const;
+
   int samples_per_support_;
   int start_delay_;
+  int steps_before_stop_;
+  int free_steps_left_;  // of a stop under way: free supports before the last
   Support support_ = Support::Double;
   int sample_in_support_ = 0;
   int start_in_ = 0;  // standing: samples until the first support (0: not scheduled)

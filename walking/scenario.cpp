@@ -181,6 +181,8 @@ void check_values(const Scenario& s, const KeyLocations& at) {
   check_whole_samples(at, "gait.single_support", s.gait.single_support, s.horizon.sample_time);
   check_whole_samples(at, "gait.double_support", s.gait.double_support, s.horizon.sample_time);
   check_positive(at, "gait.start_delay", s.gait.start_delay);
+  if (s.gait.steps_before_stop < 0)
+    fail(at, "gait.steps_before_stop", "must be at least 0, not " + std::to_string(s.gait.steps_before_stop));
   check_whole_samples(at, "gait.start_delay", s.gait.start_delay, s.horizon.sample_time);
   // The walking MPC samples the CoP constraints once per double support (§2.5.1).
   if (std::abs(s.gait.double_support - s.horizon.sample_time) > 1e-9 * s.horizon.sample_time) {
@@ -526,6 +528,7 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
                   {{"single_support", r.into(s.gait.single_support)},
                    {"double_support", r.into(s.gait.double_support)},
                    {"start_delay", r.into(s.gait.start_delay)},
+                   {"steps_before_stop", r.into(s.gait.steps_before_stop)},
                    {"first_step", [&](const YAML::Node& f, const std::string& fk) {
                       s.gait.first_step_right = r.choice(f, fk, {"left", "right"}) == 1;
                     }}});

@@ -51,6 +51,9 @@ struct Gait {
   // Standing double support before the first step [s] — the QPs meanwhile preview the first
   // single support — and, after a stop, from a non-zero reference to the next first step.
   double start_delay = 0.8;
+  // Free steps a stop makes after the foot in the air lands and before the aligned step (the
+  // thesis' sl, figure 2.9).
+  int steps_before_stop = 0;
 };
 
 struct Horizon {

@@ -9,6 +9,7 @@
 
 #include "codegen/function.hpp"
 #include "models/cart_pole.hpp"
+#include "models/contact_force_edges.hpp"
 #include "models/hanging_chain.hpp"
 #include "models/jerk_point_mass.hpp"
 #include "models/lipm_walking.hpp"
@@ -18,7 +19,7 @@ namespace stride::models {
 
 /// The shipped model types, for typed tests and benchmarks.
 using ShippedModelTypes =
-    std::tuple<JerkPointMass, LipmWalking, PointMass3d, CartPole, HangingChain<1>, HangingChain<2>,
+    std::tuple<JerkPointMass, LipmWalking, PointMass3d, ContactForceEdges, CartPole, HangingChain<1>, HangingChain<2>,
                HangingChain<3>, HangingChain<4>, HangingChain<5>, HangingChain<6>,
                HangingChain<7>, HangingChain<8>>;
 

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "models/cart_pole.hpp"
+#include "models/contact_force_edges.hpp"
 #include "models/hanging_chain.hpp"
 #include "models/jerk_point_mass.hpp"
 #include "models/lipm_walking.hpp"
@@ -53,6 +54,18 @@ inline Point<PointMass3d> random_point(const PointMass3d&, std::mt19937& rng) {
   for (double& f : pt.u) f = uniform(rng, 0, 600);
   pt.p = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.05, 0.1)};
   for (int k = 0; k < 4; ++k) pt.p[3 + k] = uniform(rng, 0, 600);
+  return pt;
+}
+
+inline Point<ContactForceEdges> random_point(const ContactForceEdges&, std::mt19937& rng) {
+  Point<ContactForceEdges> pt;
+  pt.x = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, 0.8, 1.1),
+          uniform(rng, -1, 1),     uniform(rng, -1, 1),     uniform(rng, -1, 1)};
+  for (double& a : pt.u) a = uniform(rng, 0, 150);
+  pt.p[0] = uniform(rng, -0.3, 0.3);
+  pt.p[1] = uniform(rng, -0.3, 0.3);
+  pt.p[2] = uniform(rng, -0.05, 0.1);
+  for (int i = 0; i < ContactForceEdges::nu; ++i) pt.p[3 + static_cast<std::size_t>(i)] = uniform(rng, 0, 150);
   return pt;
 }
 

@@ -11,10 +11,13 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "codegen/dual.hpp"
 #include "codegen/graph.hpp"
 #include "codegen/sym.hpp"
 #include "models/cart_pole.hpp"
+#include "models/contact_force_edges.hpp"
 #include "models/hanging_chain.hpp"
 #include "models/jerk_point_mass.hpp"
 #include "models/point_mass_3d.hpp"
@@ -170,6 +173,7 @@ void check_all_functions(const M& model) {
 TEST(Models, DualMatchesFiniteDifferencesAndTraceMatchesDouble) {
   check_all_functions(JerkPointMass{});
   check_all_functions(PointMass3d{});
+  check_all_functions(ContactForceEdges{});
   check_all_functions(CartPole{});
   check_all_functions(HangingChain<1>{});
   check_all_functions(HangingChain<3>{});
@@ -494,5 +498,93 @@ TEST(HangingChain, ResidualsWeightsAndBounds) {
   }
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// ContactForceEdges
+
+// Non-negative edge coefficients give forces inside the friction pyramid (4.45), and every
+// force inside it has such coefficients: the bilinear split of its normal force over the four
+// edges, f^z/4 (1 ± a)(1 ± b) for f^t = μ f^z (a, b), |a|, |b| ≤ 1.
+TEST(ContactForceEdges, EdgesSpanExactlyTheFrictionPyramid) {
+  const ContactForceEdges model;
+  const double mu = model.friction;
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Point<ContactForceEdges> pt = random_point(model, rng);
+    for (int k = 0; k < ContactForceEdges::kCorners; ++k) {
+      double f[3];
+      model.corner_force(pt.u.data(), k, f);
+      for (const double row : {f[0] + mu * f[2], -f[0] + mu * f[2], f[1] + mu * f[2], -f[1] + mu * f[2], f[2]})
+        EXPECT_GE(row, -1e-12);  // A' f ≥ 0 (4.45)
+    }
+    const double a = uniform(rng, -1, 1), b = uniform(rng, -1, 1), normal = uniform(rng, 0, 500);
+    std::array<double, ContactForceEdges::nu> u{};
+    for (int j = 0; j < ContactForceEdges::kEdges; ++j) {
+      const auto& s = ContactForceEdges::kEdgeSigns[static_cast<std::size_t>(j)];
+      u[static_cast<std::size_t>(j)] = normal / 4 * (1 + s[0] * a) * (1 + s[1] * b);
+      EXPECT_GE(u[static_cast<std::size_t>(j)], 0.0);
+    }
+    double f[3];
+    model.corner_force(u.data(), 0, f);
+    EXPECT_NEAR(f[0], mu * normal * a, 1e-12 * (1 + normal));
+    EXPECT_NEAR(f[1], mu * normal * b, 1e-12 * (1 + normal));
+    EXPECT_NEAR(f[2], normal, 1e-12 * (1 + normal));
+  }
+}
+
+// The force balance (4.1), m (c̈ + g e_z) = Σ f_k, and the path constraint equal to the moment
+// balance (4.12) rows 4–6 written out independently: Σ p_k × f_k − c × m (c̈ + g e_z).
+TEST(ContactForceEdges, ForceAndMomentBalanceOnRandomInputs) {
+  const ContactForceEdges model;
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Point<ContactForceEdges> pt = random_point(model, rng);
+    double xdot[6], h[3];
+    model.dynamics(pt.x.data(), pt.u.data(), pt.p.data(), xdot);
+    model.path_constraints(pt.x.data(), pt.u.data(), pt.p.data(), h);
+    Eigen::Vector3d total = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
+    for (int k = 0; k < ContactForceEdges::kCorners; ++k) {
+      Eigen::Vector3d f, p;
+      model.corner_force(pt.u.data(), k, f.data());
+      for (int axis = 0; axis < 3; ++axis) p(axis) = model.corner(pt.p.data(), k, axis);
+      total += f;
+      moment += p.cross(f);
+    }
+    const Eigen::Vector3d c(pt.x[0], pt.x[1], pt.x[2]);
+    const Eigen::Vector3d inertial = model.mass * Eigen::Vector3d(xdot[3], xdot[4], xdot[5] + model.gravity);
+    EXPECT_LT((inertial - total).norm(), 1e-10 * total.norm());
+    const Eigen::Vector3d balance = moment - c.cross(inertial);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(h[i], balance(i), 1e-9 * (1 + moment.norm())) << i;
+  }
+}
+
+// Standing still over the foot centre on equal vertical corner forces of total m g: no
+// acceleration and no torque, on a raised foot as well (a stair, (4.23)).
+TEST(ContactForceEdges, StandingOverTheFootIsAnEquilibrium) {
+  const ContactForceEdges model;
+  for (const double height : {0.0, 0.04, 0.12}) {
+    const double x[6] = {0.2, -0.1, height + model.leg_length, 0, 0, 0};
+    std::array<double, ContactForceEdges::np> p{};
+    p[0] = 0.2, p[1] = -0.1, p[2] = height;
+    std::array<double, ContactForceEdges::nu> u;
+    u.fill(model.mass * model.gravity / ContactForceEdges::nu);  // equal edges: no tangential force
+    double xdot[6], h[3], r[ContactForceEdges::nr], rt[3];
+    model.dynamics(x, u.data(), p.data(), xdot);
+    model.path_constraints(x, u.data(), p.data(), h);
+    model.stage_residual(x, u.data(), p.data(), r);
+    model.terminal_residual(x, p.data(), rt);
+    for (int i = 3; i < 6; ++i) EXPECT_NEAR(xdot[i], 0.0, 1e-12);
+    for (double v : h) EXPECT_NEAR(v, 0.0, 1e-12);
+    EXPECT_NEAR(r[0], 0.0, 1e-15);
+    for (double v : rt) EXPECT_NEAR(v, 0.0, 1e-15);
+    // A CoM off the foot's vertical under vertical forces is a torque: h ≠ 0.
+    const double leaning[6] = {0.3, -0.1, height + model.leg_length, 0, 0, 0};
+    model.path_constraints(leaning, u.data(), p.data(), h);
+    EXPECT_NEAR(h[1], 0.1 * model.mass * model.gravity, 1e-9);  // (p − c)^z f^x − (p − c)^x f^z
+  }
+  const auto b = model.bounds();
+  for (double v : b.u_lower) EXPECT_EQ(v, 0.0);
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(b.h_lower[static_cast<std::size_t>(i)] == 0.0 && b.h_upper[static_cast<std::size_t>(i)] == 0.0);
+}
 }  // namespace
 }  // namespace stride::models

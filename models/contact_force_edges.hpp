@@ -1,0 +1,146 @@
+#pragma once
+// The 3D point mass of §4.2 with the contact-force-edge parameterisation (4.9)–(4.11): the
+// contact force at each corner k of a rectangular, axis-aligned foot is a non-negative
+// combination of the edges of its linearised friction cone,
+//
+//   f_k = Σ_j α_kj e_j,   e_j = (s_j^x μ, s_j^y μ, 1),  s_j ∈ {(1, 1), (1, −1), (−1, −1), (−1, 1)},
+//
+// the four edges of the pyramid (4.45) inscribed in the cone (4.44): α ≥ 0 spans exactly the
+// pyramid, so friction is respected by the bounds α ≥ 0 alone. The corners may stand at any
+// height (the foot's height p_c^z is a parameter per stage: stairs, (4.23)).
+//
+// Dynamics, the force balance (4.1) with g the positive magnitude (DESIGN.md):
+//   m c̈ = Σ_k f_k − m g e_z.
+// The moment balance (4.2) about the origin, c × m(c̈ − g e⃗) = Σ_k p_k × f_k (the ordering of
+// (4.12); (4.2) prints the cross products with their factors swapped), is, with the force
+// balance, Σ_k (p_k − c) × f_k = 0: the contact forces exert no torque about the CoM. It is the
+// path equality constraint h = 0 (3 rows); the solvers keep it.
+// Costs (4.35)–(4.37): leg length, rate of the edge coefficients (the controls), terminal CoM
+// above the foot at the nominal leg length.
+#include <array>
+#include <string_view>
+
+#include "ocp/model.hpp"
+
+namespace stride::models {
+
+struct ContactForceEdges {
+  static constexpr std::string_view name = "contact_force_edges";
+  static constexpr int kCorners = 4, kEdges = 4;
+  // x = (c, ċ) [6]; u = α_kj, corner k major [16]; p = (foot^x, foot^y, foot^z = p_c^z,
+  // u_prev [16]): the foot centre and the previous sample's coefficients for the rate term.
+  static constexpr int nx = 6, nu = kCorners * kEdges, np = 3 + nu;
+  // r = (‖c − p_foot‖ − l0, u − u_prev [16]); terminal r = c − p_foot − (0, 0, l0) [3].
+  static constexpr int nr = 1 + nu, nr_terminal = 3;
+  static constexpr int nh = 3;  // Σ_k (p_k − c) × f_k = 0
+
+  double mass = 50.0;         // m [kg], §4.3.1
+  double gravity = 9.81;      // g [m/s²], positive magnitude
+  double leg_length = 1.0;    // l0 [m]
+  double foot_length = 0.20;  // along x [m]
+  double foot_width = 0.10;   // along y [m]
+  double friction = 0.5;      // μ of (4.44)
+  // 0 ≤ α_kj ≤ max_force_factor · m g / kEdges: a corner's normal force Σ_j α_kj stays below
+  // max_force_factor · m g ((4.41); u_max open in the thesis, as in PointMass3d).
+  double max_force_factor = 2.0;
+  double leg_length_weight = 1.0;   // (4.35)
+  double force_rate_weight = 1e-8;  // α, (4.36)
+  double terminal_weight = 1e3;     // γ, (4.37)
+
+  /// Corner k's offset from the foot centre in units of the half sizes (as PointMass3d's).
+  static constexpr std::array<std::array<double, 2>, kCorners> kCornerSigns = {
+      {{1.0, 1.0}, {1.0, -1.0}, {-1.0, -1.0}, {-1.0, 1.0}}};
+  /// The signs (s^x, s^y) of edge j's tangential part.
+  static constexpr std::array<std::array<double, 2>, kEdges> kEdgeSigns = {
+      {{1.0, 1.0}, {1.0, -1.0}, {-1.0, -1.0}, {-1.0, 1.0}}};
+
+  /// The force f_k [3] of corner k from the coefficients u (4.9).
+  template <class T>
+  void corner_force(const T* u, int k, T* f) const {
+    const T* a = u + kEdges * k;
+    T tangential[2] = {T(0.0), T(0.0)};
+    T normal = a[0];
+    for (int j = 0; j < kEdges; ++j) {
+      if (j > 0) normal = normal + a[j];
+      for (int axis = 0; axis < 2; ++axis)
+        tangential[axis] = tangential[axis] + (friction * kEdgeSigns[static_cast<std::size_t>(j)][static_cast<std::size_t>(axis)]) * a[j];
+    }
+    f[0] = tangential[0];
+    f[1] = tangential[1];
+    f[2] = normal;
+  }
+
+  /// Coordinate `axis` (0 x, 1 y, 2 z) of corner k for the foot in p.
+  template <class T>
+  T corner(const T* p, int k, int axis) const {
+    if (axis == 2) return p[2];
+    const double half = 0.5 * (axis == 0 ? foot_length : foot_width);
+    return p[axis] + kCornerSigns[static_cast<std::size_t>(k)][static_cast<std::size_t>(axis)] * half;
+  }
+
+  template <class T>
+  void dynamics(const T* x, const T* u, const T* p, T* xdot) const {
+    (void)p;
+    T total[3] = {T(0.0), T(0.0), T(0.0)};
+    for (int k = 0; k < kCorners; ++k) {
+      T f[3];
+      corner_force(u, k, f);
+      for (int i = 0; i < 3; ++i) total[i] = total[i] + f[i];
+    }
+    for (int i = 0; i < 3; ++i) xdot[i] = x[3 + i];
+    xdot[3] = total[0] / mass;  // (4.1)
+    xdot[4] = total[1] / mass;
+    xdot[5] = total[2] / mass - gravity;
+  }
+
+  // Σ_k (p_k − c) × f_k: zero by the moment balance (4.2), (4.12).
+  template <class T>
+  void path_constraints(const T* x, const T* u, const T* p, T* h) const {
+    h[0] = h[1] = h[2] = T(0.0);
+    for (int k = 0; k < kCorners; ++k) {
+      T f[3];
+      corner_force(u, k, f);
+      const T r[3] = {corner(p, k, 0) - x[0], corner(p, k, 1) - x[1], corner(p, k, 2) - x[2]};
+      h[0] = h[0] + (r[1] * f[2] - r[2] * f[1]);
+      h[1] = h[1] + (r[2] * f[0] - r[0] * f[2]);
+      h[2] = h[2] + (r[0] * f[1] - r[1] * f[0]);
+    }
+  }
+
+  template <class T>
+  void stage_residual(const T* x, const T* u, const T* p, T* r) const {
+    const T dx = x[0] - p[0], dy = x[1] - p[1], dz = x[2] - p[2];
+    r[0] = sqrt(dx * dx + dy * dy + dz * dz) - leg_length;  // (4.35)
+    for (int i = 0; i < nu; ++i) r[1 + i] = u[i] - p[3 + i];  // (4.36)
+  }
+
+  template <class T>
+  void terminal_residual(const T* x, const T* p, T* r) const {  // (4.37)
+    r[0] = x[0] - p[0];
+    r[1] = x[1] - p[1];
+    r[2] = x[2] - p[2] - leg_length;
+  }
+
+  ocp::Bounds<nx, nu, nh> bounds() const {
+    ocp::Bounds<nx, nu, nh> b;
+    b.u_lower.fill(0.0);  // α ≥ 0: inside the friction pyramid
+    b.u_upper.fill(max_force_factor * mass * gravity / kEdges);
+    b.h_lower.fill(0.0);  // the moment balance, an equality
+    b.h_upper.fill(0.0);
+    return b;
+  }
+
+  std::array<double, nr> stage_weights() const {
+    std::array<double, nr> w;
+    w.fill(force_rate_weight);
+    w[0] = leg_length_weight;
+    return w;
+  }
+  std::array<double, nr_terminal> terminal_weights() const {
+    return {terminal_weight, terminal_weight, terminal_weight};
+  }
+};
+
+static_assert(ocp::check_model<ContactForceEdges>());
+
+}  // namespace stride::models

@@ -15,11 +15,13 @@
 // (4.12); (4.2) prints the cross products with their factors swapped), is, with the force
 // balance, Σ_k (p_k − c) × f_k = 0: the contact forces exert no torque about the CoM. It is the
 // path equality constraint h = 0 (3 rows); the solvers keep it.
-// Costs (4.35)–(4.37): leg length, rate of the edge coefficients (the controls), terminal CoM
-// above the foot at the nominal leg length.
+// Costs (4.35)–(4.37): leg length, rate of the edge coefficients (the controls), the SLIP
+// compliance term (4.43) (models/slip.hpp; off with β = 0), terminal CoM above the foot at the
+// nominal leg length.
 #include <array>
 #include <string_view>
 
+#include "models/slip.hpp"
 #include "ocp/model.hpp"
 
 namespace stride::models {
@@ -30,8 +32,9 @@ struct ContactForceEdges {
   // x = (c, ċ) [6]; u = α_kj, corner k major [16]; p = (foot^x, foot^y, foot^z = p_c^z,
   // u_prev [16]): the foot centre and the previous sample's coefficients for the rate term.
   static constexpr int nx = 6, nu = kCorners * kEdges, np = 3 + nu;
-  // r = (‖c − p_foot‖ − l0, u − u_prev [16]); terminal r = c − p_foot − (0, 0, l0) [3].
-  static constexpr int nr = 1 + nu, nr_terminal = 3;
+  // r = (‖c − p_foot‖ − l0, u − u_prev [16], SLIP (4.43) [3]); terminal r = c − p_foot −
+  // (0, 0, l0) [3].
+  static constexpr int nr = 1 + nu + 3, nr_terminal = 3;
   static constexpr int nh = 3;  // Σ_k (p_k − c) × f_k = 0
 
   double mass = 50.0;         // m [kg], §4.3.1
@@ -46,6 +49,7 @@ struct ContactForceEdges {
   double leg_length_weight = 1.0;   // (4.35)
   double force_rate_weight = 1e-8;  // α, (4.36)
   double terminal_weight = 1e3;     // γ, (4.37)
+  SlipTerm slip;                    // k, β and the target of (4.43)
 
   /// Corner k's offset from the foot centre in units of the half sizes (as PointMass3d's).
   static constexpr std::array<std::array<double, 2>, kCorners> kCornerSigns = {
@@ -112,6 +116,9 @@ struct ContactForceEdges {
     const T dx = x[0] - p[0], dy = x[1] - p[1], dz = x[2] - p[2];
     r[0] = sqrt(dx * dx + dy * dy + dz * dz) - leg_length;  // (4.35)
     for (int i = 0; i < nu; ++i) r[1 + i] = u[i] - p[3 + i];  // (4.36)
+    T xdot[nx];
+    dynamics(x, u, p, xdot);
+    slip.residual(x, xdot + 3, p, mass, gravity, leg_length, r + 1 + nu);  // (4.43)
   }
 
   template <class T>
@@ -134,6 +141,7 @@ struct ContactForceEdges {
     std::array<double, nr> w;
     w.fill(force_rate_weight);
     w[0] = leg_length_weight;
+    for (int i = 1 + nu; i < nr; ++i) w[static_cast<std::size_t>(i)] = slip.weight;
     return w;
   }
   std::array<double, nr_terminal> terminal_weights() const {

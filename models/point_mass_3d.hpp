@@ -7,10 +7,12 @@
 //  - the term c^x Σf gets the same 1/m as Σ p^x f:
 //      c̈^x = (c^x Σf − Σ p_k^x f_k) / (m (c^z − p_c^z)) = Σf (c^x − z^x) / (m (c^z − p_c^z)),
 //    with z the CoP, z^x = Σ p_k^x f_k / Σf; likewise for y.
-// Costs: leg length (4.35), force rate (4.36), terminal CoM-above-foot term (4.37)/(4.39).
+// Costs: leg length (4.35), force rate (4.36), the SLIP compliance term (4.43) (models/slip.hpp;
+// off with β = 0, the default), terminal CoM-above-foot term (4.37)/(4.39).
 #include <array>
 #include <string_view>
 
+#include "models/slip.hpp"
 #include "ocp/model.hpp"
 
 namespace stride::models {
@@ -21,8 +23,9 @@ struct PointMass3d {
   // p = (foot^x, foot^y, foot^z = p_c^z, u_prev[4]): the foot centre and the previous
   // sample's forces for the force-rate term (4.36).
   static constexpr int nx = 6, nu = 4, np = 7;
-  // r = (‖c − p_foot‖ − l0, u − u_prev [4]); terminal r = c − p_foot − (0, 0, l0) [3].
-  static constexpr int nr = 5, nr_terminal = 3;
+  // r = (‖c − p_foot‖ − l0, u − u_prev [4], SLIP (4.43) [3]); terminal r = c − p_foot −
+  // (0, 0, l0) [3].
+  static constexpr int nr = 8, nr_terminal = 3;
   static constexpr int nh = 0;
 
   double mass = 50.0;         // m [kg], §4.3.1
@@ -38,6 +41,7 @@ struct PointMass3d {
   double leg_length_weight = 1.0;   // (4.35)
   double force_rate_weight = 1e-8;  // α, (4.36)
   double terminal_weight = 1e3;     // γ, (4.37)
+  SlipTerm slip;                    // k, β and the target of (4.43)
 
   /// Corner k's offset from the foot centre, in units of (foot_length/2, foot_width/2):
   /// 0 front-left (+x, +y), 1 front-right (+x, −y), 2 rear-right (−x, −y), 3 rear-left (−x, +y).
@@ -65,6 +69,9 @@ struct PointMass3d {
     const T dx = x[0] - p[0], dy = x[1] - p[1], dz = x[2] - p[2];
     r[0] = sqrt(dx * dx + dy * dy + dz * dz) - leg_length;   // leg length (4.35)
     for (int k = 0; k < 4; ++k) r[1 + k] = u[k] - p[3 + k];  // force rate (4.36)
+    T xdot[nx];
+    dynamics(x, u, p, xdot);
+    slip.residual(x, xdot + 3, p, mass, gravity, leg_length, r + 5);  // (4.43)
   }
 
   // CoM above the foot at the nominal leg length, c − p − c0 with c0 = (0, 0, l0) (4.37).
@@ -87,7 +94,7 @@ struct PointMass3d {
 
   std::array<double, nr> stage_weights() const {
     return {leg_length_weight, force_rate_weight, force_rate_weight, force_rate_weight,
-            force_rate_weight};
+            force_rate_weight, slip.weight, slip.weight, slip.weight};
   }
   std::array<double, nr_terminal> terminal_weights() const {
     return {terminal_weight, terminal_weight, terminal_weight};

@@ -325,7 +325,7 @@ TEST(PointMass3d, CornersResidualsAndBounds) {
   // Standing straight above the foot: leg length and terminal residual vanish.
   const double x[6] = {0.3, -0.1, 1.04, 0.5, 0, 0};
   const double u[4] = {11, 22, 33, 44};
-  double r[5], rt[3];
+  double r[8], rt[3];
   model.stage_residual(x, u, p, r);
   model.terminal_residual(x, p, rt);
   EXPECT_NEAR(r[0], 0.0, 1e-15);
@@ -340,8 +340,44 @@ TEST(PointMass3d, CornersResidualsAndBounds) {
     EXPECT_EQ(b.u_lower[static_cast<std::size_t>(k)], 0.0);
     EXPECT_DOUBLE_EQ(b.u_upper[static_cast<std::size_t>(k)], 2 * 50 * 9.81);
   }
-  EXPECT_EQ(model.stage_weights(), (std::array<double, 5>{1, 1e-8, 1e-8, 1e-8, 1e-8}));
+  EXPECT_EQ(model.stage_weights(), (std::array<double, 8>{1, 1e-8, 1e-8, 1e-8, 1e-8, 0, 0, 0}));
   EXPECT_EQ(model.terminal_weights(), (std::array<double, 3>{1e3, 1e3, 1e3}));
+}
+
+// The SLIP term (4.43): zero on the spring-mass motion (4.42) as printed; the gravity-
+// compensated target leaves exactly g⃗ there. In both models the residual is the term's at the
+// model's own acceleration, and β weighs it.
+TEST(SlipTerm, VanishesOnTheSpringMassMotion) {
+  std::mt19937 rng(10);
+  for (int trial = 0; trial < 10; ++trial) {
+    const double c[3] = {uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2), uniform(rng, 0.7, 1.1)};
+    const double foot[3] = {uniform(rng, -0.2, 0.2), uniform(rng, -0.2, 0.2), uniform(rng, 0, 0.1)};
+    SlipTerm slip;
+    const double m = 50, g = 9.81, l0 = 1.0;
+    const Eigen::Vector3d d(c[0] - foot[0], c[1] - foot[1], c[2] - foot[2]);
+    const Eigen::Vector3d spring_mass =
+        slip.stiffness / m * (l0 / d.norm() - 1) * d + Eigen::Vector3d(0, 0, -g);  // (4.42)
+    double r[3];
+    slip.residual(c, spring_mass.data(), foot, m, g, l0, r);
+    for (double v : r) EXPECT_NEAR(v, 0.0, 1e-12);
+    slip.target = SlipTarget::GravityCompensated;
+    slip.residual(c, spring_mass.data(), foot, m, g, l0, r);
+    EXPECT_NEAR(r[0], 0.0, 1e-12);
+    EXPECT_NEAR(r[1], 0.0, 1e-12);
+    EXPECT_NEAR(r[2], -g, 1e-12);
+  }
+  PointMass3d vertical;
+  vertical.slip.weight = 4e-2;
+  ContactForceEdges edges;
+  edges.slip.weight = 4e-2;
+  EXPECT_EQ(vertical.stage_weights()[5], 4e-2);
+  EXPECT_EQ(edges.stage_weights()[ContactForceEdges::nr - 1], 4e-2);
+  const Point<PointMass3d> pt = random_point(vertical, rng);
+  double r[PointMass3d::nr], xdot[6], expected[3];
+  vertical.stage_residual(pt.x.data(), pt.u.data(), pt.p.data(), r);
+  vertical.dynamics(pt.x.data(), pt.u.data(), pt.p.data(), xdot);
+  vertical.slip.residual(pt.x.data(), xdot + 3, pt.p.data(), vertical.mass, vertical.gravity, vertical.leg_length, expected);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(r[5 + i], expected[i]);
 }
 
 // ---------------------------------------------------------------------------------------------

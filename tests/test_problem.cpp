@@ -249,7 +249,7 @@ TEST(ProblemValidate, Parameters) {
 
 TEST(ProblemValidate, Weights) {
   Problem<PointMass3d> problem(PointMass3d{}, 6, 0.1);
-  Eigen::VectorXd w = Eigen::VectorXd::Ones(5);
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(PointMass3d::nr);
   w(1) = -1e-8;
   problem.set_stage_weights(2, w);
   std::string message = error_of([&] { problem.validate(); });

@@ -6,10 +6,14 @@
 // Each benchmark iteration is one sample; the counters are the medians of the RTI's own phase
 // timers over the run (the benchmark's time also includes the plant simulation).
 //   build/benchmarks/bench_rti [--benchmark_filter=chain_3] [--benchmark_repetitions=N]
+// STRIDE_BENCH_BACKEND=interpreter evaluates the functions by the interpreter instead of JIT
+// C (gcc needs minutes for the chain's RK4 × 2 Jacobian from NMF = 6 on).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <memory>
 #include <vector>
 
@@ -77,7 +81,11 @@ void chain(benchmark::State& state) {
   const int masses = static_cast<int>(state.range(0));
   std::unique_ptr<Loop>& loop = loops[masses];
   if (!loop) {
-    models::StandardProblem p = models::make_standard_problem("hanging_chain_" + std::to_string(masses));
+    models::StandardProblemOptions options;
+    const char* backend = std::getenv("STRIDE_BENCH_BACKEND");
+    if (backend && std::string(backend) == "interpreter") options.backend = codegen::Backend::Interpreter;
+    models::StandardProblem p =
+        models::make_standard_problem("hanging_chain_" + std::to_string(masses), options);
     loop = std::make_unique<Loop>();
     loop->nlp = std::move(p.nlp);
     loop->plant = std::move(p.plant);

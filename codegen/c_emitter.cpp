@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "codegen/tape.hpp"
 
@@ -55,7 +57,25 @@ class FunctionWriter {
     write_selector(os, "out", f_.n_out());
   }
 
+  // Statements per C function: a long straight-line body is split into static parts called in
+  // order (they share the work array w), since compilers optimise one huge function in
+  // superlinear time (the chain's RK4 × 2 Jacobian, 200 000 statements, took gcc -O2 minutes).
+  static constexpr std::size_t kStatementsPerPart = 4000;
+
   void write_body(std::ostream& os) const {
+    std::vector<std::string> parts(1);  // the statements, kStatementsPerPart per part
+    std::size_t in_part = 0;
+    for (const Instruction& in : tape_.instructions()) {
+      if (in.op == Op::Return) break;
+      if (in_part == kStatementsPerPart) parts.emplace_back(), in_part = 0;
+      parts.back() += statement(in);
+      ++in_part;
+    }
+    const bool split = parts.size() > 1;
+    if (split)
+      for (std::size_t k = 0; k < parts.size(); ++k)
+        os << "static void " << symbol_ << "_part" << k
+           << "(const double* const* arg, double* w) {\n  (void)arg;\n  (void)w;\n" << parts[k] << "}\n\n";
     os << "/* " << f_.name() << ": inputs";
     for (const auto& in : f_.inputs()) os << " " << in.name << "[" << in.size << "]";
     os << "; outputs";
@@ -65,33 +85,10 @@ class FunctionWriter {
     os << "; " << tape_.instructions().size() - 1 << " operations */\n";
     os << "void " << symbol_ << "(const double* const* arg, double* const* res, double* w) {\n";
     os << "  (void)arg;\n  (void)res;\n  (void)w;\n";
-    for (const Instruction& in : tape_.instructions()) {
-      if (in.op == Op::Return) break;
-      const std::string d = operand(in.dst), a = operand(in.a);
-      const std::string b = arity(in.op) >= 2 ? operand(in.b) : "";
-      os << "  " << d << " = ";
-      switch (in.op) {
-        case Op::Add: os << a << " + " << b; break;
-        case Op::Sub: os << a << " - " << b; break;
-        case Op::Mul: os << a << " * " << b; break;
-        case Op::Div: os << a << " / " << b; break;
-        case Op::Neg: os << "-" << a; break;
-        case Op::Sign: os << "(" << a << " > 0) ? 1.0 : ((" << a << " < 0) ? -1.0 : 0.0)"; break;
-        case Op::Lt: os << "(" << a << " < " << b << ") ? 1.0 : 0.0"; break;
-        case Op::Le: os << "(" << a << " <= " << b << ") ? 1.0 : 0.0"; break;
-        case Op::Eq: os << "(" << a << " == " << b << ") ? 1.0 : 0.0"; break;
-        case Op::Ne: os << "(" << a << " != " << b << ") ? 1.0 : 0.0"; break;
-        case Op::IfElse: os << "(" << a << " != 0.0) ? " << b << " : " << operand(in.c); break;
-        case Op::MulAdd: os << a << " * " << b << " + " << operand(in.c); break;
-        case Op::MulSub: os << a << " * " << b << " - " << operand(in.c); break;
-        case Op::MulRsub: os << operand(in.c) << " - " << a << " * " << b; break;
-        default:
-          os << op_name(in.op) << "(" << a;
-          if (arity(in.op) == 2) os << ", " << b;
-          os << ")";
-      }
-      os << ";\n";
-    }
+    if (split)
+      for (std::size_t k = 0; k < parts.size(); ++k) os << "  " << symbol_ << "_part" << k << "(arg, w);\n";
+    else
+      os << parts.front();
     for (int j = 0; j < f_.n_out(); ++j) {
       const auto& regs = tape_.output_registers()[static_cast<std::size_t>(j)];
       if (regs.empty()) continue;
@@ -101,6 +98,36 @@ class FunctionWriter {
       os << "  }\n";
     }
     os << "}\n\n";
+  }
+
+  // One instruction as a C statement (with its indentation and newline).
+  std::string statement(const Instruction& in) const {
+    std::ostringstream os;
+    const std::string d = operand(in.dst), a = operand(in.a);
+    const std::string b = arity(in.op) >= 2 ? operand(in.b) : "";
+    os << "  " << d << " = ";
+    switch (in.op) {
+      case Op::Add: os << a << " + " << b; break;
+      case Op::Sub: os << a << " - " << b; break;
+      case Op::Mul: os << a << " * " << b; break;
+      case Op::Div: os << a << " / " << b; break;
+      case Op::Neg: os << "-" << a; break;
+      case Op::Sign: os << "(" << a << " > 0) ? 1.0 : ((" << a << " < 0) ? -1.0 : 0.0)"; break;
+      case Op::Lt: os << "(" << a << " < " << b << ") ? 1.0 : 0.0"; break;
+      case Op::Le: os << "(" << a << " <= " << b << ") ? 1.0 : 0.0"; break;
+      case Op::Eq: os << "(" << a << " == " << b << ") ? 1.0 : 0.0"; break;
+      case Op::Ne: os << "(" << a << " != " << b << ") ? 1.0 : 0.0"; break;
+      case Op::IfElse: os << "(" << a << " != 0.0) ? " << b << " : " << operand(in.c); break;
+      case Op::MulAdd: os << a << " * " << b << " + " << operand(in.c); break;
+      case Op::MulSub: os << a << " * " << b << " - " << operand(in.c); break;
+      case Op::MulRsub: os << operand(in.c) << " - " << a << " * " << b; break;
+      default:
+        os << op_name(in.op) << "(" << a;
+        if (arity(in.op) == 2) os << ", " << b;
+        os << ")";
+    }
+    os << ";\n";
+    return os.str();
   }
 
   void write_declarations(std::ostream& os) const {

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 #include <string>
+
+#include "solvers/bitwise_equal.hpp"
 
 namespace stride::solvers {
 
@@ -303,18 +304,13 @@ void Condenser::condense_row_vectors(const ocp::OcpQp& qp) {
 }
 
 bool Condenser::same_matrices(const ocp::OcpQp& qp, bool constraints) const {
-  // Bitwise (memcmp: several times faster than a coefficient-wise compare); a −0.0 vs 0.0
-  // difference only costs a recomputation.
-  const auto same = [](const MatrixXd& a, const MatrixXd& b) {
-    return a.size() == b.size() &&
-           (a.size() == 0 ||  // (memcmp of a null pointer, even for 0 bytes, is undefined)
-            std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0);
-  };
   for (int k = 0; k <= N_; ++k) {
     const ocp::OcpQpStage &a = qp[k], &b = saved_[k];
-    if (constraints ? !(same(a.C, b.C) && same(a.D, b.D))
-                    : !(same(a.A, b.A) && same(a.B, b.B) && same(a.Q, b.Q) && same(a.S, b.S) && same(a.R, b.R)))
-      return false;
+    const bool same = constraints ? bitwise_equal(a.C, b.C) && bitwise_equal(a.D, b.D)
+                                  : bitwise_equal(a.A, b.A) && bitwise_equal(a.B, b.B) &&
+                                        bitwise_equal(a.Q, b.Q) && bitwise_equal(a.S, b.S) &&
+                                        bitwise_equal(a.R, b.R);
+    if (!same) return false;
   }
   return true;
 }

@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <new>
 #include <stdexcept>
 
 #include <Eigen/Householder>
+
+#include "solvers/bitwise_equal.hpp"
 
 // Goldfarb & Idnani, "A numerically stable dual method for solving strictly convex quadratic
 // programs", Math. Programming 27 (1983), with constraints nᵀx ≥ b and, for the constraint p
@@ -46,12 +47,7 @@ std::string dims(Eigen::Index rows, Eigen::Index cols) {
   return std::to_string(rows) + "×" + std::to_string(cols);
 }
 
-// Bitwise equality: cheap, and a cached matrix never holds NaN (it was validated), so "equal"
-// is never wrong; a −0.0 vs 0.0 difference only costs a refactorisation.
-bool same_matrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() &&
-         (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0);
-}
+using solvers::bitwise_equal;
 
 // The Givens rotation (c, s) with c·a + s·b = h = √(a² + b²) and −s·a + c·b = 0.
 struct Rotation {
@@ -174,14 +170,14 @@ bool DenseQpSolver::validate_matrices(const QpProblem& p, bool same_matrices) {
     return false;
   }
   // An H or A equal to the cached one was validated when it was cached.
-  if (same_matrices && caches_last_) {
-    assert(same_matrix(p.H, factored_H_) && (m_ == 0 || same_matrix(p.A, cached_A_)) &&
+  if (same_matrices && caches_valid_) {
+    assert(bitwise_equal(p.H, factored_H_) && (m_ == 0 || bitwise_equal(p.A, cached_A_)) &&
            "solve_same_matrices: H or A differs from the cached one");
     same_H_ = same_A_ = true;
     return true;
   }
-  same_H_ = factored_ && same_matrix(p.H, factored_H_);
-  same_A_ = m_ == 0 || (A_cached_ && same_matrix(p.A, cached_A_));
+  same_H_ = factored_ && bitwise_equal(p.H, factored_H_);
+  same_A_ = m_ == 0 || (A_cached_ && bitwise_equal(p.A, cached_A_));
   if ((!same_H_ && !all_finite("H", p.H)) || (!same_A_ && !all_finite("A", p.A))) return false;
   if (!same_H_) {
     const double h_max = p.H.cwiseAbs().maxCoeff();
@@ -274,14 +270,15 @@ void DenseQpSolver::new_gram_epoch() {
 bool DenseQpSolver::prepare(const QpProblem& p) {
   // The same checks as a solve's, so that what is cached here is as validated as what a solve
   // caches (a solve skips the checks of an H or A equal to the cached one).
-  caches_last_ = validate_matrices(p) && factorize(p);
-  return caches_last_;
+  if (validate_matrices(p)) return factorize(p);
+  caches_valid_ = false;
+  return false;
 }
 
 bool DenseQpSolver::factorize(const QpProblem& p) {
   // H = LLᵀ, kept while H does not change (in MPC of an LTI model it never does: an O(n²)
   // comparison instead of an O(n³) factorisation per solve); the transformed normals likewise.
-  caches_current_ = false;
+  caches_valid_ = false;
   if (!same_H_) {
     factored_ = false;
     std::fill(normal_valid_.begin(), normal_valid_.end(), 0);
@@ -308,7 +305,7 @@ bool DenseQpSolver::factorize(const QpProblem& p) {
     std::fill(normal_valid_.begin() + n_, normal_valid_.end(), 0);
     new_gram_epoch();
   }
-  caches_current_ = true;
+  caches_valid_ = true;
   return true;
 }
 
@@ -842,7 +839,7 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
     }
   }
   if (!validate(p, warm_start, same_matrices)) {
-    caches_last_ = false;  // this problem's H and A may not be the cached ones
+    caches_valid_ = false;  // this problem's H and A may not be the cached ones
     soft_ = nullptr;
     result_.x.setZero();
     result_.y_bounds.setZero();
@@ -854,8 +851,7 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
     problem_ = nullptr;
     return result_;
   }
-  caches_last_ = factorize(p);
-  if (!caches_last_) {
+  if (!factorize(p)) {
     finish();
     return result_;
   }
@@ -1116,7 +1112,7 @@ void DenseQpSolver::finish() {
   for (int i = 0; i < n_; ++i) result_.working_set.bounds[static_cast<std::size_t>(i)] = side_of(i);
   for (int k = 0; k < m_; ++k) result_.working_set.constraints[static_cast<std::size_t>(k)] = side_of(n_ + k);
   KktWorkspace& products = kkt_workspace_;
-  if (caches_current_) {
+  if (caches_valid_) {
     // From the cached copies of H and A (bitwise equal, and in cache); Aᵀy over the active rows.
     products.Hx.noalias() = factored_H_ * x_;
     products.Aty.setZero();

@@ -195,9 +195,8 @@ class DenseQpSolver {
   Eigen::MatrixXd At_;                   // Aᵀ: the rows of A contiguous [n × m]
   bool A_cached_ = false;
   bool same_H_ = false, same_A_ = false; // this solve's H, A equal the cached ones (validate)
-  bool caches_current_ = false;          // llt_, L_inverse_, At_ belong to this solve's H, A
-  bool caches_last_ = false;             // they belong to the H, A of the last prepare() or solve():
-                                         // what solve_same_matrices may trust
+  bool caches_valid_ = false;            // llt_, L_inverse_, At_ belong to the H, A of the last
+                                         // prepare() or solve(): what solve_same_matrices trusts
   Eigen::MatrixXd normals_;              // L⁻¹n_c per column c [n × (n + m)], valid where normal_valid_
   std::vector<char> normal_valid_;       // [n + m], reset when H or A changes
   Eigen::VectorXd normal_norm_;          // ‖L⁻¹n_c‖ [n + m]

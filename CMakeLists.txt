@@ -35,6 +35,7 @@ add_subdirectory(integrators)
 add_subdirectory(solvers)
 add_subdirectory(models)
 add_subdirectory(walking)
+add_subdirectory(walking3d)
 add_subdirectory(apps)
 
 enable_testing()

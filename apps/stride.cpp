@@ -5,6 +5,7 @@
 //   stride qp solve FILE... [--warm-sequence] [--out DIR]
 //   stride solve --list | PROBLEM [--solver ipopt|sqp|rti] [--integrator erk|cvodes] [...]
 //   stride run SCENARIO.yaml [--out DIR] [--no-plots] [--push-envelope]
+//   stride run 3D_SCENARIO.yaml [--solver ipopt|sqp|rti] [--sqp-iterations K] [--integrator erk|cvodes]
 #include <CLI/CLI.hpp>
 
 #include <iomanip>
@@ -87,9 +88,13 @@ int main(int argc, char** argv) {
   run->add_option("scenario", rc.scenario, "scenario file (YAML, see scenarios/README.md)")->required();
   run->add_option("--out", rc.out, "output folder (default results/<scenario name>)");
   bool no_plots = false;
-  run->add_flag("--no-plots", no_plots, "skip top_view.png and velocity.png");
+  run->add_flag("--no-plots", no_plots, "skip the plots");
   run->add_flag("--push-envelope", rc.push_envelope,
                 "find the largest first push survived (bisection), then run with it");
+  run->add_option("--solver", rc.solver, "3D scenarios: ipopt, sqp or rti (default: the scenario's)");
+  run->add_option("--sqp-iterations", rc.sqp_iterations,
+                  "3D scenarios: SQP iterations per sample (sqp: 0 = to convergence; rti: >= 1)");
+  run->add_option("--integrator", rc.integrator, "3D scenarios: erk or cvodes (default: the scenario's)");
 
   try {
     app.parse(argc, argv);

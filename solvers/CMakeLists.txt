@@ -22,5 +22,5 @@ target_link_libraries(stride_solvers PRIVATE yaml-cpp)
 
 # condensing/, sqp/: the condensed QP of the multiple-shooting OCP, SQP and real-time iteration.
 add_library(stride_sqp STATIC condensing/condenser.cpp sqp/sqp_step.cpp sqp/sqp_solver.cpp
-  sqp/real_time_iteration.cpp)
+  sqp/real_time_iteration.cpp mpc_controller.cpp)
 target_link_libraries(stride_sqp PUBLIC stride_solvers stride_transcription)

@@ -127,3 +127,32 @@ add_test(NAME cli.run_push_envelope
   COMMAND ${expect} 0 "push envelope 0\\.2[0-9]* m/s survived"
           $<TARGET_FILE:stride> run ${scenarios}/herdt2010.yaml --push-envelope --no-plots
           --out ${CMAKE_CURRENT_BINARY_DIR}/run-envelope)
+
+# stride run on 3D scenarios (issue 6): the solver and integrator options, and bad input.
+set(w3d_data ${CMAKE_CURRENT_SOURCE_DIR}/data/walking3d)
+set(w3d_out ${CMAKE_CURRENT_BINARY_DIR}/cli-walking3d)
+add_test(NAME cli.run_3d_sqp_cvodes
+  COMMAND ${expect} 0 "stairs \\(sqp, cvodes\\): 70 samples, completed"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --solver sqp --sqp-iterations 2
+          --integrator cvodes --no-plots --out ${w3d_out}/sqp_cvodes)
+add_test(NAME cli.run_3d_unreachable_stair
+  COMMAND ${expect} 2 "unreachable_stair.yaml:4:26: step_heights\\[2\\]: footstep 2 .* is out of the leg's reach"
+          $<TARGET_FILE:stride> run ${w3d_data}/unreachable_stair.yaml --no-plots --out ${w3d_out}/unreachable)
+add_test(NAME cli.run_3d_no_support
+  COMMAND ${expect} 2 "no_support.yaml:4:10: gait.steps: the contact schedule has no support"
+          $<TARGET_FILE:stride> run ${w3d_data}/no_support.yaml --no-plots --out ${w3d_out}/no_support)
+add_test(NAME cli.run_3d_solver_failure
+  COMMAND ${expect} 1 "solver_failed at t = 1 s: the solver failed 11 samples in a row.*Maximum_Iterations_Exceeded"
+          $<TARGET_FILE:stride> run ${w3d_data}/solver_failure.yaml --no-plots --out ${w3d_out}/solver_failure)
+add_test(NAME cli.run_3d_solver_failure_summary
+  COMMAND grep -q "\"status\": \"solver_failed\"" ${w3d_out}/solver_failure/summary.json)
+set_tests_properties(cli.run_3d_solver_failure_summary PROPERTIES DEPENDS cli.run_3d_solver_failure)
+add_test(NAME cli.run_3d_bad_solver
+  COMMAND ${expect} 2 "--solver: expected ipopt, sqp or rti, got 'newton'"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --solver newton --no-plots)
+add_test(NAME cli.run_3d_iterations_with_ipopt
+  COMMAND ${expect} 2 "--sqp-iterations: needs --solver sqp or rti"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --solver ipopt --sqp-iterations 2 --no-plots)
+add_test(NAME cli.run_2d_rejects_solver_option
+  COMMAND ${expect} 2 "--solver, --sqp-iterations and --integrator are for 3D scenarios"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/herdt2010.yaml --solver ipopt --no-plots)

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "walking/scenario.hpp"
+#include "walking3d/scenario.hpp"
 
 namespace stride::walking {
 namespace {
@@ -126,6 +127,7 @@ TEST(ScenarioFiles, EveryShippedScenarioLoads) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kScenarios)) {
     if (entry.path().extension() != ".yaml") continue;
+    if (walking3d::is_3d_scenario(entry.path())) continue;  // chapter 4: test_walking3d.cpp
     ++count;
     SCOPED_TRACE(entry.path().string());
     Scenario s;

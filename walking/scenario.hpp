@@ -10,14 +10,9 @@
 
 #include <Eigen/Core>
 
-namespace stride::walking {
+#include "walking/scenario_error.hpp"
 
-/// A scenario file is malformed, incomplete or inconsistent. The message starts with
-/// "FILE:LINE:COLUMN: KEY: " (the key as a dotted path, e.g. "references[2].vx") where known.
-class ScenarioError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace stride::walking {
 
 struct Robot {
   double com_height = 0.814;    // h [m], constant (the LIPM plane)

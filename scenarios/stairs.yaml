@@ -1,0 +1,52 @@
+# Stair climbing with the 3D point mass of thesis §4.3.1 (figure 4.3): one footstep every 0.8 s
+# (0.7 s single support, sampled; 0.1 s double support, not sampled), 20 cm long and 20 cm wide
+# steps, three stairs of 4 cm, 2 cm and 2 cm between the 2nd and the 6th footstep. The leg-length
+# term (4.35) keeps the leg near l0, the terminal term (4.37) brings the CoM above the last
+# previewed foot; the controls are the vertical corner forces (4.27)–(4.32).
+# Every value is stated, even where it equals the default, because this file is the reference.
+name: stairs
+model: point_mass_3d              # or contact_force_edges (friction-pyramid edges, (4.9)–(4.11))
+
+robot:
+  mass: 50.0                      # m [kg]
+  gravity: 9.81                   # g [m/s²]
+  leg_length: 1.0                 # l0 [m]
+  foot_length: 0.20               # m
+  foot_width: 0.10                # m
+  max_force_factor: 2.0           # a corner carries at most 2 m g (4.41)
+  friction: 0.5                   # μ (contact_force_edges only)
+  min_leg_length: 0.7             # m: footsteps nearer to the CoM are unreachable
+  max_leg_length: 1.1             # m: farther ones too, and a CoM this far from its foot fell
+
+gait:
+  single_support: 0.7             # s, sampled
+  double_support: 0.1             # s, not sampled
+  step_length: 0.2                # m
+  step_width: 0.2                 # m
+  steps: 10                       # footsteps; the run lasts 10 × 0.7 s of sampled time
+  first_support: left
+
+# Surface height under footstep 0, 1, 2, …: flat for footsteps 0–2, stairs up at footsteps 3, 4
+# and 5 (between the 2nd and the 6th step), then a landing.
+step_heights: [0.0, 0.0, 0.0, 0.04, 0.06, 0.08]
+
+sample_time: 0.1                  # T [s]
+horizon: 10                       # N
+
+weights:
+  leg_length: 2.0                 # (4.35): (4.38) has no ½ on it, stride's costs are ½ w r²
+  force_rate: 1.0e-8              # α (4.36)
+  terminal: 1.0e3                 # γ (4.37)
+  slip: 0.0                       # β (4.43): no compliance here, see stairs_slip.yaml
+
+slip:
+  stiffness: 2000.0               # k [kg/s²] (unused with slip weight 0)
+  target: gravity_compensated
+
+solver:
+  name: rti                       # ipopt, sqp or rti (stride run --solver)
+  iterations: 2                   # SQP iterations per sample (§4.3.2)
+  integrator: erk                 # erk (RK4) or cvodes
+  erk_substeps: 2                 # RK4 steps per sample
+
+plant_substeps: 10                # the plant's RK4 steps per sample, one trajectory row each

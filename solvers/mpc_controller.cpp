@@ -1,0 +1,155 @@
+#include "solvers/mpc_controller.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace stride::solvers {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double microseconds_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+}
+
+// Ipopt's warm starts pay off only with the barrier and the bound pushes small (README.md,
+// "Ipopt backend"); the caller's settings win.
+IpoptOptions warm_options(IpoptOptions options) {
+  for (const char* name : {"mu_init", "warm_start_bound_push", "warm_start_slack_bound_push",
+                           "warm_start_mult_bound_push"})
+    if (!options.find(name)) options.set(name, 1e-6);
+  return options;
+}
+
+}  // namespace
+
+std::string_view to_string(MpcSolver solver) {
+  switch (solver) {
+    case MpcSolver::Ipopt: return "ipopt";
+    case MpcSolver::Sqp: return "sqp";
+    case MpcSolver::Rti: return "rti";
+  }
+  return "unknown";
+}
+
+std::optional<MpcSolver> parse_mpc_solver(std::string_view name) {
+  for (const MpcSolver s : {MpcSolver::Ipopt, MpcSolver::Sqp, MpcSolver::Rti})
+    if (name == to_string(s)) return s;
+  return std::nullopt;
+}
+
+MpcController::MpcController(ocp::MultipleShooting& nlp, MpcControllerOptions options)
+    : nlp_(nlp), options_(std::move(options)) {
+  if (options_.iterations < 0)
+    throw std::invalid_argument("MPC controller: iterations = " + std::to_string(options_.iterations) +
+                                ", needs >= 0 (0: the solver's default)");
+  switch (options_.solver) {
+    case MpcSolver::Ipopt:
+      ipopt_.emplace(options_.ipopt);
+      break;
+    case MpcSolver::Sqp: {
+      SqpOptions o = options_.sqp;
+      if (options_.iterations > 0) o.max_iterations = options_.iterations;
+      sqp_.emplace(nlp_, o);
+      break;
+    }
+    case MpcSolver::Rti: {
+      RtiOptions o;
+      o.step = options_.sqp.step;
+      o.iterations_per_sample = options_.iterations > 0 ? options_.iterations : 1;
+      rti_.emplace(nlp_, o);
+      break;
+    }
+  }
+  plan_.setZero(nlp_.n_variables());
+  nlp_.initial_guess(plan_.data());
+  initialize(plan_);
+}
+
+void MpcController::initialize(const Eigen::VectorXd& w) {
+  if (w.size() != nlp_.n_variables())
+    throw std::invalid_argument(nlp_.name() + ": MPC initial trajectory has " + std::to_string(w.size()) +
+                                " entries, needs " + std::to_string(nlp_.n_variables()));
+  plan_ = w;
+  u0_ = w.segment(nlp_.u_offset(0), nlp_.dims().nu);
+  if (rti_) rti_->initialize(w);
+  have_warm_ = false;
+  consecutive_failures_ = 0;
+  samples_ = 0;
+}
+
+const Eigen::VectorXd& MpcController::sample(const Eigen::VectorXd& x0) {
+  nlp_.set_initial_state(x0);  // rejects NaN before any solve
+  const Clock::time_point start = Clock::now();
+  sample_ = MpcSample{};
+  if (rti_) {
+    try {
+      rti_->prepare();
+      u0_ = rti_->feedback(x0);
+      const RtiSample& s = rti_->last_sample();
+      sample_.status = s.status;
+      sample_.message = s.message;
+      sample_.iterations = rti_->options().iterations_per_sample;
+      sample_.preparation_us = s.preparation_us;
+      sample_.feedback_us = s.feedback_us;
+      sample_.failed = s.status != SolveStatus::Solved;  // the RTI applied its shifted plan
+      plan_ = rti_->trajectory();
+    } catch (const std::runtime_error& e) {  // an integration failure in the preparation
+      sample_.status = SolveStatus::EvaluationError;
+      sample_.message = e.what();
+      fail_sample();
+    }
+  } else {
+    solve_nlp(x0);
+  }
+  consecutive_failures_ = sample_.failed ? consecutive_failures_ + 1 : 0;
+  ++samples_;
+  sample_.solve_us = microseconds_since(start);
+  return u0_;
+}
+
+void MpcController::solve_nlp(const Eigen::VectorXd& x0) {
+  (void)x0;  // already the NLP's initial state
+  if (have_warm_) {
+    nlp_.shift(warm_.w);
+    nlp_.shift_multipliers(warm_.lambda);
+    nlp_.shift_bound_multipliers(warm_.z_lower);
+    nlp_.shift_bound_multipliers(warm_.z_upper);
+  }
+  NlpResult r;
+  if (ipopt_) {
+    ipopt_->set_options(have_warm_ ? warm_options(options_.ipopt) : options_.ipopt);
+    if (!have_warm_) nlp_.set_initial_guess(plan_);
+    r = have_warm_ ? ipopt_->solve(nlp_, &warm_) : ipopt_->solve(nlp_);
+  } else {
+    if (!have_warm_) nlp_.set_initial_guess(plan_);
+    r = have_warm_ ? sqp_->solve(&warm_) : sqp_->solve();
+  }
+  sample_.status = r.status;
+  sample_.message = r.message;
+  sample_.iterations = r.iterations;
+  const bool limit_by_design = sqp_ && options_.iterations > 0 && r.status == SolveStatus::IterationLimit;
+  if (!succeeded(r.status) && !limit_by_design) {
+    fail_sample();
+    return;
+  }
+  warm_ = {r.w, r.lambda, r.z_lower, r.z_upper};
+  have_warm_ = true;
+  plan_ = r.w;
+  u0_ = plan_.segment(nlp_.u_offset(0), nlp_.dims().nu);
+}
+
+void MpcController::fail_sample() {
+  sample_.failed = true;
+  if (sample_.message.empty()) sample_.message = std::string(solvers::to_string(sample_.status));
+  // The previous plan, one sample on (for Ipopt and SQP, warm_ is already shifted to this sample).
+  if (rti_ || !have_warm_) {
+    if (samples_ > 0) nlp_.shift(plan_);
+  } else {
+    plan_ = warm_.w;
+  }
+  u0_ = plan_.segment(nlp_.u_offset(0), nlp_.dims().nu);
+}
+
+}  // namespace stride::solvers

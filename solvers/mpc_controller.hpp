@@ -1,0 +1,85 @@
+#pragma once
+// One NMPC controller over the three NLP solvers, for closed loops that do not care which runs:
+// per sample, the caller sets the stage parameters of the new horizon (ocp::MultipleShooting::
+// set_parameters), then sample(x̄0) returns u_0.
+//   - Ipopt: the previous solution and its multipliers, shifted by one sample, warm-start a full
+//     solve;
+//   - SQP: the same warm start, then at most `iterations` SQP iterations (0: to convergence). A
+//     stop at that limit is the design, not a failure (§4.3.2 uses 2 iterations);
+//   - RTI: preparation (shift, linearise, condense) and feedback (the QP with x̄0), `iterations`
+//     SQP iterations per sample (0 means 1).
+// A failed sample (any status but Solved / SolvedAcceptable, or IterationLimit where the limit
+// is the design) applies the previous plan shifted by one sample, and counts the failures in a
+// row: after more than the horizon's worth no plan is left, which the closed loop must treat as
+// the end of the run (consecutive_failures() > horizon).
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "ocp/multiple_shooting.hpp"
+#include "solvers/ipopt/ipopt_solver.hpp"
+#include "solvers/sqp/real_time_iteration.hpp"
+#include "solvers/sqp/sqp_solver.hpp"
+
+namespace stride::solvers {
+
+enum class MpcSolver { Ipopt, Sqp, Rti };
+
+/// "ipopt", "sqp", "rti".
+std::string_view to_string(MpcSolver solver);
+/// The solver of that name, or nullopt.
+std::optional<MpcSolver> parse_mpc_solver(std::string_view name);
+
+struct MpcControllerOptions {
+  MpcSolver solver = MpcSolver::Rti;
+  int iterations = 0;   // sqp: the limit per sample (0: SqpOptions::max_iterations); rti: per sample (0: 1)
+  SqpOptions sqp;       // the SQP's and the RTI's step options are sqp.step
+  IpoptOptions ipopt;   // warm-start settings are added by the controller unless set here
+};
+
+struct MpcSample {
+  SolveStatus status = SolveStatus::Solved;
+  std::string message;       // why, if the sample failed
+  bool failed = false;       // the previous plan, shifted, was applied
+  int iterations = 0;        // SQP / Ipopt iterations of the sample
+  double solve_us = 0.0;     // wall time of sample(): the whole solve (RTI: preparation + feedback)
+  double preparation_us = 0.0, feedback_us = 0.0;  // RTI's phases (0 for the others)
+};
+
+class MpcController {
+ public:
+  /// Throws std::invalid_argument for a negative iteration count.
+  MpcController(ocp::MultipleShooting& nlp, MpcControllerOptions options);
+
+  /// The trajectory the first sample starts from (default: the NLP's initial guess).
+  void initialize(const Eigen::VectorXd& w);
+  /// The control u_0 [nu] for the measured state x̄0; a non-finite x̄0 is rejected
+  /// (ocp::ProblemError) before any solve. Never throws for a solver failure: see last_sample().
+  const Eigen::VectorXd& sample(const Eigen::VectorXd& x0);
+
+  const MpcSample& last_sample() const { return sample_; }
+  /// Failed samples in a row up to the last one.
+  int consecutive_failures() const { return consecutive_failures_; }
+  /// The plan the last control came from (the solution, or the shifted previous plan).
+  const Eigen::VectorXd& plan() const { return plan_; }
+  const MpcControllerOptions& options() const { return options_; }
+
+ private:
+  void solve_nlp(const Eigen::VectorXd& x0);
+  void fail_sample();
+
+  ocp::MultipleShooting& nlp_;
+  MpcControllerOptions options_;
+  std::optional<IpoptSolver> ipopt_;
+  std::optional<SqpSolver> sqp_;
+  std::optional<RealTimeIteration> rti_;
+  NlpWarmStart warm_;     // the last successful solution (Ipopt, SQP), shifted before use
+  bool have_warm_ = false;
+  Eigen::VectorXd plan_, u0_;
+  MpcSample sample_;
+  int consecutive_failures_ = 0, samples_ = 0;
+};
+
+}  // namespace stride::solvers

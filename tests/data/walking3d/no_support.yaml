@@ -1,0 +1,4 @@
+# A contact schedule without a single footstep: nothing to stand on.
+model: point_mass_3d
+gait:
+  steps: 0

@@ -1,0 +1,203 @@
+#include "walking3d/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <type_traits>
+
+#include "integrators/factory.hpp"
+#include "models/contact_force_edges.hpp"
+#include "models/point_mass_3d.hpp"
+#include "ocp/multiple_shooting.hpp"
+#include "solvers/mpc_controller.hpp"
+
+namespace stride::walking3d {
+
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+template <class M>
+M make_model(const Scenario3d& s) {
+  M m;
+  m.mass = s.robot.mass;
+  m.gravity = s.robot.gravity;
+  m.leg_length = s.robot.leg_length;
+  m.foot_length = s.robot.foot_length;
+  m.foot_width = s.robot.foot_width;
+  m.max_force_factor = s.robot.max_force_factor;
+  m.leg_length_weight = s.weights.leg_length;
+  m.force_rate_weight = s.weights.force_rate;
+  m.terminal_weight = s.weights.terminal;
+  m.slip = s.slip;
+  m.slip.weight = s.weights.slip;
+  if constexpr (std::is_same_v<M, models::ContactForceEdges>) m.friction = s.robot.friction;
+  return m;
+}
+
+// The normal force of corner k for the controls u.
+template <class M>
+double corner_normal_force(const M& model, const double* u, int k) {
+  if constexpr (std::is_same_v<M, models::ContactForceEdges>) {
+    double f[3];
+    model.corner_force(u, k, f);
+    return f[2];
+  } else {
+    return u[k];
+  }
+}
+
+// Stage parameters p = (foot centre, u_prev), the layout of both 3D models.
+template <class M>
+void fill_parameters(const Vector3d& foot, const double* u_prev, VectorXd& p) {
+  p.head<3>() = foot;
+  p.tail<M::nu>() = Eigen::Map<const Eigen::Matrix<double, M::nu, 1>>(u_prev);
+}
+
+template <class M>
+RunResult3d run(const Scenario3d& s, const RunOptions& options) {
+  const M model = make_model<M>(s);
+  constexpr int nx = M::nx, nu = M::nu;
+  const int N = s.horizon;
+  const double T = s.sample_time;
+
+  ocp::Problem<M> problem(model, N, T);
+  const VectorXd u_stand = VectorXd::Constant(nu, model.mass * model.gravity / nu);  // weight shared
+  VectorXd p(M::np);
+  fill_parameters<M>(s.footstep(0), u_stand.data(), p);
+  problem.fill_parameters(p);
+  VectorXd x(nx);
+  x << s.initial_com, s.initial_velocity;
+  problem.set_initial_state(x);
+
+  integrators::IntegratorOptions io;
+  io.erk.substeps = s.solver.erk_substeps;
+  io.erk.backend = options.backend;
+  io.cvodes_backend = options.backend;
+  auto nlp = ocp::make_multiple_shooting(
+      problem, std::shared_ptr<integrators::Integrator>(integrators::make_integrator(s.solver.integrator, model, io)),
+      options.backend);
+  integrators::ErkOptions plant_options;
+  plant_options.backend = options.backend;
+  const auto plant = integrators::make_erk(model, plant_options);
+
+  solvers::MpcControllerOptions co;
+  co.solver = s.solver.solver;
+  co.iterations = s.solver.iterations;
+  co.ipopt = s.solver.ipopt;
+  solvers::MpcController controller(*nlp, co);
+
+  RunResult3d result;
+  VectorXd plan = nlp->constant_guess(x, u_stand);  // the previous plan, for u_prev of each stage
+  VectorXd u_applied = u_stand;
+
+  // The horizon of sample j: support foot per stage, the previous plan's forces for (4.36).
+  auto set_horizon = [&](int j) {
+    for (int k = 0; k <= N; ++k) {
+      const double* u_prev = k == 0 ? u_applied.data() : plan.data() + nlp->u_offset(std::min(k, N - 1));
+      fill_parameters<M>(s.footstep(s.support_of_sample(j + k)), u_prev, p);
+      nlp->set_parameters(k, p);
+    }
+  };
+
+  // RTI and SQP with a few iterations start from the converged solution of the first problem.
+  set_horizon(0);
+  if (co.solver != solvers::MpcSolver::Ipopt) {
+    nlp->set_initial_guess(plan);
+    solvers::SqpSolver first(*nlp);
+    const solvers::NlpResult r = first.solve();
+    if (solvers::succeeded(r.status)) plan = r.w;
+    controller.initialize(plan);
+  } else {
+    controller.initialize(plan);
+  }
+
+  const int samples = s.total_samples();
+  const int substeps = s.plant_substeps;
+  const double dt = T / substeps;
+  VectorXd xdot(nx), next(nx);
+  auto end = [&](const std::string& status, const std::string& message, double t) {
+    result.end_status = status;
+    result.message = message;
+    result.end_time = t;
+  };
+  for (int j = 0; j < samples; ++j) {
+    const double t0 = j * T;
+    if (options.progress) options.progress(t0);
+    if (j > 0) set_horizon(j);
+    const VectorXd& u = controller.sample(x);
+    const solvers::MpcSample& sample = controller.last_sample();
+    ++result.samples;
+    ++result.status_counts[std::string(solvers::to_string(sample.status))];
+    result.solve_us.push_back(sample.solve_us);
+    if (sample.failed) ++result.failed_samples;
+    if (controller.consecutive_failures() > N) {
+      end("solver_failed", "the solver failed " + std::to_string(controller.consecutive_failures()) +
+                               " samples in a row (more than the horizon of " + std::to_string(N) +
+                               " can bridge); last: " + sample.message,
+          t0);
+      return result;
+    }
+    u_applied = u;
+    plan = controller.plan();
+    const int support = s.support_of_sample(j);
+    const Vector3d foot = s.footstep(support);
+    fill_parameters<M>(foot, u_applied.data(), p);
+    for (int i = 0; i < substeps; ++i) {
+      TrajectoryRow row;
+      row.t = t0 + i * dt;
+      row.support = support;
+      row.com = x.head<3>();
+      row.velocity = x.tail<3>();
+      model.dynamics(x.data(), u.data(), p.data(), xdot.data());
+      row.acceleration = xdot.tail<3>();
+      row.grf = model.mass * (row.acceleration + Vector3d(0, 0, model.gravity));
+      row.foot = foot;
+      double sum = 0.0;
+      Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+      row.min_contact_force = INFINITY;
+      for (int k = 0; k < 4; ++k) {
+        const double f = corner_normal_force(model, u.data(), k);
+        row.corner_normal_forces[static_cast<std::size_t>(k)] = f;
+        sum += f;
+        moment += f * Eigen::Vector2d(model.corner(p.data(), k, 0), model.corner(p.data(), k, 1));
+        row.min_contact_force = std::min(row.min_contact_force, f);
+      }
+      row.cop = sum > 0 ? Eigen::Vector2d(moment / sum) : foot.head<2>();
+      row.leg_length = (row.com - foot).norm();
+      row.solve_us = sample.solve_us;
+      row.iterations = sample.iterations;
+      result.rows.push_back(row);
+      try {
+        plant->integrate(j, dt, x.data(), u.data(), p.data(), next.data());
+      } catch (const std::exception& e) {
+        end("integration_failed", std::string("the plant's integration failed: ") + e.what(), row.t);
+        return result;
+      }
+      x = next;
+      const double leg = (x.head<3>() - foot).norm();
+      if (leg > s.robot.max_leg_length || x(2) <= foot.z()) {
+        end("fell", "the CoM left the leg's reach at t = " + std::to_string(row.t + dt) + " s: " +
+                        std::to_string(leg) + " m from footstep " + std::to_string(support) +
+                        " (robot.max_leg_length " + std::to_string(s.robot.max_leg_length) + " m)",
+            row.t + dt);
+        return result;
+      }
+    }
+  }
+  result.end_time = samples * T;
+  return result;
+}
+
+}  // namespace
+
+RunResult3d simulate_3d(const Scenario3d& scenario, const RunOptions& options) {
+  Scenario3d s = scenario;
+  fill_defaults(s);
+  validate(s);
+  return s.model == ContactModel::VerticalForces ? run<models::PointMass3d>(s, options)
+                                                 : run<models::ContactForceEdges>(s, options);
+}
+
+}  // namespace stride::walking3d

@@ -1,0 +1,102 @@
+#include "walking3d/output.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace stride::walking3d {
+
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size() - 1)))];
+}
+
+double mean_height_of_support(const RunResult3d& r, int support) {
+  double sum = 0.0;
+  int n = 0;
+  for (const TrajectoryRow& row : r.rows)
+    if (row.support == support) sum += row.com.z(), ++n;
+  return n > 0 ? sum / n : 0.0;
+}
+
+std::ofstream open(const std::filesystem::path& file) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+  out.precision(10);
+  return out;
+}
+
+}  // namespace
+
+RunStatistics statistics(const RunResult3d& r) {
+  RunStatistics s;
+  s.min_contact_force = r.rows.empty() ? 0.0 : INFINITY;
+  for (const TrajectoryRow& row : r.rows) {
+    s.max_grf_z = std::max(s.max_grf_z, row.grf.z());
+    s.min_contact_force = std::min(s.min_contact_force, row.min_contact_force);
+  }
+  s.solve_us_median = quantile(r.solve_us, 0.5);
+  s.solve_us_p95 = quantile(r.solve_us, 0.95);
+  s.solve_us_max = quantile(r.solve_us, 1.0);
+  if (!r.rows.empty())
+    s.com_rise = mean_height_of_support(r, r.rows.back().support) - mean_height_of_support(r, r.rows.front().support);
+  return s;
+}
+
+void write_outputs(const std::filesystem::path& dir, const Scenario3d& s, const RunResult3d& r) {
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream out = open(dir / "trajectory.csv");
+    out << "t,support,com_x,com_y,com_z,com_vx,com_vy,com_vz,com_ax,com_ay,com_az,grf_x,grf_y,grf_z,cop_x,cop_y,"
+           "foot_x,foot_y,foot_z,leg_length,min_contact_force,f0_z,f1_z,f2_z,f3_z,solve_us,sqp_iterations\n";
+    for (const TrajectoryRow& row : r.rows) {
+      out << row.t << ',' << row.support;
+      for (const Eigen::Vector3d* v : {&row.com, &row.velocity, &row.acceleration, &row.grf})
+        out << ',' << v->x() << ',' << v->y() << ',' << v->z();
+      out << ',' << row.cop.x() << ',' << row.cop.y() << ',' << row.foot.x() << ',' << row.foot.y() << ','
+          << row.foot.z() << ',' << row.leg_length << ',' << row.min_contact_force;
+      for (const double f : row.corner_normal_forces) out << ',' << f;
+      out << ',' << row.solve_us << ',' << row.iterations << '\n';
+    }
+  }
+  const RunStatistics st = statistics(r);
+  nlohmann::json heights = nlohmann::json::array();
+  for (int i = 0; i < s.gait.steps; ++i) heights.push_back(s.footstep(i).z());
+  const nlohmann::json summary = {
+      {"scenario", s.name},
+      {"source", s.source.string()},
+      {"model", s.model == ContactModel::VerticalForces ? "point_mass_3d" : "contact_force_edges"},
+      {"solver", std::string(solvers::to_string(s.solver.solver))},
+      {"sqp_iterations", s.solver.iterations},
+      {"integrator", s.solver.integrator},
+      {"mass_kg", s.robot.mass},
+      {"gravity", s.robot.gravity},
+      {"leg_length_m", s.robot.leg_length},
+      {"foot_size_m", {s.robot.foot_length, s.robot.foot_width}},
+      {"sample_time_s", s.sample_time},
+      {"horizon", s.horizon},
+      {"slip", {{"weight", s.weights.slip},
+                {"stiffness", s.slip.stiffness},
+                {"target", s.slip.target == models::SlipTarget::AsPrinted ? "as_printed" : "gravity_compensated"}}},
+      {"footstep_heights_m", heights},
+      {"status", r.end_status},
+      {"message", r.message},
+      {"end_time_s", r.end_time},
+      {"samples", r.samples},
+      {"failed_samples", r.failed_samples},
+      {"solver_status_counts", r.status_counts},
+      {"max_grf_z_N", st.max_grf_z},
+      {"min_contact_force_N", st.min_contact_force},
+      {"com_rise_m", st.com_rise},
+      {"solve_us", {{"median", st.solve_us_median}, {"p95", st.solve_us_p95}, {"max", st.solve_us_max}}}};
+  std::ofstream out = open(dir / "summary.json");
+  out << summary.dump(2) << '\n';
+}
+
+}  // namespace stride::walking3d

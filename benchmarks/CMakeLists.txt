@@ -40,3 +40,13 @@ target_link_libraries(bench_walking PRIVATE stride_walking benchmark::benchmark)
 target_compile_definitions(bench_walking PRIVATE STRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_walking PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
 add_test(NAME benchmarks.walking_smoke COMMAND bench_walking --benchmark_min_time=0.001 --benchmark_repetitions=1)
+
+# bench_stairs: time per MPC sample of the stair climb (§4.3) per solver (Ipopt, 2 SQP
+# iterations, RTI) and integrator (erk, cvodes).
+add_executable(bench_stairs bench_stairs.cpp)
+target_link_libraries(bench_stairs PRIVATE stride_walking3d benchmark::benchmark)
+target_compile_definitions(bench_stairs PRIVATE STRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_stairs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+add_test(NAME benchmarks.stairs_smoke COMMAND bench_stairs --benchmark_repetitions=1 --benchmark_filter=integrator:0)
+set_tests_properties(benchmarks.stairs_smoke PROPERTIES
+  ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache")

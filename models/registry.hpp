@@ -10,6 +10,7 @@
 #include "codegen/function.hpp"
 #include "models/cart_pole.hpp"
 #include "models/contact_force_edges.hpp"
+#include "models/point_mass_acceleration_3d.hpp"
 #include "models/hanging_chain.hpp"
 #include "models/jerk_point_mass.hpp"
 #include "models/lipm_walking.hpp"

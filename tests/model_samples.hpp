@@ -8,6 +8,7 @@
 
 #include "models/cart_pole.hpp"
 #include "models/contact_force_edges.hpp"
+#include "models/point_mass_acceleration_3d.hpp"
 #include "models/hanging_chain.hpp"
 #include "models/jerk_point_mass.hpp"
 #include "models/lipm_walking.hpp"
@@ -66,6 +67,16 @@ inline Point<ContactForceEdges> random_point(const ContactForceEdges&, std::mt19
   pt.p[1] = uniform(rng, -0.3, 0.3);
   pt.p[2] = uniform(rng, -0.05, 0.1);
   for (int i = 0; i < ContactForceEdges::nu; ++i) pt.p[3 + static_cast<std::size_t>(i)] = uniform(rng, 0, 150);
+  return pt;
+}
+
+inline Point<PointMassAcceleration3d> random_point(const PointMassAcceleration3d&, std::mt19937& rng) {
+  Point<PointMassAcceleration3d> pt;
+  pt.x = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, 0.8, 1.1),
+          uniform(rng, -1, 1),     uniform(rng, -1, 1),     uniform(rng, -1, 1)};
+  for (double& a : pt.u) a = uniform(rng, -3, 3);
+  pt.p = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.05, 0.1),
+          uniform(rng, -3, 3),     uniform(rng, -3, 3),     uniform(rng, -3, 3)};
   return pt;
 }
 

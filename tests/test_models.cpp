@@ -21,6 +21,7 @@
 #include "models/hanging_chain.hpp"
 #include "models/jerk_point_mass.hpp"
 #include "models/point_mass_3d.hpp"
+#include "models/point_mass_acceleration_3d.hpp"
 #include "model_samples.hpp"
 
 namespace stride::models {
@@ -174,6 +175,7 @@ TEST(Models, DualMatchesFiniteDifferencesAndTraceMatchesDouble) {
   check_all_functions(JerkPointMass{});
   check_all_functions(PointMass3d{});
   check_all_functions(ContactForceEdges{});
+  check_all_functions(PointMassAcceleration3d{});
   check_all_functions(CartPole{});
   check_all_functions(HangingChain<1>{});
   check_all_functions(HangingChain<3>{});
@@ -621,6 +623,73 @@ TEST(ContactForceEdges, StandingOverTheFootIsAnEquilibrium) {
   const auto b = model.bounds();
   for (double v : b.u_lower) EXPECT_EQ(v, 0.0);
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(b.h_lower[static_cast<std::size_t>(i)] == 0.0 && b.h_upper[static_cast<std::size_t>(i)] == 0.0);
+}
+
+// PointMassAcceleration3d (appendix D)
+
+// The forces behind h satisfy Newton–Euler, W f̃ = C (4.47), and are the minimum-norm ones: h
+// equals m A' applied to Eigen's pseudo-inverse solution, computed independently.
+TEST(PointMassAcceleration3d, ConstraintsAreThePyramidRowsOfTheMinimumNormForces) {
+  const PointMassAcceleration3d model;
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Point<PointMassAcceleration3d> pt = random_point(model, rng);
+    double f[12], h[PointMassAcceleration3d::nh];
+    model.minimum_norm_forces(pt.x.data(), pt.u.data(), pt.p.data(), f);
+    model.path_constraints(pt.x.data(), pt.u.data(), pt.p.data(), h);
+    Eigen::Matrix<double, 6, 12> W;
+    const Eigen::Vector3d c(pt.x[0], pt.x[1], pt.x[2]);
+    for (int k = 0; k < 4; ++k) {
+      Eigen::Vector3d p;
+      for (int axis = 0; axis < 3; ++axis) p(axis) = model.corner(pt.p.data(), k, axis);
+      W.block<3, 3>(0, 3 * k).setIdentity();
+      for (int j = 0; j < 3; ++j) W.block<3, 1>(3, 3 * k + j) = p.cross(Eigen::Vector3d::Unit(j));  // about the origin
+    }
+    // (4.48) with moments about the origin: C = (a', c × a'), a' = c̈ + g e_z.
+    const Eigen::Vector3d a(pt.u[0], pt.u[1], pt.u[2] + model.gravity);
+    Eigen::Matrix<double, 6, 1> C;
+    C << a, c.cross(a);
+    const Eigen::Matrix<double, 12, 1> expected = W.completeOrthogonalDecomposition().solve(C);
+    const Eigen::Map<const Eigen::Matrix<double, 12, 1>> got(f);
+    EXPECT_LT((W * got - C).norm(), 1e-9 * (1 + C.norm()));
+    EXPECT_LT((got - expected).norm(), 1e-9 * (1 + expected.norm()));
+    const double mu = model.friction, m = model.mass;
+    for (int k = 0; k < 4; ++k) {
+      const double fx = m * expected(3 * k), fy = m * expected(3 * k + 1), fz = m * expected(3 * k + 2);
+      const double rows[5] = {fx + mu * fz, -fx + mu * fz, fy + mu * fz, -fy + mu * fz, fz};  // (4.45)
+      for (int i = 0; i < 5; ++i) EXPECT_NEAR(h[5 * k + i], rows[i], 1e-7 * (1 + std::abs(fz))) << k << ' ' << i;
+    }
+  }
+}
+
+// Standing over the foot: each corner carries m g / 4, straight up. A CoM beyond the foot's
+// edge cannot hold still (it would need a pulling corner), and accelerating away from the foot
+// then becomes feasible — the LIPM's CoP condition, from the inequalities alone.
+TEST(PointMassAcceleration3d, FeasibilityIsTheSupportCondition) {
+  const PointMassAcceleration3d model;
+  for (const double height : {0.0, 0.06}) {
+    std::array<double, PointMassAcceleration3d::np> p{};
+    p[0] = 0.4, p[1] = 0.1, p[2] = height;
+    const double standing[6] = {0.4, 0.1, height + 1.0, 0, 0, 0}, still[3] = {0, 0, 0};
+    double h[PointMassAcceleration3d::nh];
+    model.path_constraints(standing, still, p.data(), h);
+    const double quarter = model.mass * model.gravity / 4;
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(h[5 * k + 4], quarter, 1e-9);
+      for (int i = 0; i < 4; ++i) EXPECT_NEAR(h[5 * k + i], model.friction * quarter, 1e-9);
+    }
+    const double beyond[6] = {0.4 + 0.15, 0.1, height + 1.0, 0, 0, 0};  // 5 cm past the front edge
+    model.path_constraints(beyond, still, p.data(), h);
+    EXPECT_LT(*std::min_element(h, h + PointMassAcceleration3d::nh), 0.0);
+    // Falling forwards with c̈^x = g (c^x − z^x) / (c^z − p^z) and the CoP z at the foot centre,
+    // 0.15 g, is feasible. (With the CoP near the front edge the minimum-norm distribution
+    // already breaks friction at the unloaded rear corners: (4.49) is only sufficient.)
+    const double falling[3] = {0.15 * model.gravity, 0, 0};
+    model.path_constraints(beyond, falling, p.data(), h);
+    EXPECT_GE(*std::min_element(h, h + PointMassAcceleration3d::nh), 0.0);
+  }
+  const auto b = model.bounds();
+  for (double v : b.h_lower) EXPECT_EQ(v, 0.0);
 }
 }  // namespace
 }  // namespace stride::models

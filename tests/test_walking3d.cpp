@@ -65,6 +65,8 @@ const RunResult3d& run_of(const std::string& key) {
     s.solver.iterations = 0;
   }
   if (key.ends_with(":as_printed")) s.slip.target = models::SlipTarget::AsPrinted;
+  if (key.ends_with(":edges")) s.model = ContactModel::ForceEdges;
+  if (key.ends_with(":accelerations")) s.model = ContactModel::Accelerations;
   return runs[key] = simulate_3d(s);
 }
 
@@ -119,7 +121,7 @@ TEST(Scenario3dFiles, ErrorsNameFileLineAndKey) {
   } cases[] = {
       {"model: point_mass_3d\ngait: {single_support: 0.05}\n", "2:24: gait.single_support: the contact schedule has no sampled support"},
       {"model: point_mass_3d\ngait: {single_support: 0.75}\n", "gait.single_support: must be a whole number of samples"},
-      {"model: point_mass\n", "1:8: model: expected point_mass_3d or contact_force_edges, got 'point_mass'"},
+      {"model: point_mass\n", "1:8: model: expected point_mass_3d or contact_force_edges or point_mass_acceleration_3d, got 'point_mass'"},
       {"model: point_mass_3d\nrobot: {mas: 50}\n", "2:9: robot.mas: unknown key 'mas'"},
       {"model: point_mass_3d\nstep_heights: [0, .nan]\n", "step_heights[1]: must be a finite number"},
       {"model: point_mass_3d\nstep_heights: [0, -0.5]\n", "step_heights[1]: footstep 1 (surface at -0.5 m) is out of the leg's reach"},
@@ -261,6 +263,29 @@ TEST(Walking3dClaims, IpoptSqpAndRtiAgree) {
   // ... and two SQP iterations per sample stay close to them.
   EXPECT_LT(com_ir, 1e-2);
   EXPECT_LT(force_ir, 10.0);
+}
+
+// The three parameterisations climb the same stairs. With forces as controls (held over a
+// sample), the forces stay feasible throughout; with accelerations as controls (appendix D) the
+// inequalities (4.49) hold at the sampling instants only — between them the CoM moves under a
+// held acceleration and the minimum-norm forces turn negative.
+TEST(Walking3dClaims, ForceControlsStayFeasibleAccelerationControlsOnlyAtTheSamples) {
+  for (const std::string key : {"stairs:edges", "stairs:accelerations"}) {
+    SCOPED_TRACE(key);
+    const RunResult3d& r = run_of(key);
+    ASSERT_EQ(r.end_status, "completed") << r.message;
+    EXPECT_EQ(r.failed_samples, 0);
+    std::map<int, double> height;
+    for (const TrajectoryRow& row : r.rows) height[row.support] = row.com.z();
+    EXPECT_NEAR(height.rbegin()->second - height.begin()->second, 0.08, 0.015);
+    double at_samples = INFINITY, between = INFINITY;
+    for (std::size_t i = 0; i < r.rows.size(); ++i)
+      (i % 10 == 0 ? at_samples : between) = std::min(i % 10 == 0 ? at_samples : between, r.rows[i].min_contact_force);
+    std::cout << key << ": min contact force " << at_samples << " N at the samples, " << between << " N between\n";
+    EXPECT_GE(at_samples, -1e-6);
+    if (key.ends_with(":edges")) EXPECT_GE(between, -1e-6);
+    else EXPECT_LT(between, -1.0);
+  }
 }
 
 // ---- regression ----

@@ -8,6 +8,7 @@
 #include "integrators/factory.hpp"
 #include "models/contact_force_edges.hpp"
 #include "models/point_mass_3d.hpp"
+#include "models/point_mass_acceleration_3d.hpp"
 #include "ocp/multiple_shooting.hpp"
 #include "solvers/mpc_controller.hpp"
 
@@ -26,26 +27,45 @@ M make_model(const Scenario3d& s) {
   m.leg_length = s.robot.leg_length;
   m.foot_length = s.robot.foot_length;
   m.foot_width = s.robot.foot_width;
-  m.max_force_factor = s.robot.max_force_factor;
   m.leg_length_weight = s.weights.leg_length;
   m.force_rate_weight = s.weights.force_rate;
   m.terminal_weight = s.weights.terminal;
   m.slip = s.slip;
   m.slip.weight = s.weights.slip;
-  if constexpr (std::is_same_v<M, models::ContactForceEdges>) m.friction = s.robot.friction;
+  if constexpr (!std::is_same_v<M, models::PointMass3d>) {
+    m.friction = s.robot.friction;
+  }
+  if constexpr (!std::is_same_v<M, models::PointMassAcceleration3d>) {
+    m.max_force_factor = s.robot.max_force_factor;
+  }
   return m;
 }
 
-// The normal force of corner k for the controls u.
+// The normal forces of the four corners [N] for the controls u at state x.
 template <class M>
-double corner_normal_force(const M& model, const double* u, int k) {
-  if constexpr (std::is_same_v<M, models::ContactForceEdges>) {
-    double f[3];
-    model.corner_force(u, k, f);
-    return f[2];
+std::array<double, 4> corner_normal_forces(const M& model, const double* x, const double* u, const double* p) {
+  std::array<double, 4> normal;
+  if constexpr (std::is_same_v<M, models::PointMassAcceleration3d>) {
+    double f[12];  // per unit mass
+    model.minimum_norm_forces(x, u, p, f);
+    for (std::size_t k = 0; k < 4; ++k) normal[k] = model.mass * f[3 * k + 2];
+  } else if constexpr (std::is_same_v<M, models::ContactForceEdges>) {
+    for (int k = 0; k < 4; ++k) {
+      double f[3];
+      model.corner_force(u, k, f);
+      normal[static_cast<std::size_t>(k)] = f[2];
+    }
   } else {
-    return u[k];
+    for (std::size_t k = 0; k < 4; ++k) normal[k] = u[k];
   }
+  return normal;
+}
+
+// The controls of standing still: the weight shared equally (no acceleration).
+template <class M>
+Eigen::VectorXd standing_controls(const M& model) {
+  if constexpr (std::is_same_v<M, models::PointMassAcceleration3d>) return Eigen::VectorXd::Zero(M::nu);
+  return Eigen::VectorXd::Constant(M::nu, model.mass * model.gravity / M::nu);
 }
 
 // Stage parameters p = (foot centre, u_prev), the layout of both 3D models.
@@ -58,12 +78,12 @@ void fill_parameters(const Vector3d& foot, const double* u_prev, VectorXd& p) {
 template <class M>
 RunResult3d run(const Scenario3d& s, const RunOptions& options) {
   const M model = make_model<M>(s);
-  constexpr int nx = M::nx, nu = M::nu;
+  constexpr int nx = M::nx;
   const int N = s.horizon;
   const double T = s.sample_time;
 
   ocp::Problem<M> problem(model, N, T);
-  const VectorXd u_stand = VectorXd::Constant(nu, model.mass * model.gravity / nu);  // weight shared
+  const VectorXd u_stand = standing_controls(model);
   VectorXd p(M::np);
   fill_parameters<M>(s.footstep(0), u_stand.data(), p);
   problem.fill_parameters(p);
@@ -157,9 +177,9 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
       double sum = 0.0;
       Eigen::Vector2d moment = Eigen::Vector2d::Zero();
       row.min_contact_force = INFINITY;
+      row.corner_normal_forces = corner_normal_forces(model, x.data(), u.data(), p.data());
       for (int k = 0; k < 4; ++k) {
-        const double f = corner_normal_force(model, u.data(), k);
-        row.corner_normal_forces[static_cast<std::size_t>(k)] = f;
+        const double f = row.corner_normal_forces[static_cast<std::size_t>(k)];
         sum += f;
         moment += f * Eigen::Vector2d(model.corner(p.data(), k, 0), model.corner(p.data(), k, 1));
         row.min_contact_force = std::min(row.min_contact_force, f);
@@ -196,8 +216,12 @@ RunResult3d simulate_3d(const Scenario3d& scenario, const RunOptions& options) {
   Scenario3d s = scenario;
   fill_defaults(s);
   validate(s);
-  return s.model == ContactModel::VerticalForces ? run<models::PointMass3d>(s, options)
-                                                 : run<models::ContactForceEdges>(s, options);
+  switch (s.model) {
+    case ContactModel::VerticalForces: return run<models::PointMass3d>(s, options);
+    case ContactModel::ForceEdges: return run<models::ContactForceEdges>(s, options);
+    case ContactModel::Accelerations: return run<models::PointMassAcceleration3d>(s, options);
+  }
+  throw std::logic_error("simulate_3d: unknown contact model");
 }
 
 }  // namespace stride::walking3d

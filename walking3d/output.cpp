@@ -71,7 +71,7 @@ void write_outputs(const std::filesystem::path& dir, const Scenario3d& s, const 
   const nlohmann::json summary = {
       {"scenario", s.name},
       {"source", s.source.string()},
-      {"model", s.model == ContactModel::VerticalForces ? "point_mass_3d" : "contact_force_edges"},
+      {"model", std::string(model_name(s.model))},
       {"solver", std::string(solvers::to_string(s.solver.solver))},
       {"sqp_iterations", s.solver.iterations},
       {"integrator", s.solver.integrator},

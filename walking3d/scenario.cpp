@@ -9,6 +9,15 @@ namespace stride::walking3d {
 
 namespace yaml = walking::yaml;
 
+std::string_view model_name(ContactModel model) {
+  switch (model) {
+    case ContactModel::VerticalForces: return "point_mass_3d";
+    case ContactModel::ForceEdges: return "contact_force_edges";
+    case ContactModel::Accelerations: return "point_mass_acceleration_3d";
+  }
+  return "unknown";
+}
+
 int Scenario3d::samples_per_step() const {
   return static_cast<int>(std::lround(gait.single_support / sample_time));
 }
@@ -156,8 +165,9 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario3d& s) {
         {{"name", [&](const YAML::Node& v, const std::string& k) { s.name = r.text(v, k); }},
          {"model",
           [&](const YAML::Node& v, const std::string& k) {
-            s.model = r.choice(v, k, {"point_mass_3d", "contact_force_edges"}) == 0 ? ContactModel::VerticalForces
-                                                                                  : ContactModel::ForceEdges;
+            constexpr ContactModel models[] = {ContactModel::VerticalForces, ContactModel::ForceEdges,
+                                               ContactModel::Accelerations};
+            s.model = models[r.choice(v, k, {"point_mass_3d", "contact_force_edges", "point_mass_acceleration_3d"})];
           }},
          {"robot",
           [&](const YAML::Node& v, const std::string& k) {

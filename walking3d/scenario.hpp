@@ -10,6 +10,7 @@
 // switches instantly at the boundaries.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,7 +28,11 @@ using walking::ScenarioError;
 enum class ContactModel {
   VerticalForces,  // models/point_mass_3d.hpp: one vertical force per foot corner, (4.27)–(4.32)
   ForceEdges,      // models/contact_force_edges.hpp: friction-pyramid edges (4.9)–(4.11)
+  Accelerations,   // models/point_mass_acceleration_3d.hpp: c̈ controls, feasibility (4.46)–(4.49)
 };
+
+/// "point_mass_3d", "contact_force_edges", "point_mass_acceleration_3d": the model's name.
+std::string_view model_name(ContactModel model);
 
 struct Robot {
   double mass = 50.0;          // m [kg]

@@ -1,0 +1,84 @@
+// Time per MPC sample of the stair climb of §4.3 (scenarios/stairs.yaml, N = 10, 70 samples) in
+// closed loop, per solver and integrator:
+//   ipopt — full Ipopt, warm-started from the previous solution shifted;
+//   sqp2  — two Gauss-Newton SQP iterations per sample (the thesis' setting: 30 ms on a 2.25 GHz
+//           Core 2 Duo), warm-started likewise;
+//   rti   — one real-time iteration per sample (preparation + feedback);
+// each with the scenario's RK4 (erk) and with CVODES. Each benchmark iteration is the whole run;
+// the counters are the medians and 95th percentiles over its samples, and the table at the end
+// gives each median as a ratio to ipopt/erk's, measured in the same process.
+//   build/benchmarks/bench_stairs [--benchmark_filter=erk] [--benchmark_repetitions=N]
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "median_reporter.hpp"
+#include "walking3d/closed_loop.hpp"
+#include "walking3d/scenario.hpp"
+
+namespace {
+
+using namespace stride;
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+struct Variant {
+  const char* name;
+  solvers::MpcSolver solver;
+  int iterations;
+};
+const Variant kVariants[] = {
+    {"ipopt", solvers::MpcSolver::Ipopt, 0}, {"sqp2", solvers::MpcSolver::Sqp, 2}, {"rti", solvers::MpcSolver::Rti, 1}};
+const char* const kIntegrators[] = {"erk", "cvodes"};
+
+std::map<std::string, double> sample_medians;  // "rti/erk" → median µs per sample
+
+void stairs(benchmark::State& state) {
+  const Variant& v = kVariants[state.range(0)];
+  const std::string integrator = kIntegrators[state.range(1)];
+  walking3d::Scenario3d s = walking3d::load_scenario3d(std::string(STRIDE_SOURCE_DIR) + "/scenarios/stairs.yaml");
+  s.solver.solver = v.solver;
+  s.solver.iterations = v.iterations;
+  s.solver.integrator = integrator;
+  std::vector<double> samples;
+  int failed = 0;
+  for (auto _ : state) {
+    const walking3d::RunResult3d r = walking3d::simulate_3d(s);
+    samples.insert(samples.end(), r.solve_us.begin(), r.solve_us.end());
+    failed += r.failed_samples + (r.end_status != "completed");
+  }
+  const double median = quantile(samples, 0.5);
+  sample_medians[std::string(v.name) + "/" + integrator] = median;
+  state.counters["sample_us"] = median;
+  state.counters["p95_us"] = quantile(samples, 0.95);
+  state.counters["failed"] = failed;
+  state.SetLabel(std::string(v.name) + "/" + integrator);
+}
+BENCHMARK(stairs)
+    ->Name("stairs")
+    ->ArgNames({"solver", "integrator"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  stride::bench::MedianCollector reporter;
+  stride::bench::run_benchmarks(argc, argv, reporter);
+  const double baseline = sample_medians.count("ipopt/erk") ? sample_medians["ipopt/erk"] : 0.0;
+  std::printf("\nstairs, median time per MPC sample (last repetition), ratio to ipopt/erk:\n");
+  for (const auto& [name, median] : sample_medians)
+    std::printf("  %-14s %10.1f us  %s\n", name.c_str(), median,
+                baseline > 0 ? (std::to_string(median / baseline).substr(0, 5) + "x").c_str() : "");
+  std::printf("targets: sqp2/erk <= 500 us, rti/erk <= 250 us\n");
+  return 0;
+}

@@ -8,6 +8,10 @@
 // the four edges of the pyramid (4.45) inscribed in the cone (4.44): α ≥ 0 spans exactly the
 // pyramid, so friction is respected by the bounds α ≥ 0 alone. The corners may stand at any
 // height (the foot's height p_c^z is a parameter per stage: stairs, (4.23)).
+// ContactForceEdgesModel<F> has F feet, each with its own centre and height — multi-contact at
+// different heights, (4.23): a double support across a stair. A foot not in contact at a stage
+// gets upper bounds 0 on its coefficients (Problem::set_control_bounds). The costs refer to
+// foot 0 (the stance foot).
 //
 // Dynamics, the force balance (4.1) with g the positive magnitude (DESIGN.md):
 //   m c̈ = Σ_k f_k − m g e_z.
@@ -26,13 +30,16 @@
 
 namespace stride::models {
 
-struct ContactForceEdges {
-  static constexpr std::string_view name = "contact_force_edges";
-  static constexpr int kCorners = 4, kEdges = 4;
-  // x = (c, ċ) [6]; u = α_kj, corner k major [16]; p = (foot^x, foot^y, foot^z = p_c^z,
-  // u_prev [16]): the foot centre and the previous sample's coefficients for the rate term.
-  static constexpr int nx = 6, nu = kCorners * kEdges, np = 3 + nu;
-  // r = (‖c − p_foot‖ − l0, u − u_prev [16], SLIP (4.43) [3]); terminal r = c − p_foot −
+template <int Feet>
+struct ContactForceEdgesModel {
+  static_assert(Feet >= 1);
+  static constexpr std::string_view name = Feet == 1 ? "contact_force_edges" : "contact_force_edges_2";
+  static constexpr int kFeet = Feet, kCornersPerFoot = 4, kCorners = kCornersPerFoot * Feet, kEdges = 4;
+  // x = (c, ċ) [6]; u = α_kj, corner k major (foot 0's four corners first) [16 F];
+  // p = (foot_0 centre (x, y, z = p_c^z), …, foot_{F−1} centre, u_prev [16 F]): the feet and the
+  // previous sample's coefficients for the rate term.
+  static constexpr int nx = 6, nu = kCorners * kEdges, np = 3 * Feet + nu;
+  // r = (‖c − p_foot0‖ − l0, u − u_prev [16 F], SLIP (4.43) [3]); terminal r = c − p_foot0 −
   // (0, 0, l0) [3].
   static constexpr int nr = 1 + nu + 3, nr_terminal = 3;
   static constexpr int nh = 3;  // Σ_k (p_k − c) × f_k = 0
@@ -51,8 +58,9 @@ struct ContactForceEdges {
   double terminal_weight = 1e3;     // γ, (4.37)
   SlipTerm slip;                    // k, β and the target of (4.43)
 
-  /// Corner k's offset from the foot centre in units of the half sizes (as PointMass3d's).
-  static constexpr std::array<std::array<double, 2>, kCorners> kCornerSigns = {
+  /// Corner k's offset from its foot's centre in units of the half sizes (as PointMass3d's),
+  /// for k mod 4.
+  static constexpr std::array<std::array<double, 2>, kCornersPerFoot> kCornerSigns = {
       {{1.0, 1.0}, {1.0, -1.0}, {-1.0, -1.0}, {-1.0, 1.0}}};
   /// The signs (s^x, s^y) of edge j's tangential part.
   static constexpr std::array<std::array<double, 2>, kEdges> kEdgeSigns = {
@@ -74,12 +82,14 @@ struct ContactForceEdges {
     f[2] = normal;
   }
 
-  /// Coordinate `axis` (0 x, 1 y, 2 z) of corner k for the foot in p.
+  /// Coordinate `axis` (0 x, 1 y, 2 z) of corner k (of foot k / 4) for the feet in p.
   template <class T>
   T corner(const T* p, int k, int axis) const {
-    if (axis == 2) return p[2];
+    const T* foot = p + 3 * (k / kCornersPerFoot);
+    if (axis == 2) return foot[2];
     const double half = 0.5 * (axis == 0 ? foot_length : foot_width);
-    return p[axis] + kCornerSigns[static_cast<std::size_t>(k)][static_cast<std::size_t>(axis)] * half;
+    return foot[axis] +
+           kCornerSigns[static_cast<std::size_t>(k % kCornersPerFoot)][static_cast<std::size_t>(axis)] * half;
   }
 
   template <class T>
@@ -115,7 +125,7 @@ struct ContactForceEdges {
   void stage_residual(const T* x, const T* u, const T* p, T* r) const {
     const T dx = x[0] - p[0], dy = x[1] - p[1], dz = x[2] - p[2];
     r[0] = sqrt(dx * dx + dy * dy + dz * dz) - leg_length;  // (4.35)
-    for (int i = 0; i < nu; ++i) r[1 + i] = u[i] - p[3 + i];  // (4.36)
+    for (int i = 0; i < nu; ++i) r[1 + i] = u[i] - p[3 * Feet + i];  // (4.36)
     T xdot[nx];
     dynamics(x, u, p, xdot);
     slip.residual(x, xdot + 3, p, mass, gravity, leg_length, r + 1 + nu);  // (4.43)
@@ -149,6 +159,12 @@ struct ContactForceEdges {
   }
 };
 
+/// One foot: the model of §4.2 and the stairs scenarios.
+using ContactForceEdges = ContactForceEdgesModel<1>;
+/// Two feet, each at its own height: double support (on stairs).
+using ContactForceEdges2 = ContactForceEdgesModel<2>;
+
 static_assert(ocp::check_model<ContactForceEdges>());
+static_assert(ocp::check_model<ContactForceEdges2>());
 
 }  // namespace stride::models

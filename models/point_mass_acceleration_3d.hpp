@@ -13,11 +13,13 @@
 // product's z component is p^x f^y − p^y f^x, so it is (−P_y, P_x, 0).
 // The contact forces are the minimum-norm distribution f̃ = W⁺ C = Wᵀ (W Wᵀ)⁻¹ C (W has full
 // row rank 6 for the four corners), and (4.49) asks each f_k to lie in the friction pyramid
-// (4.45): A' f_k ≥ 0, five rows per corner, h = m A W⁺ C ≥ 0 [N]. This is sufficient, not
+// (4.45): A' f_k ≥ 0, five rows per corner, h = A W⁺ C ≥ 0 (per unit mass, m/s²: (4.49)
+// multiplied by m is the same condition). This is sufficient, not
 // necessary: another distribution may be feasible where the minimum-norm one is not — the price
 // of not having the forces as controls.
-// Costs as in PointMass3d: leg length (4.35), rate of the total force m (c̈ − c̈_prev) (4.36),
-// the SLIP term (4.43) on c̈, terminal CoM above the foot (4.37).
+// Costs as in PointMass3d: leg length (4.35), rate of the total force (4.36) — the residual is
+// c̈ − c̈_prev with the weight α m², i.e. ½ α (m Δc̈)² —, the SLIP term (4.43) on c̈, terminal CoM
+// above the foot (4.37).
 #include <array>
 #include <string_view>
 
@@ -32,7 +34,7 @@ struct PointMassAcceleration3d {
   static constexpr int kCorners = 4, kRowsPerCorner = 5;
   // x = (c, ċ); u = c̈ [3]; p = (foot^x, foot^y, foot^z = p_c^z, u_prev [3]).
   static constexpr int nx = 6, nu = 3, np = 6;
-  // r = (‖c − p_foot‖ − l0, m (u − u_prev) [3], SLIP (4.43) [3]); terminal c − p_foot − (0, 0, l0).
+  // r = (‖c − p_foot‖ − l0, u − u_prev [3], SLIP (4.43) [3]); terminal c − p_foot − (0, 0, l0).
   static constexpr int nr = 7, nr_terminal = 3;
   static constexpr int nh = kCorners * kRowsPerCorner;  // (4.49)
 
@@ -108,13 +110,13 @@ struct PointMassAcceleration3d {
     }
   }
 
-  // h = m A W⁺ C ≥ 0 (4.49): per corner f^x + μ f^z, −f^x + μ f^z, f^y + μ f^z, −f^y + μ f^z, f^z.
+  // h = A W⁺ C ≥ 0 (4.49): per corner f̃^x + μ f̃^z, −f̃^x + μ f̃^z, f̃^y + μ f̃^z, −f̃^y + μ f̃^z, f̃^z.
   template <class T>
   void path_constraints(const T* x, const T* u, const T* p, T* h) const {
     T f[3 * kCorners];
     minimum_norm_forces(x, u, p, f);
     for (int k = 0; k < kCorners; ++k) {
-      const T fx = mass * f[3 * k], fy = mass * f[3 * k + 1], fz = mass * f[3 * k + 2];
+      const T fx = f[3 * k], fy = f[3 * k + 1], fz = f[3 * k + 2];
       T* row = h + kRowsPerCorner * k;
       row[0] = fx + friction * fz;  // (4.45)
       row[1] = friction * fz - fx;
@@ -128,7 +130,7 @@ struct PointMassAcceleration3d {
   void stage_residual(const T* x, const T* u, const T* p, T* r) const {
     const T dx = x[0] - p[0], dy = x[1] - p[1], dz = x[2] - p[2];
     r[0] = sqrt(dx * dx + dy * dy + dz * dz) - leg_length;                  // (4.35)
-    for (int i = 0; i < 3; ++i) r[1 + i] = mass * (u[i] - p[3 + i]);        // (4.36), total force
+    for (int i = 0; i < 3; ++i) r[1 + i] = u[i] - p[3 + i];                 // (4.36), weight α m²
     slip.residual(x, u, p, mass, gravity, leg_length, r + 4);               // (4.43)
   }
 
@@ -146,8 +148,8 @@ struct PointMassAcceleration3d {
   }
 
   std::array<double, nr> stage_weights() const {
-    return {leg_length_weight, force_rate_weight, force_rate_weight, force_rate_weight,
-            slip.weight,       slip.weight,       slip.weight};
+    const double rate = force_rate_weight * mass * mass;  // ½ α (m Δc̈)²
+    return {leg_length_weight, rate, rate, rate, slip.weight, slip.weight, slip.weight};
   }
   std::array<double, nr_terminal> terminal_weights() const {
     return {terminal_weight, terminal_weight, terminal_weight};

@@ -44,6 +44,7 @@ const std::vector<ShippedModel>& shipped_models() {
     l.push_back(entry<LipmWalking>("linear walking MPC of chapter 2: LIPM with the support foot as a state (2.36)-(2.63)"));
     l.push_back(entry<PointMass3d>("3D point mass with vertical contact forces (4.30)-(4.32)"));
     l.push_back(entry<ContactForceEdges>("3D point mass with contact-force-edge coefficients (4.9)-(4.11), (4.45)"));
+    l.push_back(entry<ContactForceEdges2>("two feet at their own heights with contact-force-edge coefficients (4.23), (4.9)-(4.11)"));
     l.push_back(entry<PointMassAcceleration3d>("3D point mass with acceleration controls, feasibility by inequalities (4.46)-(4.49)"));
     l.push_back(entry<CartPole>("cart-pole swing-up benchmark"));
     add_chains(l, std::make_integer_sequence<int, 8>{});

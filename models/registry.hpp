@@ -20,7 +20,7 @@ namespace stride::models {
 
 /// The shipped model types, for typed tests and benchmarks.
 using ShippedModelTypes =
-    std::tuple<JerkPointMass, LipmWalking, PointMass3d, ContactForceEdges, CartPole, HangingChain<1>, HangingChain<2>,
+    std::tuple<JerkPointMass, LipmWalking, PointMass3d, ContactForceEdges, ContactForceEdges2, PointMassAcceleration3d, CartPole, HangingChain<1>, HangingChain<2>,
                HangingChain<3>, HangingChain<4>, HangingChain<5>, HangingChain<6>,
                HangingChain<7>, HangingChain<8>>;
 

@@ -58,15 +58,19 @@ inline Point<PointMass3d> random_point(const PointMass3d&, std::mt19937& rng) {
   return pt;
 }
 
-inline Point<ContactForceEdges> random_point(const ContactForceEdges&, std::mt19937& rng) {
-  Point<ContactForceEdges> pt;
+template <int Feet>
+Point<ContactForceEdgesModel<Feet>> random_point(const ContactForceEdgesModel<Feet>&, std::mt19937& rng) {
+  using M = ContactForceEdgesModel<Feet>;
+  Point<M> pt;
   pt.x = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, 0.8, 1.1),
           uniform(rng, -1, 1),     uniform(rng, -1, 1),     uniform(rng, -1, 1)};
   for (double& a : pt.u) a = uniform(rng, 0, 150);
-  pt.p[0] = uniform(rng, -0.3, 0.3);
-  pt.p[1] = uniform(rng, -0.3, 0.3);
-  pt.p[2] = uniform(rng, -0.05, 0.1);
-  for (int i = 0; i < ContactForceEdges::nu; ++i) pt.p[3 + static_cast<std::size_t>(i)] = uniform(rng, 0, 150);
+  for (int foot = 0; foot < Feet; ++foot) {  // feet at different heights
+    pt.p[static_cast<std::size_t>(3 * foot)] = uniform(rng, -0.3, 0.3);
+    pt.p[static_cast<std::size_t>(3 * foot + 1)] = uniform(rng, -0.3, 0.3);
+    pt.p[static_cast<std::size_t>(3 * foot + 2)] = uniform(rng, -0.05, 0.1);
+  }
+  for (int i = 0; i < M::nu; ++i) pt.p[static_cast<std::size_t>(3 * Feet + i)] = uniform(rng, 0, 150);
   return pt;
 }
 

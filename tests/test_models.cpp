@@ -22,6 +22,9 @@
 #include "models/jerk_point_mass.hpp"
 #include "models/point_mass_3d.hpp"
 #include "models/point_mass_acceleration_3d.hpp"
+#include "integrators/erk.hpp"
+#include "ocp/multiple_shooting.hpp"
+#include "solvers/sqp/sqp_solver.hpp"
 #include "model_samples.hpp"
 
 namespace stride::models {
@@ -175,6 +178,7 @@ TEST(Models, DualMatchesFiniteDifferencesAndTraceMatchesDouble) {
   check_all_functions(JerkPointMass{});
   check_all_functions(PointMass3d{});
   check_all_functions(ContactForceEdges{});
+  check_all_functions(ContactForceEdges2{});
   check_all_functions(PointMassAcceleration3d{});
   check_all_functions(CartPole{});
   check_all_functions(HangingChain<1>{});
@@ -571,20 +575,28 @@ TEST(ContactForceEdges, EdgesSpanExactlyTheFrictionPyramid) {
 }
 
 // The force balance (4.1), m (c̈ + g e_z) = Σ f_k, and the path constraint equal to the moment
-// balance (4.12) rows 4–6 written out independently: Σ p_k × f_k − c × m (c̈ + g e_z).
-TEST(ContactForceEdges, ForceAndMomentBalanceOnRandomInputs) {
-  const ContactForceEdges model;
+// balance (4.12) rows 4–6 written out independently: Σ p_k × f_k − c × m (c̈ + g e_z); with two
+// feet at different heights (4.23) as well.
+template <class M>
+void check_force_and_moment_balance() {
+  const M model;
   std::mt19937 rng(9);
   for (int trial = 0; trial < 20; ++trial) {
-    const Point<ContactForceEdges> pt = random_point(model, rng);
+    const Point<M> pt = random_point(model, rng);
     double xdot[6], h[3];
     model.dynamics(pt.x.data(), pt.u.data(), pt.p.data(), xdot);
     model.path_constraints(pt.x.data(), pt.u.data(), pt.p.data(), h);
     Eigen::Vector3d total = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
-    for (int k = 0; k < ContactForceEdges::kCorners; ++k) {
+    for (int k = 0; k < M::kCorners; ++k) {
       Eigen::Vector3d f, p;
       model.corner_force(pt.u.data(), k, f.data());
-      for (int axis = 0; axis < 3; ++axis) p(axis) = model.corner(pt.p.data(), k, axis);
+      const int foot = k / 4;
+      const double half[2] = {model.foot_length / 2, model.foot_width / 2};
+      for (int axis = 0; axis < 2; ++axis)
+        p(axis) = pt.p[static_cast<std::size_t>(3 * foot + axis)] +
+                  M::kCornerSigns[static_cast<std::size_t>(k % 4)][static_cast<std::size_t>(axis)] * half[axis];
+      p(2) = pt.p[static_cast<std::size_t>(3 * foot + 2)];
+      EXPECT_EQ(p(0), model.corner(pt.p.data(), k, 0));
       total += f;
       moment += p.cross(f);
     }
@@ -593,6 +605,57 @@ TEST(ContactForceEdges, ForceAndMomentBalanceOnRandomInputs) {
     EXPECT_LT((inertial - total).norm(), 1e-10 * total.norm());
     const Eigen::Vector3d balance = moment - c.cross(inertial);
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(h[i], balance(i), 1e-9 * (1 + moment.norm())) << i;
+  }
+}
+
+TEST(ContactForceEdges, ForceAndMomentBalanceOnRandomInputs) {
+  check_force_and_moment_balance<ContactForceEdges>();
+  check_force_and_moment_balance<ContactForceEdges2>();
+}
+
+// Double support across a stair (feet 6 cm apart in height): the SQP finds controls that keep
+// the moment balance (the path equality), inside the friction pyramids, and the equalities hold
+// at its solution; with the rear foot's coefficients bounded to 0 it stands on the front foot.
+TEST(ContactForceEdges, DoubleSupportAcrossAStairIsSolved) {
+  const ContactForceEdges2 model;
+  constexpr int N = 8;
+  ocp::Problem<ContactForceEdges2> problem(model, N, 0.1);
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(ContactForceEdges2::np);
+  p.head<6>() << 0.0, 0.1, 0.0, 0.2, -0.1, 0.06;  // rear foot on the floor, front foot on the stair
+  p.tail<ContactForceEdges2::nu>().setConstant(model.mass * model.gravity / ContactForceEdges2::nu);
+  problem.fill_parameters(p);
+  Eigen::VectorXd x0(6);
+  x0 << 0.1, 0.0, 1.0, 0.2, 0.0, 0.0;  // between the feet, moving forward
+  problem.set_initial_state(x0);
+  for (const bool single : {false, true}) {
+    SCOPED_TRACE(single ? "front foot only" : "both feet");
+    if (single)
+      for (int k = 0; k < N; ++k) {
+        Eigen::VectorXd upper = problem.u_upper().col(k);
+        upper.head<16>().setZero();  // foot 0 lifted
+        problem.set_control_bounds(k, problem.u_lower().col(k), upper);
+      }
+    integrators::ErkOptions erk;
+    erk.backend = codegen::Backend::Interpreter;
+    auto nlp = ocp::make_multiple_shooting(problem, std::shared_ptr<integrators::Integrator>(integrators::make_erk(model, erk)),
+                                           codegen::Backend::Interpreter);
+    nlp->set_initial_guess(nlp->constant_guess(x0, p.tail<ContactForceEdges2::nu>()));
+    solvers::SqpSolver sqp(*nlp);
+    const solvers::NlpResult r = sqp.solve();
+    ASSERT_TRUE(solvers::succeeded(r.status)) << r.message;
+    double h[3], worst = 0.0, lowest = INFINITY, rear = 0.0;
+    for (int k = 0; k < N; ++k) {
+      const double* x = r.w.data() + nlp->x_offset(k);
+      const double* u = r.w.data() + nlp->u_offset(k);
+      model.path_constraints(x, u, p.data(), h);
+      for (const double v : h) worst = std::max(worst, std::abs(v));
+      for (int i = 0; i < ContactForceEdges2::nu; ++i) lowest = std::min(lowest, u[i]);
+      for (int i = 0; i < 16; ++i) rear += u[i];
+    }
+    EXPECT_LT(worst, 1e-6);     // N m
+    EXPECT_GE(lowest, -1e-9);   // α ≥ 0: in the pyramids
+    if (single) EXPECT_LT(rear, 1e-9);
+    else EXPECT_GT(rear, 1.0);  // both feet carry
   }
 }
 
@@ -653,11 +716,11 @@ TEST(PointMassAcceleration3d, ConstraintsAreThePyramidRowsOfTheMinimumNormForces
     const Eigen::Map<const Eigen::Matrix<double, 12, 1>> got(f);
     EXPECT_LT((W * got - C).norm(), 1e-9 * (1 + C.norm()));
     EXPECT_LT((got - expected).norm(), 1e-9 * (1 + expected.norm()));
-    const double mu = model.friction, m = model.mass;
+    const double mu = model.friction;
     for (int k = 0; k < 4; ++k) {
-      const double fx = m * expected(3 * k), fy = m * expected(3 * k + 1), fz = m * expected(3 * k + 2);
+      const double fx = expected(3 * k), fy = expected(3 * k + 1), fz = expected(3 * k + 2);
       const double rows[5] = {fx + mu * fz, -fx + mu * fz, fy + mu * fz, -fy + mu * fz, fz};  // (4.45)
-      for (int i = 0; i < 5; ++i) EXPECT_NEAR(h[5 * k + i], rows[i], 1e-7 * (1 + std::abs(fz))) << k << ' ' << i;
+      for (int i = 0; i < 5; ++i) EXPECT_NEAR(h[5 * k + i], rows[i], 1e-9 * (1 + std::abs(fz))) << k << ' ' << i;
     }
   }
 }
@@ -673,7 +736,7 @@ TEST(PointMassAcceleration3d, FeasibilityIsTheSupportCondition) {
     const double standing[6] = {0.4, 0.1, height + 1.0, 0, 0, 0}, still[3] = {0, 0, 0};
     double h[PointMassAcceleration3d::nh];
     model.path_constraints(standing, still, p.data(), h);
-    const double quarter = model.mass * model.gravity / 4;
+    const double quarter = model.gravity / 4;  // per unit mass
     for (int k = 0; k < 4; ++k) {
       EXPECT_NEAR(h[5 * k + 4], quarter, 1e-9);
       for (int i = 0; i < 4; ++i) EXPECT_NEAR(h[5 * k + i], model.friction * quarter, 1e-9);

@@ -18,11 +18,15 @@ namespace stride::apps {
 namespace {
 
 // /usr/bin/python3 sees Debian's matplotlib (the python3 on PATH may not); STRIDE_PYTHON overrides.
-int plot(const std::string& script, const std::string& dir) {
+// Returns false, with a message on stderr, if the script failed.
+bool plot(const std::string& script, const std::string& dir) {
   const char* python = std::getenv("STRIDE_PYTHON");
   const std::string command = std::string(python ? python : "/usr/bin/python3") + " '" +
                               STRIDE_SOURCE_DIR "/tools/" + script + "' '" + dir + "'";
-  return std::system(command.c_str());
+  if (std::system(command.c_str()) == 0) return true;
+  std::cerr << "stride run: plotting failed (tools/" << script
+            << "; needs python3-matplotlib at /usr/bin/python3 or STRIDE_PYTHON)\n";
+  return false;
 }
 
 int run_3d(const RunCommand& command) {
@@ -75,11 +79,7 @@ int run_3d(const RunCommand& command) {
     status = 1;
   }
   if (command.plots) {
-    if (plot("plot_stairs.py", dir) != 0) {
-      std::cerr << "stride run: plotting failed (tools/plot_stairs.py; needs python3-matplotlib at "
-                   "/usr/bin/python3 or STRIDE_PYTHON)\n";
-      return 1;
-    }
+    if (!plot("plot_stairs.py", dir)) return 1;
     std::cout << "  wrote " << dir << "/com_height.png, " << dir << "/grf.png\n";
   }
   return status;
@@ -159,11 +159,7 @@ int run_walk(const RunCommand& command) {
     status = 1;
   }
   if (command.plots) {
-    if (plot("plot_walk.py", dir) != 0) {
-      std::cerr << "stride run: plotting failed (tools/plot_walk.py; needs python3-matplotlib at "
-                   "/usr/bin/python3 or STRIDE_PYTHON)\n";
-      return 1;
-    }
+    if (!plot("plot_walk.py", dir)) return 1;
     std::cout << "  wrote " << dir << "/top_view.png, " << dir << "/velocity.png\n";
   }
   return status;

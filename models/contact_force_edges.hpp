@@ -25,6 +25,7 @@
 #include <array>
 #include <string_view>
 
+#include "models/leg_costs.hpp"
 #include "models/slip.hpp"
 #include "ocp/model.hpp"
 
@@ -123,8 +124,7 @@ struct ContactForceEdgesModel {
 
   template <class T>
   void stage_residual(const T* x, const T* u, const T* p, T* r) const {
-    const T dx = x[0] - p[0], dy = x[1] - p[1], dz = x[2] - p[2];
-    r[0] = sqrt(dx * dx + dy * dy + dz * dz) - leg_length;  // (4.35)
+    r[0] = leg_length_residual(x, p, leg_length);  // (4.35)
     for (int i = 0; i < nu; ++i) r[1 + i] = u[i] - p[3 * Feet + i];  // (4.36)
     T xdot[nx];
     dynamics(x, u, p, xdot);
@@ -133,9 +133,7 @@ struct ContactForceEdgesModel {
 
   template <class T>
   void terminal_residual(const T* x, const T* p, T* r) const {  // (4.37)
-    r[0] = x[0] - p[0];
-    r[1] = x[1] - p[1];
-    r[2] = x[2] - p[2] - leg_length;
+    com_above_foot_residual(x, p, leg_length, r);
   }
 
   ocp::Bounds<nx, nu, nh> bounds() const {

@@ -12,6 +12,7 @@
 #include <array>
 #include <string_view>
 
+#include "models/leg_costs.hpp"
 #include "models/slip.hpp"
 #include "ocp/model.hpp"
 
@@ -66,8 +67,7 @@ struct PointMass3d {
 
   template <class T>
   void stage_residual(const T* x, const T* u, const T* p, T* r) const {
-    const T dx = x[0] - p[0], dy = x[1] - p[1], dz = x[2] - p[2];
-    r[0] = sqrt(dx * dx + dy * dy + dz * dz) - leg_length;   // leg length (4.35)
+    r[0] = leg_length_residual(x, p, leg_length);  // leg length (4.35)
     for (int k = 0; k < 4; ++k) r[1 + k] = u[k] - p[3 + k];  // force rate (4.36)
     T xdot[nx];
     dynamics(x, u, p, xdot);
@@ -77,9 +77,7 @@ struct PointMass3d {
   // CoM above the foot at the nominal leg length, c − p − c0 with c0 = (0, 0, l0) (4.37).
   template <class T>
   void terminal_residual(const T* x, const T* p, T* r) const {
-    r[0] = x[0] - p[0];
-    r[1] = x[1] - p[1];
-    r[2] = x[2] - p[2] - leg_length;
+    com_above_foot_residual(x, p, leg_length, r);
   }
 
   template <class T>

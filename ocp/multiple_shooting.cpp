@@ -296,6 +296,20 @@ void MultipleShooting::hessian_values(const double* w, double sigma, const doubl
                                       double* values) {
   const int N = horizon(), nx = dims().nx, nz = dims().nz(), nh = dims().nh;
   double* v = values;
+  if (nlp_hessian_ == HessianKind::GaussNewton) {  // σ JᵀWJ, no constraint curvature
+    for (int k = 0; k < N; ++k) {
+      functions_->stage_gauss_newton(w + x_offset(k), w + u_offset(k), parameters(k),
+                                     problem_.stage_weights.col(k).data(), gradient_.data(), hessian_.data());
+      for (int c = 0; c < nz; ++c)
+        for (int r = c; r < nz; ++r) *v++ = sigma * hessian_(r, c);
+    }
+    functions_->terminal_gauss_newton(w + x_offset(N), parameters(N), problem_.terminal_weights.data(),
+                                      gradient_.data(), hessian_.data());
+    const Map<const MatrixXd> terminal(hessian_.data(), nx, nx);
+    for (int c = 0; c < nx; ++c)
+      for (int r = c; r < nx; ++r) *v++ = sigma * terminal(r, c);
+    return;
+  }
   for (int k = 0; k < N; ++k) {
     const double* lambda_h = lambda + stage_row(k) + nx;
     functions_->stage_hessian(w + x_offset(k), w + u_offset(k), parameters(k),

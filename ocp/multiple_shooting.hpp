@@ -60,6 +60,13 @@ class MultipleShooting : public Nlp {
   void set_constraint_bounds(int stage, const Eigen::Ref<const Eigen::VectorXd>& lower,
                              const Eigen::Ref<const Eigen::VectorXd>& upper);
 
+  /// What hessian_values() returns to an NLP solver (Ipopt): the exact Hessian of the
+  /// Lagrangian (the default; needs the integrator's second derivatives), or σ Σ JᵀWJ of the
+  /// least-squares costs, which any integrator supports — for Ipopt with CVODES a far better
+  /// approximation than limited-memory BFGS.
+  void set_nlp_hessian(HessianKind kind) { nlp_hessian_ = kind; }
+  HessianKind nlp_hessian() const { return nlp_hessian_; }
+
   /// The starting point: default x_k = x̄0 and u_k = 0 clipped to its bounds.
   void set_initial_guess(const Eigen::Ref<const Eigen::VectorXd>& w);
   /// w with every x_k = x (k = 0..N) and every u_k = u.
@@ -94,7 +101,9 @@ class MultipleShooting : public Nlp {
   void constraints(const double* w, double* g) override;
   const Triplets& jacobian_pattern() const override { return jacobian_pattern_; }
   void jacobian_values(const double* w, double* values) override;
-  bool has_hessian() const override { return integrator_->has_hessian(); }
+  bool has_hessian() const override {
+    return nlp_hessian_ == HessianKind::GaussNewton || integrator_->has_hessian();
+  }
   const Triplets& hessian_pattern() const override { return hessian_pattern_; }
   void hessian_values(const double* w, double sigma, const double* lambda,
                       double* values) override;
@@ -110,6 +119,7 @@ class MultipleShooting : public Nlp {
   int n_variables_ = 0, n_constraints_ = 0;
   Triplets jacobian_pattern_, hessian_pattern_;
   Eigen::VectorXd initial_guess_;
+  HessianKind nlp_hessian_ = HessianKind::Exact;
 
   // Per stage k < N: F(x_k, u_k), A_k, B_k at the cached w.
   Eigen::MatrixXd next_;           // [nx × N]

@@ -214,6 +214,41 @@ TYPED_TEST(MultipleShootingTest, PatternsHaveNoDuplicatesAndTheHessianIsLower) {
   EXPECT_EQ(ms->n_constraints(), TypeParam::nx + 4 * (TypeParam::nx + TypeParam::nh));
 }
 
+// The Gauss-Newton NLP Hessian (set_nlp_hessian): σ JᵀWJ whatever the multipliers, positive
+// semidefinite, and for linear residuals and dynamics (the jerk point mass) the exact Hessian of
+// σ f; with it, an integrator without second derivatives offers a Hessian.
+MatrixXd nlp_hessian(MultipleShooting& ms, const VectorXd& w, double sigma, const VectorXd& lambda) {
+  VectorXd values(ms.hessian_pattern().size());
+  ms.hessian_values(w.data(), sigma, lambda.data(), values.data());
+  const MatrixXd lower = dense(ms.hessian_pattern(), values, ms.n_variables(), ms.n_variables());
+  return lower.selfadjointView<Eigen::Lower>();
+}
+
+TEST(MultipleShooting, GaussNewtonNlpHessianIsTheLeastSquaresCurvature) {
+  std::mt19937 rng(17);
+  {
+    const models::JerkPointMass model;
+    auto ms = transcription(model, 4);
+    const VectorXd w = random_w(model, *ms, rng);
+    const VectorXd lambda = VectorXd::NullaryExpr(ms->n_constraints(), [&] { return models::uniform(rng, -1, 1); });
+    const MatrixXd exact = nlp_hessian(*ms, w, 0.7, VectorXd::Zero(ms->n_constraints()));
+    ms->set_nlp_hessian(HessianKind::GaussNewton);
+    EXPECT_LT(relative_error(nlp_hessian(*ms, w, 0.7, lambda), exact), 1e-12);
+  }
+  const models::PointMass3d model;
+  auto ms = transcription(model, 3);
+  const VectorXd w = random_w(model, *ms, rng);
+  const VectorXd lambda = VectorXd::NullaryExpr(ms->n_constraints(), [&] { return models::uniform(rng, -1, 1); });
+  const MatrixXd exact = nlp_hessian(*ms, w, 1.0, lambda);
+  ms->set_nlp_hessian(HessianKind::GaussNewton);
+  const MatrixXd gn = nlp_hessian(*ms, w, 1.0, lambda);
+  EXPECT_EQ((gn - nlp_hessian(*ms, w, 1.0, VectorXd::Zero(ms->n_constraints()))).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT((nlp_hessian(*ms, w, 2.0, lambda) - 2.0 * gn).cwiseAbs().maxCoeff(), 1e-9 * (1 + gn.cwiseAbs().maxCoeff()));
+  EXPECT_GT(relative_error(gn, exact), 1e-6);  // the leg-length residual and the dynamics are curved
+  EXPECT_GE(Eigen::SelfAdjointEigenSolver<MatrixXd>(gn).eigenvalues().minCoeff(), -1e-9 * gn.norm());
+  EXPECT_TRUE(ms->has_hessian());
+}
+
 TEST(MultipleShooting, InitialStateIsAParameterAndNaNIsRejected) {
   auto ms = transcription(models::CartPole{}, 5);
   VectorXd w(ms->n_variables()), g(ms->n_constraints());

@@ -98,6 +98,10 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
   auto nlp = ocp::make_multiple_shooting(
       problem, std::shared_ptr<integrators::Integrator>(integrators::make_integrator(s.solver.integrator, model, io)),
       options.backend);
+  // Ipopt with an integrator without second derivatives (CVODES): the Gauss-Newton Hessian
+  // rather than limited-memory BFGS, which needed thousands of iterations per sample.
+  if (s.solver.solver == solvers::MpcSolver::Ipopt && !nlp->integrator().has_hessian())
+    nlp->set_nlp_hessian(ocp::HessianKind::GaussNewton);
   integrators::ErkOptions plant_options;
   plant_options.backend = options.backend;
   const auto plant = integrators::make_erk(model, plant_options);

@@ -72,6 +72,10 @@ int run_3d(const RunCommand& command) {
             << " N, min contact force " << st.min_contact_force << " N, failed samples " << result.failed_samples
             << ", solve median " << st.solve_us_median << " us (p95 " << st.solve_us_p95 << ")\n";
   std::cout << "  wrote " << dir << "/trajectory.csv, " << dir << "/summary.json\n";
+  if (result.failed_samples > 0)
+    std::cerr << "stride run: " << scenario.name << ": warning: " << result.failed_samples << " of " << result.samples
+              << " samples failed (the previous plan, shifted, was applied); first at t = " << result.first_failure_time
+              << " s: " << result.first_failure << '\n';
   int status = 0;
   if (result.end_status != "completed") {
     std::cerr << "stride run: " << scenario.name << ": " << result.end_status << " at t = " << result.end_time

@@ -156,3 +156,9 @@ add_test(NAME cli.run_3d_iterations_with_ipopt
 add_test(NAME cli.run_2d_rejects_solver_option
   COMMAND ${expect} 2 "--solver, --sqp-iterations and --integrator are for 3D scenarios"
           $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/herdt2010.yaml --solver ipopt --no-plots)
+add_test(NAME cli.run_3d_solver_failure_mid_run
+  COMMAND ${expect} 1 "warning: 11 of 50 samples failed .*first at t = 3\\.9 s: SQP: 3 iterations"
+          $<TARGET_FILE:stride> run ${w3d_data}/solver_failure_mid_run.yaml --no-plots --out ${w3d_out}/solver_failure_mid_run)
+add_test(NAME cli.run_3d_solver_failure_mid_run_summary
+  COMMAND grep -Pzq "\"iteration_limit\": 11(.|\\n)*\"status\": \"solver_failed\"" ${w3d_out}/solver_failure_mid_run/summary.json)
+set_tests_properties(cli.run_3d_solver_failure_mid_run_summary PROPERTIES DEPENDS cli.run_3d_solver_failure_mid_run)

@@ -110,6 +110,10 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
   co.solver = s.solver.solver;
   co.iterations = s.solver.iterations;
   co.ipopt = s.solver.ipopt;
+  if (s.solver.max_iterations > 0) {
+    co.sqp.max_iterations = s.solver.max_iterations;
+    if (!co.ipopt.find("max_iter")) co.ipopt.set("max_iter", s.solver.max_iterations);
+  }
   solvers::MpcController controller(*nlp, co);
 
   RunResult3d result;
@@ -155,7 +159,10 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
     ++result.samples;
     ++result.status_counts[std::string(solvers::to_string(sample.status))];
     result.solve_us.push_back(sample.solve_us);
-    if (sample.failed) ++result.failed_samples;
+    if (sample.failed && result.failed_samples++ == 0) {
+      result.first_failure_time = t0;
+      result.first_failure = sample.message;
+    }
     if (controller.consecutive_failures() > N) {
       end("solver_failed", "the solver failed " + std::to_string(controller.consecutive_failures()) +
                                " samples in a row (more than the horizon of " + std::to_string(N) +

@@ -45,6 +45,8 @@ struct RunResult3d {
   std::vector<double> solve_us;                // per sample
   std::map<std::string, int> status_counts;    // solver status per sample
   int failed_samples = 0;                      // the previous plan was applied
+  double first_failure_time = 0.0;             // [s], if failed_samples > 0
+  std::string first_failure;                   // the solver's message then
   std::string end_status = "completed";        // completed, fell, solver_failed, integration_failed
   std::string message;                         // why the run ended early
   double end_time = 0.0;

@@ -90,6 +90,8 @@ void write_outputs(const std::filesystem::path& dir, const Scenario3d& s, const 
       {"end_time_s", r.end_time},
       {"samples", r.samples},
       {"failed_samples", r.failed_samples},
+      {"first_failure", r.failed_samples > 0 ? nlohmann::json{{"t_s", r.first_failure_time}, {"message", r.first_failure}}
+                                             : nlohmann::json(nullptr)},
       {"solver_status_counts", r.status_counts},
       {"max_grf_z_N", st.max_grf_z},
       {"min_contact_force_N", st.min_contact_force},

@@ -94,6 +94,8 @@ void check_values(const Scenario3d& s, const KeyLocations& at) {
   check_positive(at, "slip.stiffness", s.slip.stiffness);
   if (s.solver.iterations < 0)
     fail(at, "solver.iterations", "must not be negative, not " + std::to_string(s.solver.iterations));
+  if (s.solver.max_iterations < 0)
+    fail(at, "solver.max_iterations", "must not be negative, not " + std::to_string(s.solver.max_iterations));
   if (s.solver.solver == solvers::MpcSolver::Rti && s.solver.iterations == 0)
     fail(at, "solver.iterations", "rti needs at least 1 iteration per sample");
   if (s.solver.integrator != "erk" && s.solver.integrator != "cvodes")
@@ -231,6 +233,7 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario3d& s) {
                           std::array<std::string_view, 3>{"ipopt", "sqp", "rti"}[r.choice(n, kk, {"ipopt", "sqp", "rti"})]);
                     }},
                    {"iterations", r.into(s.solver.iterations)},
+                   {"max_iterations", r.into(s.solver.max_iterations)},
                    {"integrator", [&](const YAML::Node& n, const std::string& kk) {
                       s.solver.integrator = r.choice(n, kk, {"erk", "cvodes"}) == 0 ? "erk" : "cvodes";
                     }},

@@ -70,6 +70,7 @@ struct Weights {
 struct SolverSettings {
   solvers::MpcSolver solver = solvers::MpcSolver::Rti;
   int iterations = 2;             // SQP iterations per sample (§4.3.2: 2); sqp: 0 = to convergence
+  int max_iterations = 0;         // sqp to convergence, ipopt: the iteration limit (0: the solver's)
   std::string integrator = "erk";  // erk (RK4) or cvodes
   int erk_substeps = 2;            // RK4 steps per sample
   solvers::IpoptOptions ipopt;     // extra Ipopt options (solver: ipopt)

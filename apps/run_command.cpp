@@ -41,9 +41,15 @@ int run_3d(const RunCommand& command) {
     if (command.sqp_iterations >= 0) {
       if (scenario.solver.solver == solvers::MpcSolver::Ipopt)
         throw walking3d::ScenarioError("--sqp-iterations: needs --solver sqp or rti (ipopt iterates to convergence)");
+      if (scenario.solver.solver == solvers::MpcSolver::Rti && command.sqp_iterations == 0)
+        throw walking3d::ScenarioError("--sqp-iterations: rti needs at least 1 iteration per sample");
       scenario.solver.iterations = command.sqp_iterations;
     }
-    if (!command.integrator.empty()) scenario.solver.integrator = command.integrator;
+    if (!command.integrator.empty()) {
+      if (command.integrator != "erk" && command.integrator != "cvodes")
+        throw walking3d::ScenarioError("--integrator: expected erk or cvodes, got '" + command.integrator + "'");
+      scenario.solver.integrator = command.integrator;
+    }
     walking3d::validate(scenario);
   } catch (const walking3d::ScenarioError& e) {
     std::cerr << "stride run: " << e.what() << '\n';

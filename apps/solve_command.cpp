@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "models/standard_problems.hpp"
 #include "solvers/ipopt/ipopt_options_file.hpp"
 #include "solvers/ipopt/ipopt_solver.hpp"
+#include "solvers/mpc_controller.hpp"
 #include "solvers/qp/qp_file.hpp"
 #include "solvers/sqp/real_time_iteration.hpp"
 #include "solvers/sqp/sqp_solver.hpp"
@@ -98,31 +100,38 @@ void set_ipopt_option(solvers::IpoptOptions& options, const std::string& option)
   options.set(name, value);
 }
 
-// One solver behind a common face for open and closed loop.
+// One solver behind a common face: an open-loop solve, or the closed loop's MPC controller.
 class Runner {
  public:
   Runner(const SolveCommand& c, ocp::MultipleShooting& nlp) : c_(c), nlp_(nlp) {
     const ocp::HessianKind hessian = c.hessian == "exact" ? ocp::HessianKind::Exact : ocp::HessianKind::GaussNewton;
-    if (c.solver == "ipopt") {
-      solvers::IpoptOptions o;
-      if (c.max_iterations >= 0) o.set("max_iter", c.max_iterations);
-      if (c.verbose) o.set("print_level", 5);
-      if (!c.ipopt_file.empty()) solvers::read_ipopt_options(c.ipopt_file, o);
-      for (const std::string& option : c.ipopt_options) set_ipopt_option(o, option);
+    solvers::IpoptOptions ipopt;
+    if (c.max_iterations >= 0) ipopt.set("max_iter", c.max_iterations);
+    if (c.verbose) ipopt.set("print_level", 5);
+    if (!c.ipopt_file.empty()) solvers::read_ipopt_options(c.ipopt_file, ipopt);
+    for (const std::string& option : c.ipopt_options) set_ipopt_option(ipopt, option);
+    solvers::SqpOptions sqp;
+    sqp.step.hessian = hessian;
+    sqp.verbose = c.verbose;
+    if (c.max_iterations >= 0) sqp.max_iterations = c.max_iterations;
+    if (c.closed_loop > 0) {
+      solvers::MpcControllerOptions o;
+      o.solver = *solvers::parse_mpc_solver(c.solver);
+      o.iterations = c.solver == "rti" ? c.rti_iterations : 0;
+      o.sqp = sqp;
+      o.ipopt = ipopt;
+      mpc_.emplace(nlp, o);
+      if (solvers::SqpStep* step = mpc_->step()) observe(*step);
+    } else if (c.solver == "ipopt") {
       // Ipopt has no Gauss-Newton mode: its exact Hessian when the integrator provides second
       // derivatives (erk), else limited memory (cvodes).
-      ipopt_ = std::make_unique<solvers::IpoptSolver>(o);
+      ipopt_ = std::make_unique<solvers::IpoptSolver>(ipopt);
     } else if (c.solver == "sqp") {
-      solvers::SqpOptions o;
-      o.step.hessian = hessian;
-      o.verbose = c.verbose;
-      if (c.max_iterations >= 0) o.max_iterations = c.max_iterations;
-      sqp_ = std::make_unique<solvers::SqpSolver>(nlp, o);
-      observe(sqp_step());
+      sqp_ = std::make_unique<solvers::SqpSolver>(nlp, sqp);
+      observe(sqp_->step());
     } else {
       solvers::RtiOptions o;
       o.step.hessian = hessian;
-      o.iterations_per_sample = c.rti_iterations;
       rti_ = std::make_unique<solvers::RealTimeIteration>(nlp, o);
       observe(rti_->step());
     }
@@ -135,52 +144,17 @@ class Runner {
     return rti_open_loop();
   }
 
-  // Closed loop: the sample's control for the measured x0.
-  VectorXd sample(const VectorXd& x0, int sample_index, double& preparation_us, double& feedback_us,
-                  solvers::SolveStatus& status, std::string& message, int& iterations) {
+  // Closed loop: the sample's control for the measured x0, and how the sample went.
+  const solvers::MpcSample& sample(const VectorXd& x0, int sample_index, VectorXd& u) {
     sample_ = sample_index;
     iteration_ = 0;
-    const int nu = nlp_.dims().nu;
-    if (rti_) {
-      rti_->prepare();
-      const VectorXd u = rti_->feedback(x0);
-      const solvers::RtiSample& s = rti_->last_sample();
-      preparation_us = s.preparation_us;
-      feedback_us = s.feedback_us;
-      status = s.status;
-      message = s.message;
-      iterations = s.qp_iterations;
-      return u;
-    }
-    nlp_.set_initial_state(x0);
-    solvers::NlpResult r;
-    if (have_previous_) {
-      nlp_.shift(previous_.w);
-      nlp_.shift_multipliers(previous_.lambda);
-      nlp_.shift_bound_multipliers(previous_.z_lower);
-      nlp_.shift_bound_multipliers(previous_.z_upper);
-      r = ipopt_ ? ipopt_->solve(nlp_, &previous_) : sqp_->solve(&previous_);
-    } else {
-      r = ipopt_ ? ipopt_->solve(nlp_) : sqp_->solve();
-    }
-    preparation_us = 0.0;
-    feedback_us = r.time_ms * 1e3;
-    status = r.status;
-    message = r.message;
-    iterations = r.iterations;
-    if (solvers::succeeded(r.status)) {
-      previous_ = {r.w, r.lambda, r.z_lower, r.z_upper};
-      have_previous_ = true;
-      return r.w.segment(nlp_.u_offset(0), nu);
-    }
-    // A failed sample: apply the previous plan, shifted (or zero at the first sample).
-    return have_previous_ ? VectorXd(previous_.w.segment(nlp_.u_offset(0), nu)) : VectorXd::Zero(nu);
+    u = mpc_->sample(x0);
+    return mpc_->last_sample();
   }
 
   std::vector<double> preparation_us, feedback_us;  // rti open loop
 
  private:
-  solvers::SqpStep& sqp_step();
   void observe(solvers::SqpStep& step) {
     if (c_.dump_qps.empty()) return;
     fs::create_directories(c_.dump_qps);
@@ -244,12 +218,9 @@ class Runner {
   std::unique_ptr<solvers::IpoptSolver> ipopt_;
   std::unique_ptr<solvers::SqpSolver> sqp_;
   std::unique_ptr<solvers::RealTimeIteration> rti_;
-  solvers::NlpWarmStart previous_;
-  bool have_previous_ = false;
+  std::optional<solvers::MpcController> mpc_;
   int sample_ = 0, iteration_ = 0;
 };
-
-solvers::SqpStep& Runner::sqp_step() { return sqp_->step(); }
 
 json result_json(const solvers::NlpResult& r) {
   return {{"status", std::string(solvers::to_string(r.status))},
@@ -323,16 +294,17 @@ int run_solve(const SolveCommand& c) {
     std::vector<double> preparation, feedback;
     std::map<std::string, int> statuses;
     int failed = 0;
+    VectorXd u(nu);
     for (int k = 0; k < c.closed_loop; ++k) {
-      double prep = 0, fb = 0;
-      solvers::SolveStatus status{};
-      std::string message;
-      int iterations = 0;
-      const VectorXd u = runner.sample(x, k, prep, fb, status, message, iterations);
+      const solvers::MpcSample& s = runner.sample(x, k, u);
+      const solvers::SolveStatus status = s.status;
+      const int iterations = s.iterations;
+      // Ipopt and SQP: the whole solve counts as feedback.
+      const double prep = s.preparation_us, fb = c.solver == "rti" ? s.feedback_us : s.solve_us;
       ++statuses[std::string(solvers::to_string(status))];
-      if (!solvers::succeeded(status) && status != solvers::SolveStatus::IterationLimit) {
+      if (s.failed) {
         ++failed;
-        std::cerr << "stride solve: sample " << k << ": " << solvers::to_string(status) << ": " << message << '\n';
+        std::cerr << "stride solve: sample " << k << ": " << solvers::to_string(status) << ": " << s.message << '\n';
       }
       preparation.push_back(prep);
       feedback.push_back(fb);

@@ -65,6 +65,8 @@ class MpcController {
   /// The plan the last control came from (the solution, or the shifted previous plan).
   const Eigen::VectorXd& plan() const { return plan_; }
   const MpcControllerOptions& options() const { return options_; }
+  /// The SQP's or the RTI's iteration machinery (to observe its QPs); nullptr for Ipopt.
+  SqpStep* step() { return sqp_ ? &sqp_->step() : rti_ ? &rti_->step() : nullptr; }
 
  private:
   void solve_nlp(const Eigen::VectorXd& x0);

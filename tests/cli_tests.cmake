@@ -162,3 +162,9 @@ add_test(NAME cli.run_3d_solver_failure_mid_run
 add_test(NAME cli.run_3d_solver_failure_mid_run_summary
   COMMAND grep -Pzq "\"iteration_limit\": 11(.|\\n)*\"status\": \"solver_failed\"" ${w3d_out}/solver_failure_mid_run/summary.json)
 set_tests_properties(cli.run_3d_solver_failure_mid_run_summary PROPERTIES DEPENDS cli.run_3d_solver_failure_mid_run)
+add_test(NAME cli.run_3d_bad_integrator
+  COMMAND ${expect} 2 "--integrator: expected erk or cvodes, got 'rk45'"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --integrator rk45 --no-plots)
+add_test(NAME cli.run_3d_rti_without_iterations
+  COMMAND ${expect} 2 "--sqp-iterations: rti needs at least 1 iteration per sample"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --sqp-iterations 0 --no-plots)

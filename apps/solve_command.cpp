@@ -117,7 +117,8 @@ class Runner {
     if (c.closed_loop > 0) {
       solvers::MpcControllerOptions o;
       o.solver = *solvers::parse_mpc_solver(c.solver);
-      o.iterations = c.solver == "rti" ? c.rti_iterations : 0;
+      // rti: iterations per sample; sqp: --max-iterations is the per-sample budget, its iterate used.
+      o.iterations = c.solver == "rti" ? c.rti_iterations : std::max(c.max_iterations, 0);
       o.sqp = sqp;
       o.ipopt = ipopt;
       mpc_.emplace(nlp, o);
@@ -298,7 +299,7 @@ int run_solve(const SolveCommand& c) {
     for (int k = 0; k < c.closed_loop; ++k) {
       const solvers::MpcSample& s = runner.sample(x, k, u);
       const solvers::SolveStatus status = s.status;
-      const int iterations = s.iterations;
+      const int iterations = c.solver == "rti" ? s.qp_iterations : s.iterations;  // rti: QP iterations
       // Ipopt and SQP: the whole solve counts as feedback.
       const double prep = s.preparation_us, fb = c.solver == "rti" ? s.feedback_us : s.solve_us;
       ++statuses[std::string(solvers::to_string(status))];

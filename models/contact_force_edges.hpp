@@ -33,7 +33,7 @@ namespace stride::models {
 
 template <int Feet>
 struct ContactForceEdgesModel {
-  static_assert(Feet >= 1);
+  static_assert(Feet == 1 || Feet == 2, "name: one or two feet");
   static constexpr std::string_view name = Feet == 1 ? "contact_force_edges" : "contact_force_edges_2";
   static constexpr int kFeet = Feet, kCornersPerFoot = 4, kCorners = kCornersPerFoot * Feet, kEdges = 4;
   // x = (c, ċ) [6]; u = α_kj, corner k major (foot 0's four corners first) [16 F];

@@ -2,11 +2,11 @@
 # k = 2000 kg/s², β = 4e-2. The target is gravity-compensated: the spring's acceleration pattern
 # alone, c̈ − (k/m)(l0/‖c − p‖ − 1)(c − p). As printed, (4.43) also keeps g in the target, and the
 # spring then carries the weight only when compressed by m g / k ≈ 0.25 m: the β term pulls the
-# CoM down to 0.50 m above the surface and the force peaks grow (824 N against 586 N without
+# CoM down to 0.50 m above the surface and the force peaks grow (824 N against 583 N without
 # compliance) instead of shrinking as in figure 4.4 (scenarios/README.md, "SLIP target").
 # Every value is stated, even where it equals the default, because this file is the reference.
 name: stairs_slip
-model: point_mass_3d              # or contact_force_edges (friction-pyramid edges, (4.9)–(4.11))
+model: point_mass_3d              # or contact_force_edges ((4.9)–(4.11)), point_mass_acceleration_3d (app. D)
 
 robot:
   mass: 50.0                      # m [kg]

@@ -74,7 +74,7 @@ void MpcController::initialize(const Eigen::VectorXd& w) {
   plan_ = w;
   u0_ = w.segment(nlp_.u_offset(0), nlp_.dims().nu);
   if (rti_) rti_->initialize(w);
-  have_warm_ = false;
+  have_warm_ = rti_restart_ = false;
   consecutive_failures_ = 0;
   samples_ = 0;
 }
@@ -83,25 +83,20 @@ const Eigen::VectorXd& MpcController::sample(const Eigen::VectorXd& x0) {
   nlp_.set_initial_state(x0);  // rejects NaN before any solve
   const Clock::time_point start = Clock::now();
   sample_ = MpcSample{};
-  if (rti_) {
-    try {
-      rti_->prepare();
-      u0_ = rti_->feedback(x0);
-      const RtiSample& s = rti_->last_sample();
-      sample_.status = s.status;
-      sample_.message = s.message;
-      sample_.iterations = rti_->options().iterations_per_sample;
-      sample_.preparation_us = s.preparation_us;
-      sample_.feedback_us = s.feedback_us;
-      sample_.failed = s.status != SolveStatus::Solved;  // the RTI applied its shifted plan
-      plan_ = rti_->trajectory();
-    } catch (const std::runtime_error& e) {  // an integration failure in the preparation
-      sample_.status = SolveStatus::EvaluationError;
-      sample_.message = e.what();
-      fail_sample();
+  try {
+    if (rti_) {
+      solve_rti(x0);
+    } else {
+      solve_nlp();
     }
-  } else {
-    solve_nlp(x0);
+  } catch (const std::runtime_error& e) {  // an integration failure (shift, linearisation)
+    sample_.status = SolveStatus::EvaluationError;
+    sample_.message = e.what();
+    if (rti_) {  // restart the RTI from the plan at the next sample
+      if (samples_ > 0) nlp_.shift(plan_);
+      rti_restart_ = true;
+    }
+    fail_sample();
   }
   consecutive_failures_ = sample_.failed ? consecutive_failures_ + 1 : 0;
   ++samples_;
@@ -109,21 +104,43 @@ const Eigen::VectorXd& MpcController::sample(const Eigen::VectorXd& x0) {
   return u0_;
 }
 
-void MpcController::solve_nlp(const Eigen::VectorXd& x0) {
-  (void)x0;  // already the NLP's initial state
+void MpcController::solve_rti(const Eigen::VectorXd& x0) {
+  if (rti_restart_) {  // after an integration failure: from the plan, one sample on
+    nlp_.shift(plan_);
+    rti_->initialize(plan_);
+    rti_restart_ = false;
+  }
+  rti_->prepare();
+  u0_ = rti_->feedback(x0);
+  const RtiSample& s = rti_->last_sample();
+  sample_.status = s.status;
+  sample_.message = s.message;
+  sample_.iterations = rti_->options().iterations_per_sample;
+  sample_.qp_iterations = s.qp_iterations;
+  sample_.preparation_us = s.preparation_us;
+  sample_.feedback_us = s.feedback_us;
+  sample_.failed = s.status != SolveStatus::Solved;  // the RTI applied its shifted plan
+  plan_ = rti_->plan();
+}
+
+void MpcController::solve_nlp() {
+  // The starting point, one sample on: the last solution with its multipliers, or (before the
+  // first success) the last plan.
   if (have_warm_) {
     nlp_.shift(warm_.w);
     nlp_.shift_multipliers(warm_.lambda);
     nlp_.shift_bound_multipliers(warm_.z_lower);
     nlp_.shift_bound_multipliers(warm_.z_upper);
+    plan_ = warm_.w;
+  } else {
+    if (samples_ > 0) nlp_.shift(plan_);
+    nlp_.set_initial_guess(plan_);
   }
   NlpResult r;
   if (ipopt_) {
     ipopt_->set_options(have_warm_ ? warm_options(options_.ipopt) : options_.ipopt);
-    if (!have_warm_) nlp_.set_initial_guess(plan_);
     r = have_warm_ ? ipopt_->solve(nlp_, &warm_) : ipopt_->solve(nlp_);
   } else {
-    if (!have_warm_) nlp_.set_initial_guess(plan_);
     r = have_warm_ ? sqp_->solve(&warm_) : sqp_->solve();
   }
   sample_.status = r.status;
@@ -140,15 +157,10 @@ void MpcController::solve_nlp(const Eigen::VectorXd& x0) {
   u0_ = plan_.segment(nlp_.u_offset(0), nlp_.dims().nu);
 }
 
+// The previous plan, already one sample on in plan_, supplies the control.
 void MpcController::fail_sample() {
   sample_.failed = true;
   if (sample_.message.empty()) sample_.message = std::string(solvers::to_string(sample_.status));
-  // The previous plan, one sample on (for Ipopt and SQP, warm_ is already shifted to this sample).
-  if (rti_ || !have_warm_) {
-    if (samples_ > 0) nlp_.shift(plan_);
-  } else {
-    plan_ = warm_.w;
-  }
   u0_ = plan_.segment(nlp_.u_offset(0), nlp_.dims().nu);
 }
 

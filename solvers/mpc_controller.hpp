@@ -9,9 +9,10 @@
 //   - RTI: preparation (shift, linearise, condense) and feedback (the QP with x̄0), `iterations`
 //     SQP iterations per sample (0 means 1).
 // A failed sample (any status but Solved / SolvedAcceptable, or IterationLimit where the limit
-// is the design) applies the previous plan shifted by one sample, and counts the failures in a
-// row: after more than the horizon's worth no plan is left, which the closed loop must treat as
-// the end of the run (consecutive_failures() > horizon).
+// is the design; an integration failure included) applies the previous plan shifted by one
+// sample, and counts the failures in a row: a plan of N stages covers N − 1 failures with planned
+// controls, the N-th would hold an extrapolated one, so a closed loop should stop when
+// consecutive_failures() reaches the horizon.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -43,7 +44,8 @@ struct MpcSample {
   SolveStatus status = SolveStatus::Solved;
   std::string message;       // why, if the sample failed
   bool failed = false;       // the previous plan, shifted, was applied
-  int iterations = 0;        // SQP / Ipopt iterations of the sample
+  int iterations = 0;        // SQP / Ipopt iterations of the sample (RTI: per sample)
+  int qp_iterations = 0;     // RTI: active-set iterations of its QPs
   double solve_us = 0.0;     // wall time of sample(): the whole solve (RTI: preparation + feedback)
   double preparation_us = 0.0, feedback_us = 0.0;  // RTI's phases (0 for the others)
 };
@@ -62,14 +64,16 @@ class MpcController {
   const MpcSample& last_sample() const { return sample_; }
   /// Failed samples in a row up to the last one.
   int consecutive_failures() const { return consecutive_failures_; }
-  /// The plan the last control came from (the solution, or the shifted previous plan).
+  /// The plan the last control came from (the solution, or the shifted previous plan), at the
+  /// last sample's time.
   const Eigen::VectorXd& plan() const { return plan_; }
   const MpcControllerOptions& options() const { return options_; }
   /// The SQP's or the RTI's iteration machinery (to observe its QPs); nullptr for Ipopt.
   SqpStep* step() { return sqp_ ? &sqp_->step() : rti_ ? &rti_->step() : nullptr; }
 
  private:
-  void solve_nlp(const Eigen::VectorXd& x0);
+  void solve_rti(const Eigen::VectorXd& x0);
+  void solve_nlp();
   void fail_sample();
 
   ocp::MultipleShooting& nlp_;
@@ -79,6 +83,7 @@ class MpcController {
   std::optional<RealTimeIteration> rti_;
   NlpWarmStart warm_;     // the last successful solution (Ipopt, SQP), shifted before use
   bool have_warm_ = false;
+  bool rti_restart_ = false;  // the RTI failed to prepare; restart it from plan_
   Eigen::VectorXd plan_, u0_;
   MpcSample sample_;
   int consecutive_failures_ = 0, samples_ = 0;

@@ -142,7 +142,7 @@ add_test(NAME cli.run_3d_no_support
   COMMAND ${expect} 2 "no_support.yaml:4:10: gait.steps: the contact schedule has no support"
           $<TARGET_FILE:stride> run ${w3d_data}/no_support.yaml --no-plots --out ${w3d_out}/no_support)
 add_test(NAME cli.run_3d_solver_failure
-  COMMAND ${expect} 1 "solver_failed at t = 1 s: the solver failed 11 samples in a row.*Maximum_Iterations_Exceeded"
+  COMMAND ${expect} 1 "solver_failed at t = 0.9 s: the solver failed 10 samples in a row.*Maximum_Iterations_Exceeded"
           $<TARGET_FILE:stride> run ${w3d_data}/solver_failure.yaml --no-plots --out ${w3d_out}/solver_failure)
 add_test(NAME cli.run_3d_solver_failure_summary
   COMMAND grep -q "\"status\": \"solver_failed\"" ${w3d_out}/solver_failure/summary.json)
@@ -157,10 +157,10 @@ add_test(NAME cli.run_2d_rejects_solver_option
   COMMAND ${expect} 2 "--solver, --sqp-iterations and --integrator are for 3D scenarios"
           $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/herdt2010.yaml --solver ipopt --no-plots)
 add_test(NAME cli.run_3d_solver_failure_mid_run
-  COMMAND ${expect} 1 "warning: 11 of 50 samples failed .*first at t = 3\\.9 s: SQP: 3 iterations"
+  COMMAND ${expect} 1 "warning: 10 of 49 samples failed .*first at t = 3\\.9 s: SQP: 3 iterations"
           $<TARGET_FILE:stride> run ${w3d_data}/solver_failure_mid_run.yaml --no-plots --out ${w3d_out}/solver_failure_mid_run)
 add_test(NAME cli.run_3d_solver_failure_mid_run_summary
-  COMMAND grep -Pzq "\"iteration_limit\": 11(.|\\n)*\"status\": \"solver_failed\"" ${w3d_out}/solver_failure_mid_run/summary.json)
+  COMMAND grep -Pzq "\"iteration_limit\": 10(.|\\n)*\"status\": \"solver_failed\"" ${w3d_out}/solver_failure_mid_run/summary.json)
 set_tests_properties(cli.run_3d_solver_failure_mid_run_summary PROPERTIES DEPENDS cli.run_3d_solver_failure_mid_run)
 add_test(NAME cli.run_3d_bad_integrator
   COMMAND ${expect} 2 "--integrator: expected erk or cvodes, got 'rk45'"

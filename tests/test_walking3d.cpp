@@ -178,36 +178,42 @@ TEST(Walking3dClaims, ForcesArePushesAndNewtonEulerHoldsAlongTheTrajectory) {
     ASSERT_EQ(r.end_status, "completed") << r.message;
     const Scenario3d s = load_scenario3d(kScenarios / (key + ".yaml"));
     const double m = s.robot.mass, g = s.robot.gravity, dt = s.sample_time / s.plant_substeps;
+    // The corners as models/point_mass_3d.hpp numbers them, from the foot centre.
+    const double corner_signs[4][2] = {{1, 1}, {1, -1}, {-1, -1}, {-1, 1}};
+    const double half[2] = {s.robot.foot_length / 2, s.robot.foot_width / 2};
     double worst_balance = 0.0, worst_cop = 0.0, worst_difference = 0.0, scale = 0.0;
     for (std::size_t i = 0; i + 1 < r.rows.size(); ++i) {
       const TrajectoryRow& row = r.rows[i];
       const TrajectoryRow& next = r.rows[i + 1];
       double sum = 0.0;
-      for (const double f : row.corner_normal_forces) {
+      Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+      for (std::size_t k = 0; k < 4; ++k) {
+        const double f = row.corner_normal_forces[k];
         EXPECT_GE(f, -1e-9);
         sum += f;
+        for (int axis = 0; axis < 2; ++axis)
+          moment(axis) += f * (row.foot(axis) + corner_signs[k][axis] * half[axis]);
       }
+      const Eigen::Vector2d cop = moment / sum;  // the CoP from the corner forces
       EXPECT_GE(row.min_contact_force, -1e-9);
       // Vertical force balance (4.30): the forces are held over the step, so the plant's
       // velocity change is exactly (Σf/m − g) dt.
       worst_balance = std::max(worst_balance, std::abs(m * ((next.velocity.z() - row.velocity.z()) / dt + g) - sum));
-      // CoP relation (4.31)–(4.32) (with the 1/m of DESIGN.md), from the written columns.
-      for (int axis = 0; axis < 2; ++axis) {
-        const double predicted = sum * (row.com(axis) - row.cop(axis)) / (m * (row.com.z() - row.foot.z()));
-        worst_cop = std::max(worst_cop, std::abs(predicted - row.acceleration(axis)));
-        scale = std::max(scale, std::abs(row.acceleration(axis)));
-      }
-      // ... and the plant's motion follows it: central differences of the velocity inside a sample.
+      worst_cop = std::max(worst_cop, (cop - row.cop).cwiseAbs().maxCoeff());
+      // CoP relation (4.31)–(4.32) (with the 1/m of DESIGN.md) from the corner forces, against
+      // the plant's motion: central differences of its velocity inside a sample (forces held).
       if (i > 0 && r.rows[i - 1].support == row.support && next.support == row.support &&
           r.rows[i - 1].grf.z() == next.grf.z() && row.grf.z() == next.grf.z()) {
-        for (int axis = 0; axis < 2; ++axis)
-          worst_difference = std::max(
-              worst_difference,
-              std::abs((next.velocity(axis) - r.rows[i - 1].velocity(axis)) / (2 * dt) - row.acceleration(axis)));
+        for (int axis = 0; axis < 2; ++axis) {
+          const double predicted = sum * (row.com(axis) - cop(axis)) / (m * (row.com.z() - row.foot.z()));
+          const double measured = (next.velocity(axis) - r.rows[i - 1].velocity(axis)) / (2 * dt);
+          worst_difference = std::max(worst_difference, std::abs(measured - predicted));
+          scale = std::max(scale, std::abs(predicted));
+        }
       }
     }
     EXPECT_LT(worst_balance, 1e-6);              // N
-    EXPECT_LT(worst_cop, 1e-9 * (1 + scale));     // m/s²
+    EXPECT_LT(worst_cop, 1e-12);                  // m: the written CoP
     EXPECT_LT(worst_difference, 2e-3 * scale);    // O(dt²) of the central difference
     EXPECT_GT(scale, 0.1);                        // the test sees real accelerations
   }
@@ -261,8 +267,8 @@ TEST(Walking3dClaims, IpoptSqpAndRtiAgree) {
   EXPECT_LT(com_is, 5e-4);
   EXPECT_LT(force_is, 0.5);
   // ... and two SQP iterations per sample stay close to them.
-  EXPECT_LT(com_ir, 1e-2);
-  EXPECT_LT(force_ir, 10.0);
+  EXPECT_LT(com_ir, 1e-3);
+  EXPECT_LT(force_ir, 1.0);
 }
 
 // The three parameterisations climb the same stairs. With forces as controls (held over a
@@ -278,9 +284,12 @@ TEST(Walking3dClaims, ForceControlsStayFeasibleAccelerationControlsOnlyAtTheSamp
     std::map<int, double> height;
     for (const TrajectoryRow& row : r.rows) height[row.support] = row.com.z();
     EXPECT_NEAR(height.rbegin()->second - height.begin()->second, 0.08, 0.015);
+    const auto per_sample = static_cast<std::size_t>(load_scenario3d(kScenarios / "stairs.yaml").plant_substeps);
     double at_samples = INFINITY, between = INFINITY;
-    for (std::size_t i = 0; i < r.rows.size(); ++i)
-      (i % 10 == 0 ? at_samples : between) = std::min(i % 10 == 0 ? at_samples : between, r.rows[i].min_contact_force);
+    for (std::size_t i = 0; i < r.rows.size(); ++i) {
+      double& low = i % per_sample == 0 ? at_samples : between;
+      low = std::min(low, r.rows[i].min_contact_force);
+    }
     std::cout << key << ": min contact force " << at_samples << " N at the samples, " << between << " N between\n";
     EXPECT_GE(at_samples, -1e-6);
     if (key.ends_with(":edges")) EXPECT_GE(between, -1e-6);

@@ -35,8 +35,8 @@ def read_run(directory):
 
 
 def compliance_pair(directory, summary):
-    """The runs of DIR's parent with (slip weight > 0) and without compliance, same solver and
-    footstep heights as DIR's run, as {True: dir, False: dir}; DIR itself included."""
+    """The runs of DIR's parent with (slip weight > 0) and without compliance, same model, solver
+    and footstep heights as DIR's run, as {True: dir, False: dir}; DIR itself included."""
     parent = os.path.dirname(os.path.abspath(directory))
     found = {}
     for name in sorted(os.listdir(parent)):
@@ -48,7 +48,7 @@ def compliance_pair(directory, summary):
             other = json.load(f)
         if other.get("footstep_heights_m") != summary.get("footstep_heights_m"):
             continue
-        if other.get("solver") != summary.get("solver"):
+        if other.get("solver") != summary.get("solver") or other.get("model") != summary.get("model"):
             continue
         compliant = other.get("slip", {}).get("weight", 0) > 0
         if os.path.samefile(candidate, directory) or compliant not in found:

@@ -129,17 +129,16 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
     }
   };
 
-  // RTI and SQP with a few iterations start from the converged solution of the first problem.
+  // Every solver starts from the solution of the first problem by SQP to convergence (if it
+  // converges; else from standing still), whose forces are also the first u_prev of (4.36).
   set_horizon(0);
-  if (co.solver != solvers::MpcSolver::Ipopt) {
-    nlp->set_initial_guess(plan);
-    solvers::SqpSolver first(*nlp);
-    const solvers::NlpResult r = first.solve();
-    if (solvers::succeeded(r.status)) plan = r.w;
-    controller.initialize(plan);
-  } else {
-    controller.initialize(plan);
+  nlp->set_initial_guess(plan);
+  const solvers::NlpResult first = solvers::SqpSolver(*nlp).solve();
+  if (solvers::succeeded(first.status)) {
+    plan = first.w;
+    set_horizon(0);  // u_prev of stages k ≥ 1 from the converged plan
   }
+  controller.initialize(plan);
 
   const int samples = s.total_samples();
   const int substeps = s.plant_substeps;
@@ -163,10 +162,10 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
       result.first_failure_time = t0;
       result.first_failure = sample.message;
     }
-    if (controller.consecutive_failures() > N) {
+    if (controller.consecutive_failures() >= N) {
       end("solver_failed", "the solver failed " + std::to_string(controller.consecutive_failures()) +
-                               " samples in a row (more than the horizon of " + std::to_string(N) +
-                               " can bridge); last: " + sample.message,
+                               " samples in a row (a plan of " + std::to_string(N) +
+                               " stages bridges " + std::to_string(N - 1) + "); last: " + sample.message,
           t0);
       return result;
     }
@@ -208,7 +207,18 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
       }
       x = next;
       const double leg = (x.head<3>() - foot).norm();
-      if (leg > s.robot.max_leg_length || x(2) <= foot.z()) {
+      if (!x.allFinite()) {
+        end("integration_failed", "the plant's state is not finite at t = " + std::to_string(row.t + dt) + " s",
+            row.t + dt);
+        return result;
+      }
+      if (!(x(2) > foot.z())) {
+        end("fell", "the CoM fell to the support surface of footstep " + std::to_string(support) + " at t = " +
+                        std::to_string(row.t + dt) + " s",
+            row.t + dt);
+        return result;
+      }
+      if (!(leg <= s.robot.max_leg_length)) {
         end("fell", "the CoM left the leg's reach at t = " + std::to_string(row.t + dt) + " s: " +
                         std::to_string(leg) + " m from footstep " + std::to_string(support) +
                         " (robot.max_leg_length " + std::to_string(s.robot.max_leg_length) + " m)",

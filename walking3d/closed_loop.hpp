@@ -8,8 +8,8 @@
 // The run ends early, with a status and a message, when
 //   - the robot falls: its CoM farther than robot.max_leg_length from the support foot, or not
 //     above the support surface ("fell");
-//   - the solver fails more samples in a row than the horizon can bridge with its previous plan
-//     ("solver_failed");
+//   - the solver fails as many samples in a row as the horizon has stages: the previous plan,
+//     shifted, bridges N − 1 of them ("solver_failed");
 //   - the plant's integration fails ("integration_failed").
 #include <array>
 #include <functional>

@@ -117,8 +117,9 @@ void check_values(const Scenario3d& s, const KeyLocations& at) {
       const std::size_t listed = std::min<std::size_t>(static_cast<std::size_t>(i) + 1, s.step_heights.size() - 1);
       const std::string key = s.step_heights.empty() ? "gait" : "step_heights[" + std::to_string(listed) + "]";
       fail(at, key, "footstep " + std::to_string(i + 1) + " (surface at " + str(s.footstep(i + 1).z()) +
-                        " m) is out of the leg's reach: " + str(reach) + " m from the CoM standing over footstep " +
-                        std::to_string(i) + " (at " + str(s.footstep(i).z()) + " m), outside [" +
+                        " m) is out of the leg's reach: " + str(reach) + " m from the CoM between footsteps " +
+                        std::to_string(i) + " and " + std::to_string(i + 1) + " (at l0 from footstep " +
+                        std::to_string(i) + ", surface " + str(s.footstep(i).z()) + " m), outside [" +
                         str(r.min_leg_length) + ", " + str(r.max_leg_length) + "] m (robot.min_leg_length, "
                         "robot.max_leg_length)");
     }

@@ -40,8 +40,8 @@ struct Robot {
   double leg_length = 1.0;     // l0 [m], nominal
   double foot_length = 0.20;   // [m], along x
   double foot_width = 0.10;    // [m], along y
-  double max_force_factor = 2.0;  // a corner's normal force ≤ this · m g (4.41)
-  double friction = 0.5;       // μ (ForceEdges only)
+  double max_force_factor = 2.0;  // a corner's normal force ≤ this · m g (4.41); not Accelerations
+  double friction = 0.5;       // μ of the pyramids (ForceEdges, Accelerations)
   // What the leg can reach: a footstep whose surface lies nearer than min_leg_length or farther
   // than max_leg_length from the CoM standing over the previous one is rejected (and in the run,
   // a CoM farther than max_leg_length from its support foot has fallen).
@@ -98,8 +98,8 @@ struct Scenario3d {
 
   int samples_per_step() const;
   int total_samples() const { return gait.steps * samples_per_step(); }
-  /// Centre of footstep i (its surface height in z); i may exceed the walked steps (the horizon
-  /// previews beyond the end: the robot then stands on the last footstep).
+  /// Centre of footstep i (its surface height in z), for any i ≥ 0: the pattern continues past
+  /// the walked steps (support_of_sample clamps, so the horizon stands on the last one).
   Eigen::Vector3d footstep(int i) const;
   /// The footstep supporting sample j (clamped to the last one).
   int support_of_sample(int j) const;

@@ -44,6 +44,11 @@ void RealTimeIteration::apply_step() {
   pending_step_ = false;
 }
 
+const Eigen::VectorXd& RealTimeIteration::plan() {
+  if (pending_step_) apply_step();
+  return w_;
+}
+
 void RealTimeIteration::prepare() {
   const Clock::time_point start = Clock::now();
   if (pending_step_) apply_step();  // the full expansion of the last feedback's QP

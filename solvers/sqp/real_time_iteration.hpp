@@ -43,7 +43,12 @@ class RealTimeIteration {
   const Eigen::VectorXd& feedback(const Eigen::VectorXd& x0);
 
   const RtiSample& last_sample() const { return sample_; }
+  /// The current iterate. After feedback() it lacks the last QP step, whose expansion waits
+  /// for the next prepare(); use plan() for the trajectory u_0 came from.
   const Eigen::VectorXd& trajectory() const { return w_; }
+  /// The trajectory the last feedback()'s u_0 belongs to: applies the pending step now (work
+  /// the next prepare() then skips) and returns the iterate.
+  const Eigen::VectorXd& plan();
   const Eigen::VectorXd& multipliers() const { return lambda_; }
   /// Signed bound multipliers ν = z_lower − z_upper of the last applied step.
   const Eigen::VectorXd& bound_multipliers() const { return nu_; }

@@ -1,5 +1,5 @@
-# Ipopt stopped after 3 iterations fails every sample; after more failed samples in a row than
-# the horizon can bridge with its previous plan the run stops, with status solver_failed.
+# Ipopt stopped after 3 iterations fails every sample; at the 10th failure in a row (a plan of
+# N = 10 stages bridges 9) the run stops at 0.9 s, with status solver_failed.
 model: point_mass_3d
 gait: {steps: 4}
 solver:

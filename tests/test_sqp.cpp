@@ -93,6 +93,31 @@ TEST(RealTimeIteration, ChainClosedLoopApproachesTheReferenceBehindTheWall) {
   EXPECT_LT(min_wall, -0.0099);       // and the wall was reached: the constraint was active
 }
 
+// plan() is the trajectory u_0 came from: its first control is the one feedback() returned
+// (trajectory() lacks the last QP step until the next prepare()), and taking it early changes
+// nothing of the following samples.
+TEST(RealTimeIteration, PlanHoldsTheAppliedControl) {
+  models::StandardProblem p = problem("hanging_chain_1");
+  models::StandardProblem q = problem("hanging_chain_1");
+  RealTimeIteration with_plan(*p.nlp), without(*q.nlp);
+  VectorXd x = p.nlp->initial_state(), next(x.size());
+  const VectorXd parameters = p.nlp->problem().parameters.col(0);
+  const int nu = p.nlp->dims().nu, u0 = p.nlp->u_offset(0);
+  double lag = 0.0;
+  for (int sample = 0; sample < 10; ++sample) {
+    with_plan.prepare();
+    without.prepare();
+    const VectorXd u = with_plan.feedback(x);
+    const VectorXd v = without.feedback(x);
+    lag = std::max(lag, (u - without.trajectory().segment(u0, nu)).cwiseAbs().maxCoeff());
+    EXPECT_LT((with_plan.plan().segment(u0, nu) - u).cwiseAbs().maxCoeff(), 1e-12) << "sample " << sample;
+    EXPECT_EQ(u, v) << "sample " << sample;
+    p.plant->integrate(sample, p.sample_time, x.data(), u.data(), parameters.data(), next.data());
+    x = next;
+  }
+  EXPECT_GT(lag, 1e-3);  // trajectory() does lag behind: the test would see a stale plan
+}
+
 TEST(RealTimeIteration, NanInitialStateIsRejectedBeforeAnySolve) {
   models::StandardProblem p = problem("hanging_chain_1");
   RealTimeIteration rti(*p.nlp);

@@ -10,25 +10,19 @@
 //   build/benchmarks/bench_stairs [--benchmark_filter=erk] [--benchmark_repetitions=N]
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "median_reporter.hpp"
+#include "walking/percentile.hpp"
 #include "walking3d/closed_loop.hpp"
 #include "walking3d/scenario.hpp"
 
 namespace {
 
 using namespace stride;
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
 
 struct Variant {
   const char* name;
@@ -55,10 +49,10 @@ void stairs(benchmark::State& state) {
     samples.insert(samples.end(), r.solve_us.begin(), r.solve_us.end());
     failed += r.failed_samples + (r.end_status != "completed");
   }
-  const double median = quantile(samples, 0.5);
+  const double median = walking::percentile(samples, 0.5);
   sample_medians[std::string(v.name) + "/" + integrator] = median;
   state.counters["sample_us"] = median;
-  state.counters["p95_us"] = quantile(samples, 0.95);
+  state.counters["p95_us"] = walking::percentile(samples, 0.95);
   state.counters["failed"] = failed;
   state.SetLabel(std::string(v.name) + "/" + integrator);
 }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "walking/orientation.hpp"
+#include "walking/percentile.hpp"
 #include "walking/walking_mpc.hpp"
 
 namespace stride::walking {
@@ -41,15 +42,6 @@ double sole_margin(const FootPose& pose, const Eigen::Vector2d& p, double half_l
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const double along = c * d.x() + s * d.y(), across = -s * d.x() + c * d.y();
   return std::min(half_length - std::abs(along), half_width - std::abs(across));
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double position = q * static_cast<double>(v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(position);
-  const double frac = position - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - frac) + v[i + 1] * frac : v[i];
 }
 
 }  // namespace

@@ -7,15 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "walking/percentile.hpp"
+
 namespace stride::walking3d {
 
 namespace {
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size() - 1)))];
-}
 
 double mean_height_of_support(const RunResult3d& r, int support) {
   double sum = 0.0;
@@ -41,9 +37,9 @@ RunStatistics statistics(const RunResult3d& r) {
     s.max_grf_z = std::max(s.max_grf_z, row.grf.z());
     s.min_contact_force = std::min(s.min_contact_force, row.min_contact_force);
   }
-  s.solve_us_median = quantile(r.solve_us, 0.5);
-  s.solve_us_p95 = quantile(r.solve_us, 0.95);
-  s.solve_us_max = quantile(r.solve_us, 1.0);
+  s.solve_us_median = walking::percentile(r.solve_us, 0.5);
+  s.solve_us_p95 = walking::percentile(r.solve_us, 0.95);
+  s.solve_us_max = walking::percentile(r.solve_us, 1.0);
   if (!r.rows.empty())
     s.com_rise = mean_height_of_support(r, r.rows.back().support) - mean_height_of_support(r, r.rows.front().support);
   return s;

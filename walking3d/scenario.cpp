@@ -43,13 +43,11 @@ using yaml::KeyLocations;
 using yaml::Reader;
 using yaml::str;
 
-// The CoM above the middle of footsteps i and i + 1, with the leg to footstep i at length l0.
-Eigen::Vector3d com_between(const Scenario3d& s, int i) {
-  const Eigen::Vector3d a = s.footstep(i), b = s.footstep(i + 1);
-  const Eigen::Vector2d mid = 0.5 * (a.head<2>() + b.head<2>());
-  const double horizontal = (mid - a.head<2>()).norm();
-  const double l0 = s.robot.leg_length;
-  return {mid.x(), mid.y(), a.z() + std::sqrt(std::max(l0 * l0 - horizontal * horizontal, 0.0))};
+// The CoM above the middle of the feet `stance` and `other`, with the leg to `stance` at l0.
+Eigen::Vector3d com_between(const Eigen::Vector3d& stance, const Eigen::Vector3d& other, double l0) {
+  const Eigen::Vector2d mid = 0.5 * (stance.head<2>() + other.head<2>());
+  const double horizontal = (mid - stance.head<2>()).norm();
+  return {mid.x(), mid.y(), stance.z() + std::sqrt(std::max(l0 * l0 - horizontal * horizontal, 0.0))};
 }
 
 void check_values(const Scenario3d& s, const KeyLocations& at) {
@@ -112,7 +110,7 @@ void check_values(const Scenario3d& s, const KeyLocations& at) {
   }
   // Every footstep within the leg's reach of the CoM standing over the one before.
   for (int i = 0; i + 1 < g.steps; ++i) {
-    const double reach = (s.footstep(i + 1) - com_between(s, i)).norm();
+    const double reach = (s.footstep(i + 1) - com_between(s.footstep(i), s.footstep(i + 1), r.leg_length)).norm();
     if (reach < r.min_leg_length || reach > r.max_leg_length) {
       const std::size_t listed = std::min<std::size_t>(static_cast<std::size_t>(i) + 1, s.step_heights.size() - 1);
       const std::string key = s.step_heights.empty() ? "gait" : "step_heights[" + std::to_string(listed) + "]";
@@ -230,8 +228,9 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario3d& s) {
             r.map(v, k,
                   {{"name",
                     [&](const YAML::Node& n, const std::string& kk) {
-                      s.solver.solver = *solvers::parse_mpc_solver(
-                          std::array<std::string_view, 3>{"ipopt", "sqp", "rti"}[r.choice(n, kk, {"ipopt", "sqp", "rti"})]);
+                      constexpr solvers::MpcSolver solvers[] = {solvers::MpcSolver::Ipopt, solvers::MpcSolver::Sqp,
+                                                                solvers::MpcSolver::Rti};
+                      s.solver.solver = solvers[r.choice(n, kk, {"ipopt", "sqp", "rti"})];
                     }},
                    {"iterations", r.into(s.solver.iterations)},
                    {"max_iterations", r.into(s.solver.max_iterations)},
@@ -259,10 +258,7 @@ void fill_defaults(Scenario3d& s) {
     Eigen::Vector3d before = s.footstep(1);  // footstep −1 mirrored: same side as footstep 1
     before.x() = first.x() - s.gait.step_length;
     before.z() = first.z();
-    const Eigen::Vector2d mid = 0.5 * (first.head<2>() + before.head<2>());
-    const double horizontal = (mid - first.head<2>()).norm();
-    const double l0 = s.robot.leg_length;
-    s.initial_com = {mid.x(), mid.y(), first.z() + std::sqrt(std::max(l0 * l0 - horizontal * horizontal, 0.0))};
+    s.initial_com = com_between(first, before, s.robot.leg_length);
   }
   if (std::isnan(s.initial_velocity.x())) {
     // The symmetric LIPM orbit over footstep 0 (ω² = g / l0, CoP at the foot centre): sagittal

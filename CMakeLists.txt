@@ -29,6 +29,7 @@ find_package(CLI11 REQUIRED)
 # The executable lands at build/stride.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+add_subdirectory(platform)
 add_subdirectory(codegen)
 add_subdirectory(ocp)
 add_subdirectory(integrators)

@@ -3,16 +3,20 @@
 #include <dlfcn.h>
 #include <unistd.h>
 
-#include <array>
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <mutex>
 #include <set>
+#include <sstream>
 #include <stdexcept>
-#include <sys/wait.h>
 
 #include "codegen/c_emitter.hpp"
+#include "platform/process.hpp"
 
 #ifndef STRIDE_C_COMPILER
 #define STRIDE_C_COMPILER "cc"
@@ -44,21 +48,32 @@ std::string default_compiler() {
   return STRIDE_C_COMPILER;
 }
 
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
+// Words separated by blanks (no shell quoting): "ccache gcc" is {"ccache", "gcc"}.
+std::vector<std::string> words(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
 }
 
-// Runs a command, returning its exit status and combined output.
-std::pair<int, std::string> run(const std::string& command) {
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) throw std::runtime_error("codegen JIT: cannot run: " + command);
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+std::mutex messages_mutex;
+std::function<void(std::string_view)>& messages() {
+  static std::function<void(std::string_view)> sink = [](std::string_view line) { std::cerr << line << std::endl; };
+  return sink;
+}
+
+void say(const std::string& line) {
+  const std::lock_guard<std::mutex> lock(messages_mutex);
+  if (messages()) messages()(line);
+}
+
+thread_local double compile_ms_of_thread = 0.0;
+
+std::string describe_functions(const std::vector<Function>& functions) {
+  std::string names;
+  for (std::size_t i = 0; i < functions.size() && i < 3; ++i) names += (i ? ", " : "") + functions[i].name();
+  if (functions.size() > 3) names += ", …";
+  return std::to_string(functions.size()) + (functions.size() == 1 ? " function (" : " functions (") + names;
 }
 
 template <class T>
@@ -101,16 +116,37 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
       out << code.source;
       if (!out) throw std::runtime_error("codegen JIT: cannot write " + source.string());
     }
-    const std::string command = compiler + " -std=c99 -fPIC -shared " + options.flags + " -o " +
-                                shell_quote(temporary.string()) + " " + shell_quote(source.string()) + " -lm";
-    const auto [status, output] = run(command);
+    std::vector<std::string> command = words(compiler);
+    if (command.empty()) throw std::runtime_error("codegen JIT: no C compiler given (STRIDE_JIT_CC is blank)");
+    command.insert(command.end(), {"-std=c99", "-fPIC", "-shared"});
+    for (std::string& flag : words(options.flags)) command.push_back(std::move(flag));
+    command.insert(command.end(), {"-o", temporary.string(), source.string(), "-lm"});
+    const long lines = std::count(code.source.begin(), code.source.end(), '\n');
+    say("stride: JIT: compiling " + describe_functions(functions) + "; " + std::to_string(lines) +
+        " lines of C) with " + compiler + " " + options.flags + " into " + dir.string() + " (cached for later runs)");
+    const auto start = std::chrono::steady_clock::now();
+    platform::ProcessResult compiled;
+    try {
+      compiled = platform::run_process(command);
+    } catch (const std::runtime_error& e) {
+      fs::remove(source, ec);
+      throw std::runtime_error(std::string("codegen JIT: compilation failed: ") + e.what() +
+                               " (set STRIDE_JIT_CC to a C compiler)");
+    }
+    result.compile_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    compile_ms_of_thread += result.compile_ms;
     fs::remove(source, ec);
-    if (status != 0) {
+    if (!compiled.succeeded()) {
       fs::remove(temporary, ec);
-      throw std::runtime_error("codegen JIT: compilation failed (exit " + std::to_string(status) +
-                               "): " + command + "\n" + output);
+      const std::string how = compiled.signal ? "killed by signal " + std::to_string(compiled.signal)
+                                              : "exit " + std::to_string(compiled.exit_status);
+      throw std::runtime_error("codegen JIT: compilation failed (" + how + "): " + platform::command_line(command) +
+                               "\n" + compiled.output);
     }
     fs::rename(temporary, library);  // atomic: concurrent compilers of the same key agree
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%.1f", result.compile_ms / 1000);
+    say("stride: JIT: compiled " + library.string() + " in " + seconds + " s");
   }
 
   void* handle = ::dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -129,6 +165,13 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
     result.functions.emplace_back(symbols, owner);
   }
   return result;
+}
+
+double jit_compile_ms() { return compile_ms_of_thread; }
+
+void set_jit_messages(std::function<void(std::string_view line)> sink) {
+  const std::lock_guard<std::mutex> lock(messages_mutex);
+  messages() = std::move(sink);
 }
 
 }  // namespace stride::codegen

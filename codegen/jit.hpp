@@ -2,8 +2,16 @@
 // The JIT: emit C, compile it with the system C compiler into a shared object, load it.
 // Shared objects are cached by a hash of the emitted source and the compiler command, so a
 // graph compiled once is loaded, not recompiled, by later runs.
+//
+// A compile says what it does: before it, "stride: JIT: compiling F functions (first, …; L lines
+// of C) with CC -O2 into DIR (cached for later runs)", after it "stride: JIT: compiled LIB in
+// S s" — on standard error, or wherever set_jit_messages sends them. The compiler runs without a
+// shell (platform/process.hpp). Its time is counted per thread (jit_compile_ms), so that
+// solvers can leave it out of their timings (codegen/stopwatch.hpp).
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "codegen/compiled_function.hpp"
@@ -12,9 +20,11 @@
 namespace stride::codegen {
 
 struct JitOptions {
-  /// C compiler; empty: $STRIDE_JIT_CC, else the compiler stride was configured with, else cc.
+  /// C compiler: a program and optional leading arguments separated by spaces (no shell
+  /// quoting, e.g. "ccache gcc"); empty: $STRIDE_JIT_CC, else the compiler stride was configured
+  /// with, else cc.
   std::string compiler;
-  std::string flags = "-O2";
+  std::string flags = "-O2";  // compiler arguments separated by spaces
   /// Cache folder; empty: $STRIDE_JIT_CACHE, else $XDG_CACHE_HOME/stride/jit, else
   /// ~/.cache/stride/jit.
   std::filesystem::path cache_dir;
@@ -24,10 +34,18 @@ struct JitResult {
   std::vector<CompiledFunction> functions;  // in the order given
   std::filesystem::path library;            // the shared object
   bool from_cache = false;                  // loaded without compiling
+  double compile_ms = 0.0;                  // wall time of the compiler (0 from the cache)
 };
 
 /// Compiles `functions` (distinct names) into one shared object. Throws std::runtime_error
 /// with the compiler's output if compilation fails, naming the cache folder if unwritable.
 JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& options = {});
+
+/// Wall time the calling thread has spent in JIT compilers so far [ms] (cache hits cost none).
+double jit_compile_ms();
+
+/// Where the JIT's progress messages go (one line each, without newline); an empty function
+/// silences them. Default: standard error. Process-wide; set it before compiling.
+void set_jit_messages(std::function<void(std::string_view line)> sink);
 
 }  // namespace stride::codegen

@@ -1,17 +1,12 @@
 #include "solvers/mpc_controller.hpp"
 
-#include <chrono>
 #include <stdexcept>
+
+#include "codegen/stopwatch.hpp"
 
 namespace stride::solvers {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double microseconds_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
-}
 
 // Ipopt's warm starts pay off only with the barrier and the bound pushes small (README.md,
 // "Ipopt backend"); the caller's settings win.
@@ -81,7 +76,7 @@ void MpcController::initialize(const Eigen::VectorXd& w) {
 
 const Eigen::VectorXd& MpcController::sample(const Eigen::VectorXd& x0) {
   nlp_.set_initial_state(x0);  // rejects NaN before any solve
-  const Clock::time_point start = Clock::now();
+  const codegen::Stopwatch stopwatch;
   sample_ = MpcSample{};
   try {
     if (rti_) {
@@ -100,7 +95,8 @@ const Eigen::VectorXd& MpcController::sample(const Eigen::VectorXd& x0) {
   }
   consecutive_failures_ = sample_.failed ? consecutive_failures_ + 1 : 0;
   ++samples_;
-  sample_.solve_us = microseconds_since(start);
+  sample_.solve_us = stopwatch.elapsed_us();
+  sample_.compile_ms = stopwatch.compile_ms();
   return u0_;
 }
 

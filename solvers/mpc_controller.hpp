@@ -46,7 +46,9 @@ struct MpcSample {
   bool failed = false;       // the previous plan, shifted, was applied
   int iterations = 0;        // SQP / Ipopt iterations of the sample (RTI: per sample)
   int qp_iterations = 0;     // RTI: active-set iterations of its QPs
-  double solve_us = 0.0;     // wall time of sample(): the whole solve (RTI: preparation + feedback)
+  double solve_us = 0.0;     // wall time of sample(): the whole solve (RTI: preparation + feedback),
+                             // JIT compiles left out
+  double compile_ms = 0.0;   // JIT compile time during sample() (a function compiled on first use)
   double preparation_us = 0.0, feedback_us = 0.0;  // RTI's phases (0 for the others)
 };
 

@@ -23,7 +23,8 @@ struct NlpResult {
   double primal_infeasibility = 0.0;  // max constraint / bound violation (unscaled)
   double dual_infeasibility = 0.0;    // ‖∇f + ∂gᵀλ − z_lower + z_upper‖∞ (unscaled)
   double kkt_inf = 0.0;               // max of the two and the complementarity
-  double time_ms = 0.0;               // wall time of the solve
+  double time_ms = 0.0;               // wall time of the solve, JIT compiles left out
+  double compile_ms = 0.0;            // JIT compile time during the solve (not in time_ms)
 };
 
 /// A primal-dual starting point (in MPC: the previous solution, shifted by one sample).

@@ -4,12 +4,19 @@
 
 #include "test_support.hpp"
 
+#include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <string_view>
 #include <unistd.h>
+#include <vector>
 
 #include "codegen/jit.hpp"
+#include "codegen/stopwatch.hpp"
 #include "models/cart_pole.hpp"
+#include "models/standard_problems.hpp"
 #include "ocp/model_functions.hpp"
+#include "solvers/ipopt/ipopt_solver.hpp"
 
 namespace stride {
 namespace {
@@ -46,6 +53,68 @@ TEST(Jit, CompilesOnceThenLoadsFromTheCache) {
   EXPECT_FALSE(other.from_cache);
   EXPECT_NE(other.library, first.library);
   std::filesystem::remove_all(options.cache_dir);
+}
+
+// A compile says what it compiles, where, and how long it took; its time is counted on the
+// thread (jit_compile_ms) for stopwatches to leave out. A cache hit says nothing and costs none.
+TEST(Jit, SaysWhatItCompilesAndCountsItsTime) {
+  std::vector<std::string> lines;
+  codegen::set_jit_messages([&](std::string_view line) { lines.emplace_back(line); });
+  codegen::JitOptions options;
+  options.cache_dir = fresh_cache("messages");
+  const double before = codegen::jit_compile_ms();
+  const codegen::Stopwatch stopwatch;
+  const auto compiled = codegen::jit_compile({small_function(0.75)}, options);
+  EXPECT_GT(compiled.compile_ms, 0.0);
+  EXPECT_NEAR(codegen::jit_compile_ms() - before, compiled.compile_ms, 1e-9 * compiled.compile_ms);
+  EXPECT_NEAR(stopwatch.compile_ms(), compiled.compile_ms, 1e-9 * compiled.compile_ms);
+  EXPECT_GE(stopwatch.elapsed_us(), 0.0);  // the wall time less the compile
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0].rfind("stride: JIT: compiling 1 function (f; ", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find(" into " + options.cache_dir.string() + " (cached for later runs)"), std::string::npos)
+      << lines[0];
+  EXPECT_EQ(lines[1].rfind("stride: JIT: compiled " + compiled.library.string() + " in ", 0), 0u) << lines[1];
+
+  const double after = codegen::jit_compile_ms();
+  const auto cached = codegen::jit_compile({small_function(0.75)}, options);
+  EXPECT_TRUE(cached.from_cache);
+  EXPECT_EQ(cached.compile_ms, 0.0);
+  EXPECT_EQ(codegen::jit_compile_ms(), after);
+  EXPECT_EQ(lines.size(), 2u);  // nothing said
+  codegen::set_jit_messages({});
+  std::filesystem::remove_all(options.cache_dir);
+}
+
+// The compiler runs without a shell: a cache folder a shell would misread is just a folder.
+TEST(Jit, CacheFolderNamesReachNoShell) {
+  codegen::set_jit_messages({});
+  codegen::JitOptions options;
+  options.cache_dir = fresh_cache("it's $(touch INJECTED) here");
+  const auto compiled = codegen::jit_compile({small_function(1.25)}, options);
+  EXPECT_EQ(compiled.library.parent_path(), options.cache_dir);
+  EXPECT_TRUE(std::filesystem::exists(compiled.library));
+  EXPECT_FALSE(std::filesystem::exists("INJECTED"));
+  const std::vector<std::vector<double>> args = {{0.4, 1.5}};
+  EXPECT_EQ(compiled.functions[0](args), small_function(1.25)(args));
+  std::filesystem::remove_all(options.cache_dir);
+}
+
+// A function compiled on first use inside a solve (the ERK's exact Hessian, in Ipopt's first
+// iteration) is reported as compile_ms, not counted in time_ms; the next solve compiles nothing.
+TEST(Jit, CompileTimeInsideASolveIsReportedApart) {
+  codegen::set_jit_messages({});
+  const std::filesystem::path cache = fresh_cache("solve");
+  ASSERT_EQ(::setenv("STRIDE_JIT_CACHE", cache.c_str(), 1), 0);
+  models::StandardProblem p = models::make_standard_problem("cart_pole", {});
+  solvers::IpoptSolver ipopt;
+  const solvers::NlpResult first = ipopt.solve(*p.nlp);
+  EXPECT_EQ(first.status, solvers::SolveStatus::Solved) << first.message;
+  EXPECT_GT(first.compile_ms, 0.0);
+  EXPECT_GE(first.time_ms, 0.0);
+  const solvers::NlpResult second = ipopt.solve(*p.nlp);
+  EXPECT_EQ(second.status, solvers::SolveStatus::Solved) << second.message;
+  EXPECT_EQ(second.compile_ms, 0.0);
+  std::filesystem::remove_all(cache);
 }
 
 TEST(Jit, CompilerFailureIsReported) {

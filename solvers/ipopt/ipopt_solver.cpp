@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -21,6 +20,8 @@
 #include <IpOptionsList.hpp>
 #include <IpRegOptions.hpp>
 #include <IpTNLP.hpp>
+
+#include "codegen/stopwatch.hpp"
 
 namespace stride::solvers {
 namespace {
@@ -446,6 +447,12 @@ bool IpoptOptions::erase(std::string_view name) {
   return entries.size() != before;
 }
 
+SolveStatus ipopt_status(int application_return_status, std::string* name) {
+  const StatusInfo info = describe(static_cast<Ipopt::ApplicationReturnStatus>(application_return_status));
+  if (name) *name = info.name;
+  return info.status;
+}
+
 // ---------------------------------------------------------------------------------------------
 // IpoptSolver
 
@@ -544,6 +551,11 @@ IpoptSolver::~IpoptSolver() = default;
 IpoptSolver::IpoptSolver(IpoptSolver&&) noexcept = default;
 IpoptSolver& IpoptSolver::operator=(IpoptSolver&&) noexcept = default;
 
+std::string IpoptSolver::check_options(const IpoptOptions& options) {
+  Application application;
+  return application.apply(options, /*nlp_has_hessian=*/true, /*warm_start=*/false);
+}
+
 void IpoptSolver::set_options(IpoptOptions options) {
   options_ = std::move(options);
   // A fresh application: journals opened for one set of options (output_file) do not outlive it.
@@ -551,13 +563,12 @@ void IpoptSolver::set_options(IpoptOptions options) {
 }
 
 NlpResult IpoptSolver::solve(ocp::Nlp& nlp, const NlpWarmStart* warm) {
-  const auto start_time = std::chrono::steady_clock::now();
+  const codegen::Stopwatch stopwatch;
   NlpResult result;
   result.primal_infeasibility = result.dual_infeasibility = result.kkt_inf = kNaN;
   const auto finish = [&]() -> NlpResult {
-    result.time_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_time)
-            .count();
+    result.time_ms = stopwatch.elapsed_ms();
+    result.compile_ms = stopwatch.compile_ms();
     return std::move(result);
   };
   std::string prefix = "Ipopt";

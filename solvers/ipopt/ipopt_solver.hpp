@@ -59,6 +59,11 @@ struct IpoptOptions {
   std::vector<Entry> entries;
 };
 
+/// How solve() maps an Ipopt ApplicationReturnStatus, given by its value in Ipopt's
+/// IpReturnCodes_inc.h (Maximum_CpuTime_Exceeded = -4, …), to a SolveStatus; `name`, if given,
+/// receives Ipopt's name for it ("unknown" for a value Ipopt does not define).
+SolveStatus ipopt_status(int application_return_status, std::string* name = nullptr);
+
 /// Solves ocp::Nlp problems with Ipopt. One IpoptApplication is kept and reused across solves;
 /// before each solve its option list is cleared and rebuilt from the IpoptOptions, so nothing of
 /// one solve's settings leaks into the next. Options from a file (ipopt.opt) are never read.
@@ -108,6 +113,10 @@ class IpoptSolver {
   NlpResult solve(ocp::Nlp& nlp, const NlpWarmStart* warm = nullptr);
 
   const IpoptOptions& options() const { return options_; }
+  /// Why Ipopt would reject `options` (unknown name, wrong type, value out of range, a
+  /// warm_start_init_point set by hand), or "" if it takes them: what solve() would return as
+  /// InvalidInput, found without a problem to solve.
+  static std::string check_options(const IpoptOptions& options);
   /// Replaces the options for the following solves.
   void set_options(IpoptOptions options);
 

@@ -1,17 +1,11 @@
 #include "solvers/sqp/real_time_iteration.hpp"
 
-#include <chrono>
 #include <stdexcept>
 #include <string>
 
-namespace stride::solvers {
+#include "codegen/stopwatch.hpp"
 
-namespace {
-using Clock = std::chrono::steady_clock;
-double microseconds_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
-}
-}  // namespace
+namespace stride::solvers {
 
 RealTimeIteration::RealTimeIteration(ocp::MultipleShooting& nlp, RtiOptions options)
     : nlp_(nlp), options_(options), step_(nlp, options.step) {
@@ -50,7 +44,7 @@ const Eigen::VectorXd& RealTimeIteration::plan() {
 }
 
 void RealTimeIteration::prepare() {
-  const Clock::time_point start = Clock::now();
+  const codegen::Stopwatch stopwatch;
   if (pending_step_) apply_step();  // the full expansion of the last feedback's QP
   shifted_ = false;
   if (fed_back_ && options_.shift) {
@@ -62,13 +56,13 @@ void RealTimeIteration::prepare() {
   step_.linearize(w_, lambda_);
   prepared_ = true;
   fed_back_ = false;
-  sample_.preparation_us = microseconds_since(start);
+  sample_.preparation_us = stopwatch.elapsed_us();
 }
 
 const Eigen::VectorXd& RealTimeIteration::feedback(const Eigen::VectorXd& x0) {
   nlp_.set_initial_state(x0);  // rejects NaN before any solve
   if (!prepared_) throw std::logic_error(nlp_.name() + ": RTI feedback() without prepare()");
-  const Clock::time_point start = Clock::now();
+  const codegen::Stopwatch stopwatch;
   sample_.status = SolveStatus::Solved;
   sample_.message.clear();
   sample_.qp_iterations = 0;
@@ -96,7 +90,7 @@ const Eigen::VectorXd& RealTimeIteration::feedback(const Eigen::VectorXd& x0) {
       apply_step();
     }
   }
-  sample_.feedback_us = microseconds_since(start);
+  sample_.feedback_us = stopwatch.elapsed_us();
   return u0_;
 }
 

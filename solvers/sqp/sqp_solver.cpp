@@ -1,11 +1,12 @@
 #include "solvers/sqp/sqp_solver.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "codegen/stopwatch.hpp"
 
 namespace stride::solvers {
 
@@ -31,7 +32,7 @@ SqpSolver::SqpSolver(ocp::MultipleShooting& nlp, SqpOptions options)
     : nlp_(nlp), options_((check_options(options), options)), step_(nlp, options.step) {}
 
 NlpResult SqpSolver::solve(const NlpWarmStart* warm) {
-  const auto start = std::chrono::steady_clock::now();
+  const codegen::Stopwatch stopwatch;
   const int n = nlp_.n_variables(), m = nlp_.n_constraints();
   NlpResult r;
   r.solver_status = "sqp";
@@ -48,7 +49,8 @@ NlpResult SqpSolver::solve(const NlpWarmStart* warm) {
     } catch (const std::exception&) {
       r.objective = std::numeric_limits<double>::quiet_NaN();
     }
-    r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    r.time_ms = stopwatch.elapsed_ms();
+    r.compile_ms = stopwatch.compile_ms();
     return r;
   };
   if (warm) {

@@ -1,10 +1,14 @@
 #include "apps/run_command.hpp"
 
-#include <chrono>
-#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <stdexcept>
+#include <vector>
 
+#include "apps/progress.hpp"
+#include "platform/output_folder.hpp"
+#include "platform/process.hpp"
 #include "walking/closed_loop.hpp"
 #include "walking/push_envelope.hpp"
 #include "walking/scenario.hpp"
@@ -17,21 +21,60 @@ namespace stride::apps {
 
 namespace {
 
-// /usr/bin/python3 sees Debian's matplotlib (the python3 on PATH may not); STRIDE_PYTHON overrides.
-// Returns false, with a message on stderr, if the script failed.
-bool plot(const std::string& script, const std::string& dir) {
+namespace fs = std::filesystem;
+
+// Runs tools/SCRIPT DIR with /usr/bin/python3 (it sees Debian's matplotlib; the python3 on PATH
+// may not; STRIDE_PYTHON overrides), no shell in between. Removes the plots first, so that only
+// files the script wrote now are announced. False, with a message on stderr, if the script
+// failed or did not write one of them.
+bool plot(const std::string& script, const fs::path& dir, const std::vector<std::string>& plots) {
+  std::error_code ec;
+  for (const std::string& file : plots) fs::remove(dir / file, ec);
   const char* python = std::getenv("STRIDE_PYTHON");
-  const std::string command = std::string(python ? python : "/usr/bin/python3") + " '" +
-                              STRIDE_SOURCE_DIR "/tools/" + script + "' '" + dir + "'";
-  if (std::system(command.c_str()) == 0) return true;
-  std::cerr << "stride run: plotting failed (tools/" << script
-            << "; needs python3-matplotlib at /usr/bin/python3 or STRIDE_PYTHON)\n";
-  return false;
+  const std::vector<std::string> command = {python && *python ? python : "/usr/bin/python3",
+                                            std::string(STRIDE_SOURCE_DIR "/tools/") + script, dir.string()};
+  const char* hint = "; needs python3-matplotlib at /usr/bin/python3, or STRIDE_PYTHON";
+  platform::ProcessResult result;
+  try {
+    result = platform::run_process(command);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "stride run: plotting failed: " << e.what() << hint << '\n';
+    return false;
+  }
+  std::cerr << result.output;  // the script's own messages, if any
+  if (!result.succeeded()) {
+    std::cerr << "stride run: plotting failed: " << platform::command_line(command) << " "
+              << (result.signal ? "was killed by signal " + std::to_string(result.signal)
+                                : "exited with status " + std::to_string(result.exit_status))
+              << hint << '\n';
+    return false;
+  }
+  std::string written;
+  for (const std::string& file : plots) {
+    if (!fs::is_regular_file(dir / file, ec)) {
+      std::cerr << "stride run: plotting failed: tools/" << script << " did not write " << (dir / file).string() << '\n';
+      return false;
+    }
+    written += (written.empty() ? "" : ", ") + (dir / file).string();
+  }
+  std::cout << "  wrote " << written << '\n';
+  return true;
+}
+
+// The output folder, created and checked before the run (not after it).
+fs::path output_folder(const RunCommand& command, const std::string& scenario_name) {
+  const fs::path dir = command.out.empty() ? fs::path("results") / scenario_name : fs::path(command.out);
+  platform::prepare_output_folder(dir);
+  return dir;
 }
 
 int run_3d(const RunCommand& command) {
   walking3d::Scenario3d scenario;
   try {
+    if (command.push_envelope)
+      throw walking3d::ScenarioError(command.scenario +
+                                     ": --push-envelope is for the chapter-2 walking scenarios; a 3D scenario "
+                                     "(a `model:` key) has no pushes");
     scenario = walking3d::load_scenario3d(command.scenario);
     if (!command.solver.empty()) {
       const auto solver = solvers::parse_mpc_solver(command.solver);
@@ -55,29 +98,28 @@ int run_3d(const RunCommand& command) {
     std::cerr << "stride run: " << e.what() << '\n';
     return 2;
   }
-  const std::string dir = command.out.empty() ? "results/" + scenario.name : command.out;
-  const auto start = std::chrono::steady_clock::now();
-  bool progress_shown = false;
-  walking3d::RunOptions options;
+  const fs::path dir = output_folder(command, scenario.name);
+  walking3d::TrajectoryWriter trajectory(dir / "trajectory.csv");
   const double duration = scenario.total_samples() * scenario.sample_time;
-  auto last_shown = start;
-  options.progress = [&](double t) {  // at most twice a second, once the run took a second
-    const auto now = std::chrono::steady_clock::now();
-    if (now - start < std::chrono::seconds(1) || now - last_shown < std::chrono::milliseconds(500)) return;
-    last_shown = now;
-    std::cerr << "\rstride run: " << scenario.name << " t = " << t << " / " << duration << " s" << std::flush;
-    progress_shown = true;
-  };
-  const walking3d::RunResult3d result = walking3d::simulate_3d(scenario, options);
-  if (progress_shown) std::cerr << '\n';
-  walking3d::write_outputs(dir, scenario, result);
+  walking3d::RunResult3d result;
+  {
+    Progress progress("stride run: " + scenario.name + " t =", duration, " s");
+    walking3d::RunOptions options;
+    options.on_row = [&](const walking3d::TrajectoryRow& row) {
+      trajectory.write(row);
+      progress.update(row.t);
+    };
+    result = walking3d::simulate_3d(scenario, options);
+  }
+  trajectory.close();
+  walking3d::write_summary(dir, scenario, result);
   const walking3d::RunStatistics st = walking3d::statistics(result);
   std::cout << "stride run: " << scenario.name << " (" << solvers::to_string(scenario.solver.solver) << ", "
             << scenario.solver.integrator << "): " << result.samples << " samples, " << result.end_status
             << ", CoM rise " << st.com_rise * 1e3 << " mm, max vertical GRF " << st.max_grf_z
             << " N, min contact force " << st.min_contact_force << " N, failed samples " << result.failed_samples
             << ", solve median " << st.solve_us_median << " us (p95 " << st.solve_us_p95 << ")\n";
-  std::cout << "  wrote " << dir << "/trajectory.csv, " << dir << "/summary.json\n";
+  std::cout << "  wrote " << (dir / "trajectory.csv").string() << ", " << (dir / "summary.json").string() << '\n';
   if (result.failed_samples > 0)
     std::cerr << "stride run: " << scenario.name << ": warning: " << result.failed_samples << " of " << result.samples
               << " samples failed (the previous plan, shifted, was applied); first at t = " << result.first_failure_time
@@ -88,22 +130,11 @@ int run_3d(const RunCommand& command) {
               << " s: " << result.message << '\n';
     status = 1;
   }
-  if (command.plots) {
-    if (!plot("plot_stairs.py", dir)) return 1;
-    std::cout << "  wrote " << dir << "/com_height.png, " << dir << "/grf.png\n";
-  }
+  if (command.plots && !plot("plot_stairs.py", dir, {"com_height.png", "grf.png"})) return 1;
   return status;
 }
 
-}  // namespace
-
-int run_walk(const RunCommand& command) {
-  try {
-    if (walking3d::is_3d_scenario(command.scenario)) return run_3d(command);
-  } catch (const walking::ScenarioError& e) {
-    std::cerr << "stride run: " << e.what() << '\n';
-    return 2;
-  }
+int run_2d(const RunCommand& command) {
   if (!command.solver.empty() || !command.integrator.empty() || command.sqp_iterations >= 0) {
     std::cerr << "stride run: " << command.scenario
               << ": --solver, --sqp-iterations and --integrator are for 3D scenarios (a `model:` key); this "
@@ -118,7 +149,7 @@ int run_walk(const RunCommand& command) {
     return 2;
   }
   for (const std::string& w : scenario.warnings) std::cerr << "stride run: warning: " << w << '\n';
-  const std::string dir = command.out.empty() ? "results/" + scenario.name : command.out;
+  const fs::path dir = output_folder(command, scenario.name);
 
   walking::PushEnvelope envelope;
   if (command.push_envelope) {
@@ -134,23 +165,21 @@ int run_walk(const RunCommand& command) {
     scenario.pushes[0].dvx = envelope.survived * envelope.direction.x();
     scenario.pushes[0].dvy = envelope.survived * envelope.direction.y();
   }
+  walking::TrajectoryWriter trajectory(dir / "trajectory.csv");
   walking::WalkResult result;
-  // A progress line once the run has taken more than a second.
-  const auto start = std::chrono::steady_clock::now();
-  bool progress_shown = false;
   try {
-    result = walking::simulate_walk(scenario, [&](double t) {
-      if (std::chrono::steady_clock::now() - start < std::chrono::seconds(1)) return;
-      std::cerr << "\rstride run: " << scenario.name << " t = " << t << " / " << scenario.duration
-                << " s" << std::flush;
-      progress_shown = true;
+    Progress progress("stride run: " + scenario.name + " t =", scenario.duration, " s");
+    const double sample_time = scenario.horizon.sample_time;
+    result = walking::simulate_walk(scenario, [&](const walking::WalkSample& s) {
+      trajectory.write(s);
+      progress.update(s.t + sample_time);
     });
-    if (progress_shown) std::cerr << '\n';
   } catch (const walking::ScenarioError& e) {
-    std::cerr << "\nstride run: " << command.scenario << ": " << e.what() << '\n';
+    std::cerr << "stride run: " << command.scenario << ": " << e.what() << '\n';
     return 2;
   }
-  walking::write_walk_outputs(dir, scenario, result, command.push_envelope ? &envelope : nullptr);
+  trajectory.close();
+  walking::write_walk_summary(dir, scenario, result, command.push_envelope ? &envelope : nullptr);
   const walking::WalkMetrics& m = result.metrics;
   std::cout << "stride run: " << scenario.name << ": " << result.samples.size() << " samples, "
             << m.steps << " steps, min CoP margin " << m.min_cop_margin * 1e3
@@ -161,18 +190,27 @@ int run_walk(const RunCommand& command) {
       std::cout << "  reference from " << s.start << " s (" << s.reference.x() << ", "
                 << s.reference.y() << ") m/s: two-step mean velocity (" << s.mean_velocity.x()
                 << ", " << s.mean_velocity.y() << "), error " << s.error << " m/s\n";
-  std::cout << "  wrote " << dir << "/trajectory.csv, " << dir << "/summary.json\n";
+  std::cout << "  wrote " << (dir / "trajectory.csv").string() << ", " << (dir / "summary.json").string() << '\n';
   int status = 0;
   if (m.fell) {
     std::cerr << "stride run: " << scenario.name << ": the robot fell at t = " << m.fall_time
               << " s (the CoM left its support by more than its height; the run stopped there)\n";
     status = 1;
   }
-  if (command.plots) {
-    if (!plot("plot_walk.py", dir)) return 1;
-    std::cout << "  wrote " << dir << "/top_view.png, " << dir << "/velocity.png\n";
-  }
+  if (command.plots && !plot("plot_walk.py", dir, {"top_view.png", "velocity.png"})) return 1;
   return status;
+}
+
+}  // namespace
+
+int run_walk(const RunCommand& command) {
+  try {
+    if (walking3d::is_3d_scenario(command.scenario)) return run_3d(command);
+  } catch (const walking::ScenarioError& e) {
+    std::cerr << "stride run: " << e.what() << '\n';
+    return 2;
+  }
+  return run_2d(command);
 }
 
 }  // namespace stride::apps

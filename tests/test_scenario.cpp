@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "walking/limits.hpp"
 #include "walking/scenario.hpp"
 #include "walking3d/scenario.hpp"
 
@@ -99,7 +100,19 @@ TEST(ScenarioDefaults, AnEmptyFileIsTheDefaultScenarioNamedAfterTheFile) {
   ASSERT_EQ(s.references.size(), 1u);
   EXPECT_EQ(s.references[0].vx, 0.0);
   EXPECT_TRUE(s.pushes.empty());
-  EXPECT_TRUE(s.warnings.empty());
+  // Said, not silent: the file is empty.
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_EQ(s.warnings[0], file.string() + ": the file is empty: running the default scenario");
+}
+
+TEST(ScenarioErrors, SizesBeyondTheLimitsAreRefusedNamingTheKey) {
+  expect_error("duration: 1e9\n", "1:11: duration: ", "more than stride's limit of 1e+06 per run");
+  expect_error("horizon: {sample_time: 1e-9}\nduration: 20\n", "2:11: duration: ", "2e+10 samples");
+  expect_error("horizon: {samples: 100000}\n", "1:20: horizon.samples: ", "100000 is more than stride's limit of 500");
+  expect_error("horizon: {samples: 2000}\n", "1:20: horizon.samples: ", "2000 is more than stride's limit of 500");
+  // The limits themselves are allowed.
+  const Scenario at_limit = load_scenario(write_file("limit.yaml", "duration: 100000\nhorizon: {samples: 500}\n"));
+  EXPECT_EQ(at_limit.horizon.samples, kMaxHorizonSamples);
 }
 
 TEST(ScenarioDefaults, MissingKeysKeepTheirDefaults) {

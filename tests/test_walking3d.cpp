@@ -130,6 +130,10 @@ TEST(Scenario3dFiles, ErrorsNameFileLineAndKey) {
       {"model: point_mass_3d\ninitial: {com: [0, 0.1, -0.2]}\n", "initial.com: the CoM must stand above footstep 0"},
       {"model: point_mass_3d\nweights: {slip: -1}\n", "weights.slip: must not be negative"},
       {"model: [point_mass_3d\n", "YAML syntax error"},
+      // Sizes refused before allocation (walking/limits.hpp).
+      {"model: point_mass_3d\nhorizon: 100000\n", "2:10: horizon: 100000 stages is more than stride's limit of 500"},
+      {"model: point_mass_3d\ngait: {steps: 100000000}\n", "gait.steps: 100000000 footsteps of 7 samples × 10 plant_substeps make 7e+09 trajectory rows, more than stride's limit of 1e+06"},
+      {"model: point_mass_3d\nsolver: {erk_substeps: 1000000}\n", "solver.erk_substeps: must be between 1 and 100"},
   };
   for (const auto& c : cases) {
     const std::string message = load_error(write_file("bad.yaml", c.text));

@@ -63,7 +63,7 @@ std::vector<Eigen::Vector2d> two_step_mean_velocity(const WalkResult& result, do
   return mean;
 }
 
-WalkResult simulate_walk(const Scenario& scenario, const std::function<void(double t)>& progress) {
+WalkResult simulate_walk(const Scenario& scenario, const std::function<void(const WalkSample&)>& on_sample) {
   validate(scenario);
   const double T = scenario.horizon.sample_time;
   if (std::abs(scenario.gait.double_support - T) > 1e-9)
@@ -102,7 +102,6 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
   WalkResult result;
   result.samples.reserve(static_cast<std::size_t>(samples));
   result.footprints = {in.left, in.right};
-  double next_progress = 1.0;
   for (int i = 0; i < samples; ++i) {
     const double t = i * T;
     const ReferenceSegment& ref = scenario.reference_at(t);
@@ -198,6 +197,7 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
       (air == Support::Left ? s.left : s.right) = swing.at(t);
     }
     result.samples.push_back(s);
+    if (on_sample) on_sample(s);
 
     // The plant over [t, t + T]: exact under constant jerk, pushes at their instants.
     double now = t;
@@ -237,10 +237,6 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(doub
       landed.yaw = swing.landing_yaw();
       result.footprints.push_back(landed);
       ++result.metrics.steps;
-    }
-    if (progress && t + T >= next_progress) {
-      progress(t + T);
-      next_progress += 1.0;
     }
   }
 

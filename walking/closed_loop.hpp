@@ -69,9 +69,10 @@ struct WalkResult {
   WalkMetrics metrics;
 };
 
-/// Runs the scenario; `progress(t)` (if set) is called about once per simulated second.
+/// Runs the scenario; `on_sample` (if set) sees each sample as it is recorded (to stream it to a
+/// file, to show progress).
 WalkResult simulate_walk(const Scenario& scenario,
-                         const std::function<void(double t)>& progress = {});
+                         const std::function<void(const WalkSample&)>& on_sample = {});
 
 /// The sample's velocity reference in the world frame (turned by the trunk yaw).
 Eigen::Vector2d world_reference(const WalkSample& sample);

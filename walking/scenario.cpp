@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string_view>
 
+#include "walking/limits.hpp"
 #include "walking/yaml_reader.hpp"
 
 namespace stride::walking {
@@ -115,6 +116,19 @@ void check_values(const Scenario& s, const KeyLocations& at) {
   check_positive(at, "horizon.sample_time", s.horizon.sample_time);
   if (s.horizon.samples < 1) {
     fail(at, "horizon.samples", "must be at least 1, not " + std::to_string(s.horizon.samples));
+  }
+  // Sizes before anything is allocated (limits.hpp).
+  if (s.horizon.samples > kMaxHorizonSamples) {
+    fail(at, "horizon.samples",
+         std::to_string(s.horizon.samples) + " is more than stride's limit of " +
+             std::to_string(kMaxHorizonSamples) +
+             " (the condensed QP's dense matrices grow with its square; walking/limits.hpp)");
+  }
+  if (const double samples = s.duration / s.horizon.sample_time; samples > kMaxRunSamples) {
+    fail(at, "duration",
+         str(s.duration) + " s is " + str(samples) + " samples of horizon.sample_time = " +
+             str(s.horizon.sample_time) + " s, more than stride's limit of " + str(kMaxRunSamples) +
+             " per run");
   }
   check_whole_samples(at, "gait.single_support", s.gait.single_support, s.horizon.sample_time);
   check_whole_samples(at, "gait.double_support", s.gait.double_support, s.horizon.sample_time);
@@ -398,6 +412,9 @@ Scenario load_scenario(const std::filesystem::path& file) {
 
   check_values(scenario, at);
   append_warnings(scenario, at);
+  if (root.IsNull())
+    scenario.warnings.insert(scenario.warnings.begin(),
+                             file.string() + ": the file is empty: running the default scenario");
   return scenario;
 }
 

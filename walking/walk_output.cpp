@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "platform/build_record.hpp"
+
 namespace stride::walking {
 
 namespace {
@@ -17,36 +19,45 @@ std::ofstream open(const std::filesystem::path& path) {
   return out;
 }
 
-void write_trajectory(const std::filesystem::path& path, const WalkResult& result) {
-  std::ofstream out = open(path);
-  out << "t,support,com_x,com_y,com_z,com_vx,com_vy,com_ax,com_ay,cop_x,cop_y,"
-         "foot_l_x,foot_l_y,foot_l_z,foot_l_yaw,foot_r_x,foot_r_y,foot_r_z,foot_r_yaw,"
-         "ref_vx,ref_vy,ref_wz,trunk_yaw,landing_x,landing_y,qp_iterations,qp_variables,qp_"
-         "constraints,"
-         "qp_us,solve_us,infeasible\n";
-  for (const WalkSample& s : result.samples) {
-    out << s.t << ',' << to_string(s.support) << ',' << s.com(0) << ',' << s.com(3) << ','
-        << s.com_height << ',' << s.com(1) << ',' << s.com(4) << ',' << s.com(2) << ',' << s.com(5)
-        << ',' << s.cop(0) << ',' << s.cop(1);
-    for (const FootState* f : {&s.left, &s.right})
-      out << ',' << f->position(0) << ',' << f->position(1) << ',' << f->position(2) << ','
-          << f->yaw;
-    const Eigen::Vector2d reference = world_reference(s);  // plotted against world velocities
-    out << ',' << reference(0) << ',' << reference(1) << ',' << s.reference(2) << ',' << s.trunk_yaw
-        << ',' << s.planned_landing(0) << ',' << s.planned_landing(1) << ',' << s.qp_iterations
-        << ',' << s.qp_variables << ',' << s.qp_constraints << ',' << s.qp_us << ',' << s.solve_us
-        << ',' << (s.infeasible ? 1 : 0) << '\n';
-  }
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-}
-
 // JSON has no NaN: a metric that does not exist (a segment shorter than two steps) is null.
 nlohmann::json number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-void write_summary(const std::filesystem::path& path, const Scenario& scenario,
-                   const WalkResult& result, const nlohmann::json* extra) {
+}  // namespace
+
+TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& file) : file_(file), out_(open(file)) {
+  out_ << "t,support,com_x,com_y,com_z,com_vx,com_vy,com_ax,com_ay,cop_x,cop_y,"
+          "foot_l_x,foot_l_y,foot_l_z,foot_l_yaw,foot_r_x,foot_r_y,foot_r_z,foot_r_yaw,"
+          "ref_vx,ref_vy,ref_wz,trunk_yaw,landing_x,landing_y,qp_iterations,qp_variables,qp_"
+          "constraints,"
+          "qp_us,solve_us,infeasible"
+       << std::endl;
+}
+
+void TrajectoryWriter::write(const WalkSample& s) {
+  std::ofstream& out = out_;
+  out << s.t << ',' << to_string(s.support) << ',' << s.com(0) << ',' << s.com(3) << ','
+      << s.com_height << ',' << s.com(1) << ',' << s.com(4) << ',' << s.com(2) << ',' << s.com(5)
+      << ',' << s.cop(0) << ',' << s.cop(1);
+  for (const FootState* f : {&s.left, &s.right})
+    out << ',' << f->position(0) << ',' << f->position(1) << ',' << f->position(2) << ','
+        << f->yaw;
+  const Eigen::Vector2d reference = world_reference(s);  // plotted against world velocities
+  out << ',' << reference(0) << ',' << reference(1) << ',' << s.reference(2) << ',' << s.trunk_yaw
+      << ',' << s.planned_landing(0) << ',' << s.planned_landing(1) << ',' << s.qp_iterations
+      << ',' << s.qp_variables << ',' << s.qp_constraints << ',' << s.qp_us << ',' << s.solve_us
+      << ',' << (s.infeasible ? 1 : 0) << std::endl;
+}
+
+void TrajectoryWriter::close() {
+  out_.close();
+  if (!out_) throw std::runtime_error("cannot write " + file_.string());
+}
+
+void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenario,
+                        const WalkResult& result, const PushEnvelope* envelope) {
+  const std::filesystem::path path = dir / "summary.json";
   const WalkMetrics& m = result.metrics;
   const Robot& r = scenario.robot;
   nlohmann::json polygon = nlohmann::json::array();
@@ -92,28 +103,16 @@ void write_summary(const std::filesystem::path& path, const Scenario& scenario,
       {"fall_time", number(m.fall_time)},
       {"footprints", footprints},
       {"warnings", scenario.warnings}};
-  if (extra) summary.update(*extra);
+  if (envelope)
+    summary["push_envelope"] = {{"survived_mps", envelope->survived},
+                                {"failed_mps", envelope->failed},
+                                {"direction", {envelope->direction.x(), envelope->direction.y()}},
+                                {"runs", envelope->runs},
+                                {"plotted_push_mps", envelope->survived}};
+  platform::record_build(summary);
   std::ofstream out = open(path);
   out << summary.dump(2) << '\n';
   if (!out) throw std::runtime_error("cannot write " + path.string());
-}
-
-}  // namespace
-
-void write_walk_outputs(const std::filesystem::path& dir, const Scenario& scenario,
-                        const WalkResult& result, const PushEnvelope* envelope) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
-  write_trajectory(dir / "trajectory.csv", result);
-  nlohmann::json extra;
-  if (envelope)
-    extra["push_envelope"] = {{"survived_mps", envelope->survived},
-                              {"failed_mps", envelope->failed},
-                              {"direction", {envelope->direction.x(), envelope->direction.y()}},
-                              {"runs", envelope->runs},
-                              {"plotted_push_mps", envelope->survived}};
-  write_summary(dir / "summary.json", scenario, result, envelope ? &extra : nullptr);
 }
 
 }  // namespace stride::walking

@@ -151,7 +151,6 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
   };
   for (int j = 0; j < samples; ++j) {
     const double t0 = j * T;
-    if (options.progress) options.progress(t0);
     if (j > 0) set_horizon(j);
     const VectorXd& u = controller.sample(x);
     const solvers::MpcSample& sample = controller.last_sample();
@@ -199,6 +198,7 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
       row.solve_us = sample.solve_us;
       row.iterations = sample.iterations;
       result.rows.push_back(row);
+      if (options.on_row) options.on_row(row);
       try {
         plant->integrate(j, dt, x.data(), u.data(), p.data(), next.data());
       } catch (const std::exception& e) {

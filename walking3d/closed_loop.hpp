@@ -55,7 +55,7 @@ struct RunResult3d {
 
 struct RunOptions {
   codegen::Backend backend = codegen::Backend::Jit;  // how the model's functions are evaluated
-  std::function<void(double t)> progress;            // called once per sample
+  std::function<void(const TrajectoryRow&)> on_row;  // sees each row as it is recorded
 };
 
 /// Runs the scenario (validated first: ScenarioError). Solver and plant failures do not throw:

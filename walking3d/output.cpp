@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "platform/build_record.hpp"
 #include "walking/percentile.hpp"
 
 namespace stride::walking3d {
@@ -45,26 +46,32 @@ RunStatistics statistics(const RunResult3d& r) {
   return s;
 }
 
-void write_outputs(const std::filesystem::path& dir, const Scenario3d& s, const RunResult3d& r) {
-  std::filesystem::create_directories(dir);
-  {
-    std::ofstream out = open(dir / "trajectory.csv");
-    out << "t,support,com_x,com_y,com_z,com_vx,com_vy,com_vz,com_ax,com_ay,com_az,grf_x,grf_y,grf_z,cop_x,cop_y,"
-           "foot_x,foot_y,foot_z,leg_length,min_contact_force,f0_z,f1_z,f2_z,f3_z,solve_us,sqp_iterations\n";
-    for (const TrajectoryRow& row : r.rows) {
-      out << row.t << ',' << row.support;
-      for (const Eigen::Vector3d* v : {&row.com, &row.velocity, &row.acceleration, &row.grf})
-        out << ',' << v->x() << ',' << v->y() << ',' << v->z();
-      out << ',' << row.cop.x() << ',' << row.cop.y() << ',' << row.foot.x() << ',' << row.foot.y() << ','
-          << row.foot.z() << ',' << row.leg_length << ',' << row.min_contact_force;
-      for (const double f : row.corner_normal_forces) out << ',' << f;
-      out << ',' << row.solve_us << ',' << row.iterations << '\n';
-    }
-  }
+TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& file) : file_(file), out_(open(file)) {
+  out_ << "t,support,com_x,com_y,com_z,com_vx,com_vy,com_vz,com_ax,com_ay,com_az,grf_x,grf_y,grf_z,cop_x,cop_y,"
+          "foot_x,foot_y,foot_z,leg_length,min_contact_force,f0_z,f1_z,f2_z,f3_z,solve_us,sqp_iterations"
+       << std::endl;
+}
+
+void TrajectoryWriter::write(const TrajectoryRow& row) {
+  out_ << row.t << ',' << row.support;
+  for (const Eigen::Vector3d* v : {&row.com, &row.velocity, &row.acceleration, &row.grf})
+    out_ << ',' << v->x() << ',' << v->y() << ',' << v->z();
+  out_ << ',' << row.cop.x() << ',' << row.cop.y() << ',' << row.foot.x() << ',' << row.foot.y() << ','
+       << row.foot.z() << ',' << row.leg_length << ',' << row.min_contact_force;
+  for (const double f : row.corner_normal_forces) out_ << ',' << f;
+  out_ << ',' << row.solve_us << ',' << row.iterations << std::endl;
+}
+
+void TrajectoryWriter::close() {
+  out_.close();
+  if (!out_) throw std::runtime_error("cannot write " + file_.string());
+}
+
+void write_summary(const std::filesystem::path& dir, const Scenario3d& s, const RunResult3d& r) {
   const RunStatistics st = statistics(r);
   nlohmann::json heights = nlohmann::json::array();
   for (int i = 0; i < s.gait.steps; ++i) heights.push_back(s.footstep(i).z());
-  const nlohmann::json summary = {
+  nlohmann::json summary = {
       {"scenario", s.name},
       {"source", s.source.string()},
       {"model", std::string(model_name(s.model))},
@@ -93,8 +100,10 @@ void write_outputs(const std::filesystem::path& dir, const Scenario3d& s, const 
       {"min_contact_force_N", st.min_contact_force},
       {"com_rise_m", st.com_rise},
       {"solve_us", {{"median", st.solve_us_median}, {"p95", st.solve_us_p95}, {"max", st.solve_us_max}}}};
+  platform::record_build(summary);
   std::ofstream out = open(dir / "summary.json");
   out << summary.dump(2) << '\n';
+  if (!out) throw std::runtime_error("cannot write " + (dir / "summary.json").string());
 }
 
 }  // namespace stride::walking3d

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "walking/limits.hpp"
 #include "walking/yaml_reader.hpp"
 
 namespace stride::walking3d {
@@ -35,6 +36,9 @@ int Scenario3d::support_of_sample(int j) const {
 }
 
 namespace {
+
+// RK4 steps per stage are traced into one graph: beyond this, the JIT would compile for hours.
+constexpr int kMaxErkSubsteps = 100;
 
 using yaml::check_non_negative;
 using yaml::check_positive;
@@ -79,12 +83,23 @@ void check_values(const Scenario3d& s, const KeyLocations& at) {
     fail(at, "gait.single_support", "the contact schedule has no sampled support: the single support (" +
                                         str(g.single_support) + " s) is shorter than one sample (" +
                                         str(s.sample_time) + " s)");
+  if (s.plant_substeps < 1)
+    fail(at, "plant_substeps", "must be at least 1, not " + std::to_string(s.plant_substeps));
+  // Sizes before anything is allocated (walking/limits.hpp).
+  if (const double rows = g.steps * (g.single_support / s.sample_time) * s.plant_substeps;
+      rows > walking::kMaxRunSamples)
+    fail(at, "gait.steps", std::to_string(g.steps) + " footsteps of " + str(g.single_support / s.sample_time) +
+                               " samples × " + std::to_string(s.plant_substeps) + " plant_substeps make " + str(rows) +
+                               " trajectory rows, more than stride's limit of " + str(walking::kMaxRunSamples));
   if (std::abs(s.samples_per_step() * s.sample_time - g.single_support) > 1e-9)
     fail(at, "gait.single_support", "must be a whole number of samples of " + str(s.sample_time) + " s, not " +
                                         str(g.single_support));
   yaml::check_finite(at, "gait.step_length", g.step_length);
   check_non_negative(at, "gait.step_width", g.step_width);
   if (s.horizon < 1) fail(at, "horizon", "must be at least 1, not " + std::to_string(s.horizon));
+  if (s.horizon > walking::kMaxHorizonSamples)
+    fail(at, "horizon", std::to_string(s.horizon) + " stages is more than stride's limit of " +
+                            std::to_string(walking::kMaxHorizonSamples) + " (walking/limits.hpp)");
   check_non_negative(at, "weights.leg_length", s.weights.leg_length);
   check_non_negative(at, "weights.force_rate", s.weights.force_rate);
   check_non_negative(at, "weights.terminal", s.weights.terminal);
@@ -98,10 +113,9 @@ void check_values(const Scenario3d& s, const KeyLocations& at) {
     fail(at, "solver.iterations", "rti needs at least 1 iteration per sample");
   if (s.solver.integrator != "erk" && s.solver.integrator != "cvodes")
     fail(at, "solver.integrator", "expected erk or cvodes, got '" + s.solver.integrator + "'");
-  if (s.solver.erk_substeps < 1)
-    fail(at, "solver.erk_substeps", "must be at least 1, not " + std::to_string(s.solver.erk_substeps));
-  if (s.plant_substeps < 1)
-    fail(at, "plant_substeps", "must be at least 1, not " + std::to_string(s.plant_substeps));
+  if (s.solver.erk_substeps < 1 || s.solver.erk_substeps > kMaxErkSubsteps)
+    fail(at, "solver.erk_substeps", "must be between 1 and " + std::to_string(kMaxErkSubsteps) + " (each is traced into "
+                                    "the stage's expression graph), not " + std::to_string(s.solver.erk_substeps));
   for (std::size_t i = 0; i < s.step_heights.size(); ++i)
     yaml::check_finite(at, "step_heights[" + std::to_string(i) + "]", s.step_heights[i]);
   for (int i = 0; i < 3; ++i) {

@@ -32,13 +32,16 @@ int run_qp_solve(const std::vector<std::string>& files, bool warm_sequence, cons
   *out << "name,status,objective,iterations,primal_residual,dual_residual,complementarity,solve_us\n";
   std::unique_ptr<DenseQpSolver> solver;
   std::optional<WorkingSet> previous;  // the last solved working set, for --warm-sequence
+  int unreadable = 0;
   for (const std::string& path : files) {
     NamedQp qp;
     try {
       qp = read_qp_file(path);
-    } catch (const QpFileError& e) {
+    } catch (const QpFileError& e) {  // a row of its own; the other files are still solved
       std::cerr << "stride: " << e.what() << '\n';
-      return 1;
+      *out << std::filesystem::path(path).stem().string() << ",unreadable,,,,,,\n";
+      ++unreadable;
+      continue;
     }
     const int n = qp.problem.n(), m = static_cast<int>(qp.problem.A.rows());
     if (!solver || solver->n() != n || solver->m() != m) {
@@ -67,6 +70,10 @@ int run_qp_solve(const std::vector<std::string>& files, bool warm_sequence, cons
     *out << line;
   }
   if (!out_dir.empty()) std::cout << "wrote " << out_dir << "/qp_results.csv (" << files.size() << " QPs)\n";
+  if (unreadable > 0) {
+    std::cerr << "stride: " << unreadable << " of " << files.size() << " QP files could not be read\n";
+    return 1;
+  }
   return 0;
 }
 

@@ -14,7 +14,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/progress.hpp"
+#include "codegen/stopwatch.hpp"
 #include "models/standard_problems.hpp"
+#include "platform/build_record.hpp"
+#include "platform/output_folder.hpp"
 #include "solvers/ipopt/ipopt_options_file.hpp"
 #include "solvers/ipopt/ipopt_solver.hpp"
 #include "solvers/mpc_controller.hpp"
@@ -110,6 +114,9 @@ class Runner {
     if (c.verbose) ipopt.set("print_level", 5);
     if (!c.ipopt_file.empty()) solvers::read_ipopt_options(c.ipopt_file, ipopt);
     for (const std::string& option : c.ipopt_options) set_ipopt_option(ipopt, option);
+    if (c.solver == "ipopt")
+      if (const std::string why = solvers::IpoptSolver::check_options(ipopt); !why.empty())
+        throw std::invalid_argument(why);
     solvers::SqpOptions sqp;
     sqp.step.hessian = hessian;
     sqp.verbose = c.verbose;
@@ -177,7 +184,7 @@ class Runner {
     const double tolerance = 1e-8;
     solvers::NlpResult r;
     r.solver_status = "rti";
-    const auto start = std::chrono::steady_clock::now();
+    const codegen::Stopwatch stopwatch;
     for (int it = 0;; ++it) {
       rti.prepare();
       preparation_us.push_back(rti.last_sample().preparation_us);
@@ -205,7 +212,8 @@ class Runner {
       }
     }
     preparation_us.pop_back();  // the last preparation only measured the KKT conditions
-    r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    r.time_ms = stopwatch.elapsed_ms();
+    r.compile_ms = stopwatch.compile_ms();
     r.w = rti.trajectory();
     r.lambda = rti.multipliers();
     r.z_lower = rti.bound_multipliers().cwiseMax(0.0);
@@ -232,7 +240,8 @@ json result_json(const solvers::NlpResult& r) {
           {"kkt_inf", r.kkt_inf},
           {"primal_infeasibility", r.primal_infeasibility},
           {"dual_infeasibility", r.dual_infeasibility},
-          {"time_ms", r.time_ms}};
+          {"time_ms", r.time_ms},
+          {"compile_ms", r.compile_ms}};
 }
 
 }  // namespace
@@ -250,6 +259,12 @@ int run_solve(const SolveCommand& c) {
   check_choice("--backend", c.backend, {"jit", "interpreter"});
   if (c.closed_loop < 0) throw std::invalid_argument("--closed-loop must be >= 0");
   if (c.rti_iterations < 1) throw std::invalid_argument("--rti-iterations must be >= 1");
+  // Options that do not apply are refused, not ignored.
+  if (c.rti_iterations_given && !(c.solver == "rti" && c.closed_loop > 0))
+    throw std::invalid_argument("--rti-iterations: applies to --solver rti with --closed-loop N only");
+  if (c.hessian_given && c.solver == "ipopt")
+    throw std::invalid_argument("--hessian: applies to sqp and rti; ipopt uses the exact Hessian (erk) or "
+                                "limited memory (cvodes)");
   if ((!c.ipopt_options.empty() || !c.ipopt_file.empty()) && c.solver != "ipopt")
     throw std::invalid_argument("--ipopt and --ipopt-file options need --solver ipopt");
   if (!c.dump_qps.empty() && c.solver == "ipopt")
@@ -258,15 +273,17 @@ int run_solve(const SolveCommand& c) {
   models::StandardProblemOptions po;
   po.integrator = c.integrator;
   po.backend = c.backend == "jit" ? codegen::Backend::Jit : codegen::Backend::Interpreter;
+  const fs::path out = c.out.empty() ? fs::path("results") / ("solve_" + c.problem) : fs::path(c.out);
+  platform::prepare_output_folder(out);
+  const codegen::Stopwatch setup;  // the problem's functions: traced, JIT-compiled or loaded
   models::StandardProblem p = models::make_standard_problem(c.problem, po);
   ocp::MultipleShooting& nlp = *p.nlp;
   Runner runner(c, nlp);
-
-  const fs::path out = c.out.empty() ? fs::path("results") / ("solve_" + c.problem) : fs::path(c.out);
-  fs::create_directories(out);
   json summary = {{"problem", p.name}, {"description", p.description}, {"solver", c.solver},
                   {"integrator", c.integrator}, {"hessian", c.hessian},
-                  {"n_variables", nlp.n_variables()}, {"n_constraints", nlp.n_constraints()}};
+                  {"n_variables", nlp.n_variables()}, {"n_constraints", nlp.n_constraints()},
+                  {"setup_compile_ms", setup.compile_ms()}};
+  platform::record_build(summary);
   int exit_status = 0;
   if (c.closed_loop == 0) {
     const solvers::NlpResult r = runner.solve_open_loop();
@@ -278,7 +295,9 @@ int run_solve(const SolveCommand& c) {
     write_solution(out / "solution.csv", nlp, r.w);
     std::cout << p.name << " by " << c.solver << ": " << solvers::to_string(r.status) << ", objective "
               << r.objective << ", " << r.iterations << " iterations, kkt_inf " << r.kkt_inf << ", "
-              << r.time_ms << " ms\n";
+              << r.time_ms << " ms";
+    if (r.compile_ms > 0) std::cout << " (and " << r.compile_ms << " ms of JIT compilation)";
+    std::cout << '\n';
     if (!solvers::succeeded(r.status)) {
       std::cerr << "stride solve: " << p.name << ": " << solvers::to_string(r.status) << ": " << r.message << '\n';
       exit_status = 1;
@@ -295,6 +314,8 @@ int run_solve(const SolveCommand& c) {
     std::vector<double> preparation, feedback;
     std::map<std::string, int> statuses;
     int failed = 0;
+    double compile_ms = 0.0;
+    Progress progress("closed loop: sample", c.closed_loop, "");
     VectorXd u(nu);
     for (int k = 0; k < c.closed_loop; ++k) {
       const solvers::MpcSample& s = runner.sample(x, k, u);
@@ -307,6 +328,7 @@ int run_solve(const SolveCommand& c) {
         ++failed;
         std::cerr << "stride solve: sample " << k << ": " << solvers::to_string(status) << ": " << s.message << '\n';
       }
+      compile_ms += s.compile_ms;
       preparation.push_back(prep);
       feedback.push_back(fb);
       csv << k << ',' << k * p.sample_time;
@@ -317,11 +339,11 @@ int run_solve(const SolveCommand& c) {
       csv << '\n';
       p.plant->integrate(k, p.sample_time, x.data(), u.data(), parameters.data(), next.data());
       x = next;
-      if (c.closed_loop >= 20 && (k + 1) % (c.closed_loop / 10) == 0)
-        std::cerr << "\rclosed loop: sample " << (k + 1) << "/" << c.closed_loop << std::flush;
+      progress.update(k + 1);
     }
-    if (c.closed_loop >= 20) std::cerr << '\n';
+    progress.finish();
     json loop = {{"samples", c.closed_loop}, {"status_counts", statuses}, {"failed_samples", failed},
+                 {"compile_ms", compile_ms},
                  {"preparation_us", to_json(percentiles(preparation))}, {"feedback_us", to_json(percentiles(feedback))}};
     if (p.x_ref.size()) {
       loop["initial_distance_to_ref"] = (nlp.problem().x0 - p.x_ref).norm();

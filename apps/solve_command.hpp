@@ -18,6 +18,9 @@
 
 namespace stride::apps {
 
+/// --closed-loop accepts at most this many samples.
+inline constexpr int kMaxClosedLoopSamples = 1'000'000;
+
 struct SolveCommand {
   bool list = false;
   std::string problem;
@@ -27,6 +30,7 @@ struct SolveCommand {
   std::string backend = "jit";
   int max_iterations = -1;  // -1: the solver's default
   int rti_iterations = 1;   // SQP iterations per closed-loop sample for rti
+  bool hessian_given = false, rti_iterations_given = false;  // on the command line (else: defaults)
   int closed_loop = 0;      // samples; 0: open loop
   std::string dump_qps;
   std::string ipopt_file;                  // YAML NAME: VALUE (ipopt_options_file.hpp), read first
@@ -37,7 +41,8 @@ struct SolveCommand {
 
 /// Exit status: 0 solved (every sample, in closed loop), 1 a solver failure or an unwritable
 /// output (message on stderr; summary.json still written when possible). Throws
-/// std::invalid_argument for a bad option or problem name.
+/// std::invalid_argument for a bad option, problem name or Ipopt option (checked before any
+/// solve). time_ms and the per-sample times leave JIT compiles out; compile_ms counts them.
 int run_solve(const SolveCommand& command);
 
 }  // namespace stride::apps

@@ -15,6 +15,7 @@
 #include "apps/run_command.hpp"
 #include "apps/solve_command.hpp"
 #include "models/registry.hpp"
+#include "platform/build_info.hpp"
 
 namespace {
 
@@ -44,6 +45,10 @@ int run_codegen(bool list, bool all, const std::vector<std::string>& names, cons
 int main(int argc, char** argv) {
   CLI::App app{"stride: nonlinear MPC for legged locomotion"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", stride::platform::version_line(), "print the version and commit, then exit");
+  app.footer(
+      "Exit status: 0 done; 1 the run or solve failed (solver failure, fall, unwritable output, plot failure); "
+      "2 a usage error (unknown option or name, bad value, malformed scenario or options file).");
 
   auto* codegen = app.add_subcommand("codegen", "emit the C code of shipped models' functions and derivatives");
   bool list = false, all = false;
@@ -71,11 +76,15 @@ int main(int argc, char** argv) {
   solve->add_option("problem", sc.problem, "problem name (see --list)");
   solve->add_option("--solver", sc.solver, "ipopt, sqp or rti")->capture_default_str();
   solve->add_option("--integrator", sc.integrator, "erk (the problem's RK4) or cvodes")->capture_default_str();
-  solve->add_option("--hessian", sc.hessian, "sqp/rti: gauss-newton or exact")->capture_default_str();
+  auto* hessian = solve->add_option("--hessian", sc.hessian, "sqp/rti: gauss-newton or exact")->capture_default_str();
   solve->add_option("--backend", sc.backend, "jit (compiled C) or interpreter")->capture_default_str();
-  solve->add_option("--max-iterations", sc.max_iterations, "iteration limit (default: the solver's)");
-  solve->add_option("--closed-loop", sc.closed_loop, "run SAMPLES closed-loop samples on the plant instead of one solve");
-  solve->add_option("--rti-iterations", sc.rti_iterations, "rti: SQP iterations per closed-loop sample")->capture_default_str();
+  solve->add_option("--max-iterations", sc.max_iterations, "iteration limit (default: the solver's)")
+      ->check(CLI::NonNegativeNumber);
+  solve->add_option("--closed-loop", sc.closed_loop, "run SAMPLES closed-loop samples on the plant instead of one solve")
+      ->check(CLI::Range(0, stride::apps::kMaxClosedLoopSamples));
+  auto* rti_iterations = solve->add_option("--rti-iterations", sc.rti_iterations, "rti: SQP iterations per closed-loop sample")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   solve->add_option("--dump-qps", sc.dump_qps, "write every condensed QP to DIR (stride-dense-qp JSON)");
   solve->add_option("--ipopt-file", sc.ipopt_file, "Ipopt options from a YAML file of NAME: VALUE lines (before --ipopt)");
   solve->add_option("--ipopt", sc.ipopt_options, "an Ipopt option NAME=VALUE (repeatable), e.g. mu_strategy=adaptive")
@@ -93,24 +102,31 @@ int main(int argc, char** argv) {
                 "find the largest first push survived (bisection), then run with it");
   run->add_option("--solver", rc.solver, "3D scenarios: ipopt, sqp or rti (default: the scenario's)");
   run->add_option("--sqp-iterations", rc.sqp_iterations,
-                  "3D scenarios: SQP iterations per sample (sqp: 0 = to convergence; rti: >= 1)");
+                  "3D scenarios: SQP iterations per sample (sqp: 0 = to convergence; rti: >= 1)")
+      ->check(CLI::NonNegativeNumber);
   run->add_option("--integrator", rc.integrator, "3D scenarios: erk or cvodes (default: the scenario's)");
 
+  // CLI11's own exit codes (104–106, …) become the documented 2; --help and --version exit 0.
+  const auto usage_error = [&](const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : 2; };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return usage_error(e);
   }
   try {
     if (*codegen) return run_codegen(list, all, models, out);
     if (*qp_solve) return stride::apps::run_qp_solve(qp_files, warm_sequence, qp_out);
-    if (*solve) return stride::apps::run_solve(sc);
+    if (*solve) {
+      sc.hessian_given = hessian->count() > 0;
+      sc.rti_iterations_given = rti_iterations->count() > 0;
+      return stride::apps::run_solve(sc);
+    }
     if (*run) {
       rc.plots = !no_plots;
       return stride::apps::run_walk(rc);
     }
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return usage_error(e);
   } catch (const std::invalid_argument& e) {
     std::cerr << "stride: " << e.what() << '\n';
     return 2;

@@ -8,9 +8,30 @@ add_test(NAME cli.unknown_model
 add_test(NAME cli.unwritable_out
   COMMAND ${expect} 1 "cannot create output folder /proc/stride"
           $<TARGET_FILE:stride> codegen --model cart_pole --out /proc/stride/out)
-add_test(NAME cli.no_subcommand COMMAND ${expect} 106 "subcommand" $<TARGET_FILE:stride>)
+# Usage errors exit 2, whatever CLI11's own code for them (104–106).
+add_test(NAME cli.no_subcommand COMMAND ${expect} 2 "subcommand" $<TARGET_FILE:stride>)
 add_test(NAME cli.codegen_without_out
-  COMMAND ${expect} 105 "--out DIR is required" $<TARGET_FILE:stride> codegen --model cart_pole)
+  COMMAND ${expect} 2 "--out DIR is required" $<TARGET_FILE:stride> codegen --model cart_pole)
+add_test(NAME cli.version
+  COMMAND ${expect} 0 "^stride [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit ([0-9a-f]{7}(-dirty)?|unknown), [A-Za-z]+\\)$"
+          $<TARGET_FILE:stride> --version)
+add_test(NAME cli.help_exits_0 COMMAND ${expect} 0 "Exit status: 0 done" $<TARGET_FILE:stride> --help)
+add_test(NAME cli.not_a_number
+  COMMAND ${expect} 2 "--sqp-iterations.*abc" $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --sqp-iterations abc)
+add_test(NAME cli.negative_sqp_iterations
+  COMMAND ${expect} 2 "--sqp-iterations.*-1" $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --sqp-iterations -1)
+add_test(NAME cli.negative_max_iterations
+  COMMAND ${expect} 2 "--max-iterations.*-5" $<TARGET_FILE:stride> solve cart_pole --max-iterations -5)
+add_test(NAME cli.zero_rti_iterations
+  COMMAND ${expect} 2 "--rti-iterations" $<TARGET_FILE:stride> solve cart_pole --solver rti --closed-loop 5 --rti-iterations 0)
+add_test(NAME cli.rti_iterations_without_rti
+  COMMAND ${expect} 2 "--rti-iterations: applies to --solver rti with --closed-loop N only"
+          $<TARGET_FILE:stride> solve cart_pole --solver sqp --rti-iterations 3)
+add_test(NAME cli.hessian_with_ipopt
+  COMMAND ${expect} 2 "--hessian: applies to sqp and rti" $<TARGET_FILE:stride> solve cart_pole --solver ipopt --hessian exact)
+add_test(NAME cli.push_envelope_on_3d
+  COMMAND ${expect} 2 "--push-envelope is for the chapter-2 walking scenarios"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --push-envelope --no-plots)
 
 # Every generated file compiles alone as strict C99.
 foreach(model IN LISTS STRIDE_SHIPPED_MODELS)
@@ -58,7 +79,7 @@ add_test(NAME cli.qp_solve_malformed
   COMMAND ${expect} 1 "malformed_row.json: \"H\" row 1 must have 2 entries"
           $<TARGET_FILE:stride> qp solve ${qp_data}/malformed_row.json)
 add_test(NAME cli.qp_solve_missing_file
-  COMMAND ${expect} 105 "File does not exist"
+  COMMAND ${expect} 2 "File does not exist"
           $<TARGET_FILE:stride> qp solve ${qp_data}/no_such_file.json)
 
 # stride solve: the standard problems by SQP, RTI (open and closed loop) and Ipopt; bad options.
@@ -90,7 +111,7 @@ add_test(NAME cli.solve_outputs_written
   COMMAND sh -c "grep -q '\"kkt_inf\"' ${solve_out}/sqp/summary.json && grep -q '^stage,t,x0' ${solve_out}/sqp/solution.csv && grep -q '\"feedback_us\"' ${solve_out}/rti/summary.json")
 set_tests_properties(cli.solve_outputs_written PROPERTIES DEPENDS "cli.solve_chain_sqp;cli.solve_chain_rti_closed_loop")
 add_test(NAME cli.solve_ipopt_unknown_option
-  COMMAND ${expect} 1 "unknown Ipopt option \"no_such_option\""
+  COMMAND ${expect} 2 "unknown Ipopt option \"no_such_option\""
           $<TARGET_FILE:stride> solve cart_pole --solver ipopt --ipopt no_such_option=1 --backend interpreter
           --out ${solve_out}/ipopt-bad)
 add_test(NAME cli.solve_ipopt_options_file
@@ -168,3 +189,98 @@ add_test(NAME cli.run_3d_bad_integrator
 add_test(NAME cli.run_3d_rti_without_iterations
   COMMAND ${expect} 2 "--sqp-iterations: rti needs at least 1 iteration per sample"
           $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --sqp-iterations 0 --no-plots)
+
+# Issue 13: the command line keeps its word.
+# qp solve: unknown fields and size mismatches name the field; a malformed file is a row of its
+# own while the other files are still solved (exit 1 at the end); format/version may be omitted.
+add_test(NAME cli.qp_solve_unknown_field
+  COMMAND ${expect} 1 "unknown_key.json: unknown field \"ubx\""
+          $<TARGET_FILE:stride> qp solve ${qp_data}/unknown_key.json)
+add_test(NAME cli.qp_solve_size_mismatch_names_g
+  COMMAND ${expect} 1 "g_too_short.json: \"g\" has 1 entries, expected 2 \\(n, the size of H\\)"
+          $<TARGET_FILE:stride> qp solve ${qp_data}/g_too_short.json)
+add_test(NAME cli.qp_solve_without_format_and_version
+  COMMAND ${expect} 0 "no_format,solved,-7\\.125,"
+          $<TARGET_FILE:stride> qp solve ${qp_data}/no_format.json)
+add_test(NAME cli.qp_solve_malformed_among_good
+  COMMAND ${expect} 1 "box_2d,solved,-7,.*malformed_row,unreadable,,,,,,.*box_2d_shifted,solved,.*1 of 3 QP files could not be read"
+          $<TARGET_FILE:stride> qp solve ${qp_data}/box_2d.json ${qp_data}/malformed_row.json ${qp_data}/box_2d_shifted.json)
+
+# Sizes the machine cannot hold are refused before allocation, naming the key.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/huge_duration.yaml "duration: 1e9\n")
+add_test(NAME cli.run_huge_duration
+  COMMAND ${expect} 2 "huge_duration.yaml:1:11: duration: 1e\\+09 s is 1e\\+10 samples .* more than stride's limit of 1e\\+06"
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/huge_duration.yaml --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/run-huge)
+foreach(samples 2000 100000)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/horizon_${samples}.yaml "horizon: {samples: ${samples}}\n")
+  add_test(NAME cli.run_horizon_${samples}
+    COMMAND ${expect} 2 "horizon_${samples}.yaml:1:20: horizon.samples: ${samples} is more than stride's limit of 500"
+            $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/horizon_${samples}.yaml --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/run-horizon)
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/stairs_long_horizon.yaml "model: point_mass_3d\nhorizon: 100000\n")
+add_test(NAME cli.run_3d_huge_horizon
+  COMMAND ${expect} 2 "stairs_long_horizon.yaml:2:10: horizon: 100000 stages is more than stride's limit of 500"
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/stairs_long_horizon.yaml --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/run-3d-horizon)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/stairs_many_steps.yaml "model: point_mass_3d\ngait: {steps: 100000000}\n")
+add_test(NAME cli.run_3d_too_many_rows
+  COMMAND ${expect} 2 "stairs_many_steps.yaml:2:15: gait.steps: 100000000 footsteps .* more than stride's limit of 1e\\+06"
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/stairs_many_steps.yaml --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/run-3d-rows)
+
+# An empty scenario file runs the default scenario, with a warning.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/empty.yaml "# nothing but a comment\n")
+add_test(NAME cli.run_empty_scenario_warns
+  COMMAND ${expect} 0 "warning: .*empty.yaml: the file is empty: running the default scenario"
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/empty.yaml --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/run-empty)
+
+# The output folder is checked before the run, not after it.
+add_test(NAME cli.run_unwritable_out_before_the_run
+  COMMAND ${expect} 1 "^stride: cannot write to output folder /proc/stride-run: "
+          $<TARGET_FILE:stride> run ${scenarios}/herdt2010.yaml --no-plots --out /proc/stride-run)
+add_test(NAME cli.run_out_is_a_file
+  COMMAND ${expect} 1 "cannot write to output folder .*herdt2010.yaml"
+          $<TARGET_FILE:stride> run ${scenarios}/stairs.yaml --no-plots --out ${scenarios}/herdt2010.yaml)
+add_test(NAME cli.solve_unwritable_out_before_the_solve
+  COMMAND ${expect} 1 "^stride: cannot write to output folder /proc/stride-solve: "
+          $<TARGET_FILE:stride> solve cart_pole --backend interpreter --out /proc/stride-solve)
+
+# No shell between stride and its plot scripts: folder names a shell would interpret.
+add_test(NAME cli.run_folder_names_reach_no_shell
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/folder_names.sh $<TARGET_FILE:stride> ${scenarios}/herdt2010.yaml
+          ${CMAKE_CURRENT_BINARY_DIR}/folder-names)
+# A plot announced as written exists: a "python" that writes nothing is a plot failure.
+add_test(NAME cli.run_missing_plot_is_a_failure
+  COMMAND ${expect} 1 "plotting failed: tools/plot_walk.py did not write .*top_view.png"
+          env STRIDE_PYTHON=true $<TARGET_FILE:stride> run ${scenarios}/herdt2010.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/run-no-plots)
+add_test(NAME cli.run_plotter_missing
+  COMMAND ${expect} 1 "plotting failed: cannot start /nonexistent/python3 .*plot_walk.py .*: posix_spawnp: No such file or directory"
+          env STRIDE_PYTHON=/nonexistent/python3 $<TARGET_FILE:stride> run ${scenarios}/herdt2010.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/run-no-python)
+
+# Progress in a log: lines of their own, no '\r'.
+add_test(NAME cli.run_progress_in_a_log
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/progress_in_log.sh $<TARGET_FILE:stride> run ${scenarios}/herdt2010.yaml
+          --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/run-progress)
+# A long run flushes its trajectory as it goes: killed, it keeps its rows.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/long_walk.yaml "duration: 20000\n")
+add_test(NAME cli.run_interrupted_keeps_rows
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupted_run.sh $<TARGET_FILE:stride> ${CMAKE_CURRENT_BINARY_DIR}/long_walk.yaml
+          ${CMAKE_CURRENT_BINARY_DIR}/run-interrupted)
+
+# summary.json records stride's version, commit, build type and the date.
+add_test(NAME cli.summaries_record_the_build
+  COMMAND sh -c "for f in \"$@\"; do grep -Pzq '\"build_type\": \"[A-Za-z]+\",\\s*\"commit\": \"[0-9a-z-]+\",\\s*\"version\": \"[0-9.]+\"' $f && grep -Eq '\"date\": \"[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9:]{8}Z\"' $f || { echo \"no build record in $f\"; exit 1; }; done"
+          _ ${CMAKE_CURRENT_BINARY_DIR}/run-herdt2010/summary.json ${w3d_out}/sqp_cvodes/summary.json ${solve_out}/sqp/summary.json)
+set_tests_properties(cli.summaries_record_the_build PROPERTIES DEPENDS "cli.run_herdt2010;cli.run_3d_sqp_cvodes;cli.solve_chain_sqp")
+
+# The JIT says what it compiles, where it caches it and how long it took; its time is reported
+# apart (compile_ms), not in time_ms. A fresh cache, so that it compiles.
+set(jit_cache ${CMAKE_CURRENT_BINARY_DIR}/cli-jit-cache)
+add_test(NAME cli.solve_jit_reports_its_compile
+  COMMAND sh -c "rm -rf \"$0\" && STRIDE_JIT_CACHE=\"$0\" exec \"$@\"" ${jit_cache}
+          ${expect} 0 "stride: JIT: compiling [0-9]+ functions \\(.*lines of C\\) with .* into .*cli-jit-cache \\(cached for later runs\\).*stride: JIT: compiled .*cli-jit-cache/stride_[0-9a-f]+\\.so in [0-9.]+ s.*cart_pole by ipopt: solved.* ms \\(and [0-9.e+]+ ms of JIT compilation\\)"
+          $<TARGET_FILE:stride> solve cart_pole --solver ipopt --out ${solve_out}/jit)
+add_test(NAME cli.solve_jit_compile_ms_in_summary
+  COMMAND grep -Eq "\"compile_ms\": [1-9]" ${solve_out}/jit/summary.json)
+set_tests_properties(cli.solve_jit_compile_ms_in_summary PROPERTIES DEPENDS cli.solve_jit_reports_its_compile)
+
+# scripts/test reports both suites even when the first fails, and fails then.
+add_test(NAME scripts.test_reports_both_suites COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts_test_reports.sh ${PROJECT_SOURCE_DIR})

@@ -66,14 +66,29 @@ TEST(QpFile, OptionalFieldsDefaultToUnbounded) {
   EXPECT_TRUE((qp.problem.ub.array() == kInf).all());
 }
 
+// Files converted from other collections lack format and version: n comes from H.
+TEST(QpFile, FormatAndVersionMayBeLeftOut) {
+  const NamedQp qp = read_qp_file(write_text("bare.json", R"({"H": [[2, 0], [0, 2]], "g": [1, -1]})"));
+  EXPECT_EQ(qp.name, "bare");
+  EXPECT_EQ(qp.problem.n(), 2);
+  EXPECT_EQ(qp.problem.g, Eigen::Vector2d(1, -1));
+  EXPECT_EQ(qp.problem.A.rows(), 0);
+}
+
 TEST(QpFile, MalformedFilesNameTheFileAndTheField) {
   const std::string head = R"({"format": "stride-dense-qp", "version": 1, )";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"not json {", "not valid JSON"},
       {R"({"format": "other", "version": 1, "H": [[1]], "g": [0]})", "\"format\" must be \"stride-dense-qp\""},
-      {head + R"("g": [0]})", "missing field \"H\" or \"g\""},
+      {head + R"("g": [0]})", "missing field \"H\""},
+      {head + R"("H": [[1]]})", "missing field \"g\""},
+      {head + R"("H": [[1]], "g": [0], "lbx": [0]})", "unknown field \"lbx\" (known: format, version, name, H, g, A"},
+      {head + R"("H": [[1, 0], [0, 1]], "g": [0]})", "\"g\" has 1 entries, expected 2 (n, the size of H)"},
+      {head + R"("H": [[1, 0], [0, 1]], "g": [0, 0], "A": [[1, 1, 1]]})", "\"A\" row 0 must have 2 entries (n, the size of H)"},
+      {R"({"version": 2, "H": [[1]], "g": [0]})", "unsupported \"version\""},
+      {head + R"("name": 3, "H": [[1]], "g": [0]})", "\"name\" must be a string"},
       {head + R"("H": [[1, 0], [0]], "g": [0, 0]})", "\"H\" row 1 must have 2 entries"},
-      {head + R"("H": [[1, 0]], "g": [0, 0]})", "\"H\" has 1 rows, expected n = 2"},
+      {head + R"("H": [[1, 0]], "g": [0, 0]})", "\"H\" row 0 must have 1 entries (H is square)"},
       {head + R"("H": [[1]], "g": ["x"]})", "g[0] must be a number"},
       {head + R"("H": [[1]], "g": [0], "lb": ["nan"]})", "lb[0] must be a number, null, \"inf\" or \"-inf\""},
       {head + R"("H": [[1]], "g": [0], "ub": [1, 2]})", "\"ub\" has 2 entries, expected 1"},

@@ -1,5 +1,6 @@
 #include "solvers/qp/qp_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -12,6 +13,7 @@ namespace {
 
 using nlohmann::json;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr const char* kKeys[] = {"format", "version", "name", "H", "g", "A", "lb", "ub", "lbA", "ubA"};
 
 class Reader {
  public:
@@ -44,7 +46,8 @@ class Reader {
     const json& v = doc_.at(field);
     if (!v.is_array()) fail(std::string("\"") + field + "\" must be an array");
     if (static_cast<int>(v.size()) != size)
-      fail(std::string("\"") + field + "\" has " + std::to_string(v.size()) + " entries, expected " + std::to_string(size));
+      fail(std::string("\"") + field + "\" has " + std::to_string(v.size()) + " entries, expected " + std::to_string(size) +
+           (std::string(field).ends_with("A") ? " (the rows of A)" : " (n, the size of H)"));
     Eigen::VectorXd out(size);
     for (int i = 0; i < size; ++i)
       out(i) = number(v[static_cast<std::size_t>(i)], std::string(field) + "[" + std::to_string(i) + "]", bound, infinite_default);
@@ -58,7 +61,8 @@ class Reader {
     for (std::size_t i = 0; i < v.size(); ++i) {
       const json& row = v[i];
       if (!row.is_array() || static_cast<int>(row.size()) != cols)
-        fail(std::string("\"") + field + "\" row " + std::to_string(i) + " must have " + std::to_string(cols) + " entries");
+        fail(std::string("\"") + field + "\" row " + std::to_string(i) + " must have " + std::to_string(cols) +
+             " entries" + (std::string(field) == "H" ? " (H is square)" : " (n, the size of H)"));
       for (int j = 0; j < cols; ++j)
         out(static_cast<Eigen::Index>(i), j) =
             number(row[static_cast<std::size_t>(j)], std::string(field) + "[" + std::to_string(i) + "][" + std::to_string(j) + "]", false, 0);
@@ -100,17 +104,23 @@ NamedQp read_qp_file(const std::filesystem::path& path) {
   }
   const Reader r(path, doc);
   if (!doc.is_object()) r.fail("the top level must be an object");
-  if (doc.value("format", "") != "stride-dense-qp") r.fail("\"format\" must be \"stride-dense-qp\"");
-  if (doc.value("version", 0) != 1) r.fail("unsupported \"version\" (this reader knows 1)");
-  if (!doc.contains("H") || !doc.contains("g")) r.fail("missing field \"H\" or \"g\"");
-  if (!doc.at("g").is_array()) r.fail("\"g\" must be an array");
-  const int n = static_cast<int>(doc.at("g").size());
+  for (const auto& [key, value] : doc.items())
+    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys))
+      r.fail("unknown field \"" + key + "\" (known: format, version, name, H, g, A, lb, ub, lbA, ubA)");
+  // format and version may be left out (files converted from other collections lack them).
+  if (doc.contains("format") && doc.at("format") != "stride-dense-qp") r.fail("\"format\" must be \"stride-dense-qp\"");
+  if (doc.contains("version") && doc.at("version") != 1) r.fail("unsupported \"version\" (this reader knows 1)");
+  if (doc.contains("name") && !doc.at("name").is_string()) r.fail("\"name\" must be a string");
+  for (const char* field : {"H", "g"})
+    if (!doc.contains(field)) r.fail(std::string("missing field \"") + field + "\"");
+  // n is H's size; every other field is checked against it.
+  if (!doc.at("H").is_array()) r.fail("\"H\" must be an array of rows");
+  const int n = static_cast<int>(doc.at("H").size());
   NamedQp qp;
-  qp.name = doc.contains("name") && doc.at("name").is_string() ? doc.at("name").get<std::string>() : path.stem().string();
+  qp.name = doc.contains("name") ? doc.at("name").get<std::string>() : path.stem().string();
   QpProblem& p = qp.problem;
-  p.g = r.vector("g", n, false, 0, true);
   p.H = r.matrix("H", n);
-  if (p.H.rows() != n) r.fail("\"H\" has " + std::to_string(p.H.rows()) + " rows, expected n = " + std::to_string(n));
+  p.g = r.vector("g", n, false, 0, true);
   p.A = doc.contains("A") ? r.matrix("A", n) : Eigen::MatrixXd(0, n);
   const int m = static_cast<int>(p.A.rows());
   p.lb = r.vector("lb", n, true, -kInf, false);

@@ -3,7 +3,7 @@
 // solvers and other people's QPs to stride's. JSON, self-describing:
 //
 //   {
-//     "format": "stride-dense-qp", "version": 1,
+//     "format": "stride-dense-qp", "version": 1, (optional; if given, exactly these)
 //     "name": "walking_sample_0042",            (optional; default: the file name)
 //     "H":   [[...], ...],                       n rows of n numbers (row-major)
 //     "g":   [...],                              n numbers
@@ -12,8 +12,9 @@
 //     "lbA": [...], "ubA": [...]                 m entries (optional: unbounded)
 //   }
 //
-// A bound entry is a number, or null / "-inf" / "inf" for no bound on that side. Reading checks
-// every field and names the file and the field in its error; writing prints doubles exactly
+// A bound entry is a number, or null / "-inf" / "inf" for no bound on that side. n is the size
+// of H. Reading checks every field against it, rejects unknown fields, and names the file and
+// the field in its error; writing prints doubles exactly
 // (shortest round-trip form), so a written QP reads back bit-identical.
 #include <filesystem>
 #include <stdexcept>

@@ -99,14 +99,14 @@ int run_3d(const RunCommand& command) {
     return 2;
   }
   const fs::path dir = output_folder(command, scenario.name);
-  walking3d::TrajectoryWriter trajectory(dir / "trajectory.csv");
+  walking::CsvFile trajectory = walking3d::open_trajectory(dir / "trajectory.csv");
   const double duration = scenario.total_samples() * scenario.sample_time;
   walking3d::RunResult3d result;
   {
     Progress progress("stride run: " + scenario.name + " t =", duration, " s");
     walking3d::RunOptions options;
     options.on_row = [&](const walking3d::TrajectoryRow& row) {
-      trajectory.write(row);
+      walking3d::write_row(trajectory, row);
       progress.update(row.t);
     };
     result = walking3d::simulate_3d(scenario, options);
@@ -165,13 +165,13 @@ int run_2d(const RunCommand& command) {
     scenario.pushes[0].dvx = envelope.survived * envelope.direction.x();
     scenario.pushes[0].dvy = envelope.survived * envelope.direction.y();
   }
-  walking::TrajectoryWriter trajectory(dir / "trajectory.csv");
+  walking::CsvFile trajectory = walking::open_trajectory(dir / "trajectory.csv");
   walking::WalkResult result;
   try {
     Progress progress("stride run: " + scenario.name + " t =", scenario.duration, " s");
     const double sample_time = scenario.horizon.sample_time;
     result = walking::simulate_walk(scenario, [&](const walking::WalkSample& s) {
-      trajectory.write(s);
+      walking::write_row(trajectory, s);
       progress.update(s.t + sample_time);
     });
   } catch (const walking::ScenarioError& e) {

@@ -26,17 +26,17 @@ nlohmann::json number(double v) {
 
 }  // namespace
 
-TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& file) : file_(file), out_(open(file)) {
-  out_ << "t,support,com_x,com_y,com_z,com_vx,com_vy,com_ax,com_ay,cop_x,cop_y,"
-          "foot_l_x,foot_l_y,foot_l_z,foot_l_yaw,foot_r_x,foot_r_y,foot_r_z,foot_r_yaw,"
-          "ref_vx,ref_vy,ref_wz,trunk_yaw,landing_x,landing_y,qp_iterations,qp_variables,qp_"
-          "constraints,"
-          "qp_us,solve_us,infeasible"
-       << std::endl;
+CsvFile open_trajectory(const std::filesystem::path& file) {
+  return CsvFile(file,
+                 "t,support,com_x,com_y,com_z,com_vx,com_vy,com_ax,com_ay,cop_x,cop_y,"
+                 "foot_l_x,foot_l_y,foot_l_z,foot_l_yaw,foot_r_x,foot_r_y,foot_r_z,foot_r_yaw,"
+                 "ref_vx,ref_vy,ref_wz,trunk_yaw,landing_x,landing_y,qp_iterations,qp_variables,"
+                 "qp_constraints,qp_us,solve_us,infeasible",
+                 9);
 }
 
-void TrajectoryWriter::write(const WalkSample& s) {
-  std::ofstream& out = out_;
+void write_row(CsvFile& trajectory, const WalkSample& s) {
+  std::ostream& out = trajectory.row();
   out << s.t << ',' << to_string(s.support) << ',' << s.com(0) << ',' << s.com(3) << ','
       << s.com_height << ',' << s.com(1) << ',' << s.com(4) << ',' << s.com(2) << ',' << s.com(5)
       << ',' << s.cop(0) << ',' << s.cop(1);
@@ -47,12 +47,8 @@ void TrajectoryWriter::write(const WalkSample& s) {
   out << ',' << reference(0) << ',' << reference(1) << ',' << s.reference(2) << ',' << s.trunk_yaw
       << ',' << s.planned_landing(0) << ',' << s.planned_landing(1) << ',' << s.qp_iterations
       << ',' << s.qp_variables << ',' << s.qp_constraints << ',' << s.qp_us << ',' << s.solve_us
-      << ',' << (s.infeasible ? 1 : 0) << std::endl;
-}
-
-void TrajectoryWriter::close() {
-  out_.close();
-  if (!out_) throw std::runtime_error("cannot write " + file_.string());
+      << ',' << (s.infeasible ? 1 : 0);
+  trajectory.end_row();
 }
 
 void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenario,

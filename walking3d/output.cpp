@@ -46,25 +46,24 @@ RunStatistics statistics(const RunResult3d& r) {
   return s;
 }
 
-TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& file) : file_(file), out_(open(file)) {
-  out_ << "t,support,com_x,com_y,com_z,com_vx,com_vy,com_vz,com_ax,com_ay,com_az,grf_x,grf_y,grf_z,cop_x,cop_y,"
-          "foot_x,foot_y,foot_z,leg_length,min_contact_force,f0_z,f1_z,f2_z,f3_z,solve_us,sqp_iterations"
-       << std::endl;
+walking::CsvFile open_trajectory(const std::filesystem::path& file) {
+  return walking::CsvFile(file,
+                          "t,support,com_x,com_y,com_z,com_vx,com_vy,com_vz,com_ax,com_ay,com_az,grf_x,grf_y,grf_z,"
+                          "cop_x,cop_y,foot_x,foot_y,foot_z,leg_length,min_contact_force,f0_z,f1_z,f2_z,f3_z,"
+                          "solve_us,sqp_iterations",
+                          10);
 }
 
-void TrajectoryWriter::write(const TrajectoryRow& row) {
-  out_ << row.t << ',' << row.support;
+void write_row(walking::CsvFile& trajectory, const TrajectoryRow& row) {
+  std::ostream& out = trajectory.row();
+  out << row.t << ',' << row.support;
   for (const Eigen::Vector3d* v : {&row.com, &row.velocity, &row.acceleration, &row.grf})
-    out_ << ',' << v->x() << ',' << v->y() << ',' << v->z();
-  out_ << ',' << row.cop.x() << ',' << row.cop.y() << ',' << row.foot.x() << ',' << row.foot.y() << ','
-       << row.foot.z() << ',' << row.leg_length << ',' << row.min_contact_force;
-  for (const double f : row.corner_normal_forces) out_ << ',' << f;
-  out_ << ',' << row.solve_us << ',' << row.iterations << std::endl;
-}
-
-void TrajectoryWriter::close() {
-  out_.close();
-  if (!out_) throw std::runtime_error("cannot write " + file_.string());
+    out << ',' << v->x() << ',' << v->y() << ',' << v->z();
+  out << ',' << row.cop.x() << ',' << row.cop.y() << ',' << row.foot.x() << ',' << row.foot.y() << ','
+      << row.foot.z() << ',' << row.leg_length << ',' << row.min_contact_force;
+  for (const double f : row.corner_normal_forces) out << ',' << f;
+  out << ',' << row.solve_us << ',' << row.iterations;
+  trajectory.end_row();
 }
 
 void write_summary(const std::filesystem::path& dir, const Scenario3d& s, const RunResult3d& r) {

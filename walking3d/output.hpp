@@ -3,7 +3,8 @@
 // DIR/summary.json (scenario, robot, force and timing statistics, solver status counts, how the
 // run ended). The columns and keys are listed in scenarios/README.md ("3D scenarios").
 #include <filesystem>
-#include <fstream>
+
+#include "walking/csv_file.hpp"
 
 #include "walking3d/closed_loop.hpp"
 
@@ -18,20 +19,10 @@ struct RunStatistics {
 
 RunStatistics statistics(const RunResult3d& result);
 
-/// trajectory.csv written as the run goes (RunOptions::on_row): the header when opened, each row
-/// flushed as it comes, so that an interrupted run keeps the rows it computed.
-class TrajectoryWriter {
- public:
-  /// Opens (truncates) `file`; throws std::runtime_error naming it if it cannot be written.
-  explicit TrajectoryWriter(const std::filesystem::path& file);
-  void write(const TrajectoryRow& row);
-  /// Throws std::runtime_error if any write failed (a full disk).
-  void close();
-
- private:
-  std::filesystem::path file_;
-  std::ofstream out_;
-};
+/// trajectory.csv, written as the run goes (RunOptions::on_row): opened with its header, then
+/// write_row per row.
+walking::CsvFile open_trajectory(const std::filesystem::path& file);
+void write_row(walking::CsvFile& trajectory, const TrajectoryRow& row);
 
 /// Writes DIR/summary.json (DIR must exist). Throws std::runtime_error if it cannot be written.
 void write_summary(const std::filesystem::path& dir, const Scenario3d& scenario, const RunResult3d& result);

@@ -37,16 +37,17 @@ int run_qp_solve(const std::vector<std::string>& files, bool warm_sequence, cons
     NamedQp qp;
     try {
       qp = read_qp_file(path);
-    } catch (const QpFileError& e) {  // a row of its own; the other files are still solved
+      const int n = qp.problem.n(), m = static_cast<int>(qp.problem.A.rows());
+      if (!solver || solver->n() != n || solver->m() != m) {
+        solver.reset();
+        solver = std::make_unique<DenseQpSolver>(n, m);
+        previous.reset();
+      }
+    } catch (const std::exception& e) {  // a row of its own; the other files are still solved
       std::cerr << "stride: " << e.what() << '\n';
       *out << std::filesystem::path(path).stem().string() << ",unreadable,,,,,,\n";
       ++unreadable;
       continue;
-    }
-    const int n = qp.problem.n(), m = static_cast<int>(qp.problem.A.rows());
-    if (!solver || solver->n() != n || solver->m() != m) {
-      solver = std::make_unique<DenseQpSolver>(n, m);
-      previous.reset();
     }
     const WorkingSet* warm = warm_sequence && previous ? &*previous : nullptr;
     // The median of kRepeats identical solves (same problem, same warm start): a first solve
@@ -69,7 +70,15 @@ int run_qp_solve(const std::vector<std::string>& files, bool warm_sequence, cons
                   std::max(r.kkt.stationarity, r.kkt.dual_sign_violation), r.kkt.complementarity, us);
     *out << line;
   }
-  if (!out_dir.empty()) std::cout << "wrote " << out_dir << "/qp_results.csv (" << files.size() << " QPs)\n";
+  if (!out_dir.empty()) {
+    file.close();
+    if (!file) {
+      std::cerr << "stride: cannot write " << out_dir << "/qp_results.csv\n";
+      return 1;
+    }
+    std::cout << "wrote " << out_dir << "/qp_results.csv (" << files.size() - unreadable << " QPs solved, "
+              << unreadable << " unreadable)\n";
+  }
   if (unreadable > 0) {
     std::cerr << "stride: " << unreadable << " of " << files.size() << " QP files could not be read\n";
     return 1;

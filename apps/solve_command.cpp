@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/progress.hpp"
-#include "codegen/stopwatch.hpp"
+#include "platform/stopwatch.hpp"
 #include "models/standard_problems.hpp"
 #include "platform/build_record.hpp"
 #include "platform/output_folder.hpp"
@@ -104,19 +104,24 @@ void set_ipopt_option(solvers::IpoptOptions& options, const std::string& option)
   options.set(name, value);
 }
 
+// The Ipopt options of the command line, checked (as usage errors) before anything is built.
+solvers::IpoptOptions ipopt_options(const SolveCommand& c) {
+  solvers::IpoptOptions ipopt;
+  if (c.max_iterations >= 0) ipopt.set("max_iter", c.max_iterations);
+  if (c.verbose) ipopt.set("print_level", 5);
+  if (!c.ipopt_file.empty()) solvers::read_ipopt_options(c.ipopt_file, ipopt);
+  for (const std::string& option : c.ipopt_options) set_ipopt_option(ipopt, option);
+  if (c.solver == "ipopt")  // erk gives Ipopt an exact Hessian, cvodes does not
+    if (const std::string why = solvers::IpoptSolver::check_options(ipopt, c.integrator != "cvodes"); !why.empty())
+      throw std::invalid_argument(why);
+  return ipopt;
+}
+
 // One solver behind a common face: an open-loop solve, or the closed loop's MPC controller.
 class Runner {
  public:
-  Runner(const SolveCommand& c, ocp::MultipleShooting& nlp) : c_(c), nlp_(nlp) {
+  Runner(const SolveCommand& c, ocp::MultipleShooting& nlp, const solvers::IpoptOptions& ipopt) : c_(c), nlp_(nlp) {
     const ocp::HessianKind hessian = c.hessian == "exact" ? ocp::HessianKind::Exact : ocp::HessianKind::GaussNewton;
-    solvers::IpoptOptions ipopt;
-    if (c.max_iterations >= 0) ipopt.set("max_iter", c.max_iterations);
-    if (c.verbose) ipopt.set("print_level", 5);
-    if (!c.ipopt_file.empty()) solvers::read_ipopt_options(c.ipopt_file, ipopt);
-    for (const std::string& option : c.ipopt_options) set_ipopt_option(ipopt, option);
-    if (c.solver == "ipopt")
-      if (const std::string why = solvers::IpoptSolver::check_options(ipopt); !why.empty())
-        throw std::invalid_argument(why);
     solvers::SqpOptions sqp;
     sqp.step.hessian = hessian;
     sqp.verbose = c.verbose;
@@ -184,7 +189,7 @@ class Runner {
     const double tolerance = 1e-8;
     solvers::NlpResult r;
     r.solver_status = "rti";
-    const codegen::Stopwatch stopwatch;
+    const platform::Stopwatch stopwatch;
     for (int it = 0;; ++it) {
       rti.prepare();
       preparation_us.push_back(rti.last_sample().preparation_us);
@@ -273,12 +278,18 @@ int run_solve(const SolveCommand& c) {
   models::StandardProblemOptions po;
   po.integrator = c.integrator;
   po.backend = c.backend == "jit" ? codegen::Backend::Jit : codegen::Backend::Interpreter;
+  // Usage errors before anything is created or compiled.
+  const std::vector<models::StandardProblemInfo>& known = models::standard_problems();
+  if (std::none_of(known.begin(), known.end(), [&](const auto& info) { return info.name == c.problem; }))
+    (void)models::make_standard_problem(c.problem, po);  // throws, naming the known problems
+  const solvers::IpoptOptions ipopt = ipopt_options(c);
   const fs::path out = c.out.empty() ? fs::path("results") / ("solve_" + c.problem) : fs::path(c.out);
   platform::prepare_output_folder(out);
-  const codegen::Stopwatch setup;  // the problem's functions: traced, JIT-compiled or loaded
+
+  const platform::Stopwatch setup;  // the problem's functions: traced, JIT-compiled or loaded
   models::StandardProblem p = models::make_standard_problem(c.problem, po);
   ocp::MultipleShooting& nlp = *p.nlp;
-  Runner runner(c, nlp);
+  Runner runner(c, nlp, ipopt);
   json summary = {{"problem", p.name}, {"description", p.description}, {"solver", c.solver},
                   {"integrator", c.integrator}, {"hessian", c.hessian},
                   {"n_variables", nlp.n_variables()}, {"n_constraints", nlp.n_constraints()},

@@ -17,6 +17,7 @@
 
 #include "codegen/c_emitter.hpp"
 #include "platform/process.hpp"
+#include "platform/stopwatch.hpp"
 
 #ifndef STRIDE_C_COMPILER
 #define STRIDE_C_COMPILER "cc"
@@ -43,13 +44,14 @@ fs::path default_cache_dir() {
   return fs::temp_directory_path() / "stride-jit";
 }
 
-std::string default_compiler() {
-  if (const char* cc = std::getenv("STRIDE_JIT_CC"); cc && *cc) return cc;
-  return STRIDE_C_COMPILER;
-}
-
-// Words separated by blanks (no shell quoting): "ccache gcc" is {"ccache", "gcc"}.
-std::vector<std::string> words(const std::string& text) {
+// The compiler's leading words: a program and arguments separated by blanks (no shell quoting,
+// "ccache gcc" is {"ccache", "gcc"}) from the options or $STRIDE_JIT_CC; else the configured
+// compiler, one path.
+std::vector<std::string> compiler_command(const std::string& configured) {
+  std::string text = configured;
+  if (text.empty())
+    if (const char* cc = std::getenv("STRIDE_JIT_CC"); cc && *cc) text = cc;
+  if (text.empty()) return {STRIDE_C_COMPILER};
   std::vector<std::string> out;
   std::istringstream in(text);
   for (std::string w; in >> w;) out.push_back(w);
@@ -66,8 +68,6 @@ void say(const std::string& line) {
   const std::lock_guard<std::mutex> lock(messages_mutex);
   if (messages()) messages()(line);
 }
-
-thread_local double compile_ms_of_thread = 0.0;
 
 std::string describe_functions(const std::vector<Function>& functions) {
   std::string names;
@@ -91,7 +91,10 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
     if (!names.insert(f.name()).second)
       throw std::invalid_argument("codegen JIT: two functions are named " + f.name());
 
-  const std::string compiler = options.compiler.empty() ? default_compiler() : options.compiler;
+  const platform::CompileScope compiling;  // emitting, compiling, loading: not solve time
+  std::vector<std::string> command = compiler_command(options.compiler);
+  if (command.empty()) throw std::runtime_error("codegen JIT: no C compiler given (STRIDE_JIT_CC is blank)");
+  const std::string compiler = platform::command_line(command);
   const fs::path dir = options.cache_dir.empty() ? default_cache_dir() : options.cache_dir;
   const std::string prefix = "jit_";
   const CSource code = emit_c(functions, prefix, "jit");
@@ -116,10 +119,9 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
       out << code.source;
       if (!out) throw std::runtime_error("codegen JIT: cannot write " + source.string());
     }
-    std::vector<std::string> command = words(compiler);
-    if (command.empty()) throw std::runtime_error("codegen JIT: no C compiler given (STRIDE_JIT_CC is blank)");
     command.insert(command.end(), {"-std=c99", "-fPIC", "-shared"});
-    for (std::string& flag : words(options.flags)) command.push_back(std::move(flag));
+    std::istringstream flags(options.flags);
+    for (std::string flag; flags >> flag;) command.push_back(flag);
     command.insert(command.end(), {"-o", temporary.string(), source.string(), "-lm"});
     const long lines = std::count(code.source.begin(), code.source.end(), '\n');
     say("stride: JIT: compiling " + describe_functions(functions) + "; " + std::to_string(lines) +
@@ -134,7 +136,6 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
                                " (set STRIDE_JIT_CC to a C compiler)");
     }
     result.compile_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    compile_ms_of_thread += result.compile_ms;
     fs::remove(source, ec);
     if (!compiled.succeeded()) {
       fs::remove(temporary, ec);
@@ -166,8 +167,6 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
   }
   return result;
 }
-
-double jit_compile_ms() { return compile_ms_of_thread; }
 
 void set_jit_messages(std::function<void(std::string_view line)> sink) {
   const std::lock_guard<std::mutex> lock(messages_mutex);

@@ -6,8 +6,8 @@
 // A compile says what it does: before it, "stride: JIT: compiling F functions (first, …; L lines
 // of C) with CC -O2 into DIR (cached for later runs)", after it "stride: JIT: compiled LIB in
 // S s" — on standard error, or wherever set_jit_messages sends them. The compiler runs without a
-// shell (platform/process.hpp). Its time is counted per thread (jit_compile_ms), so that
-// solvers can leave it out of their timings (codegen/stopwatch.hpp).
+// shell (platform/process.hpp). jit_compile runs in a platform::CompileScope, so that solvers
+// leave its time out of their timings (platform/stopwatch.hpp).
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -21,8 +21,8 @@ namespace stride::codegen {
 
 struct JitOptions {
   /// C compiler: a program and optional leading arguments separated by spaces (no shell
-  /// quoting, e.g. "ccache gcc"); empty: $STRIDE_JIT_CC, else the compiler stride was configured
-  /// with, else cc.
+  /// quoting, e.g. "ccache gcc"); empty: $STRIDE_JIT_CC (likewise), else the compiler stride was
+  /// configured with (one path, spaces and all).
   std::string compiler;
   std::string flags = "-O2";  // compiler arguments separated by spaces
   /// Cache folder; empty: $STRIDE_JIT_CACHE, else $XDG_CACHE_HOME/stride/jit, else
@@ -40,9 +40,6 @@ struct JitResult {
 /// Compiles `functions` (distinct names) into one shared object. Throws std::runtime_error
 /// with the compiler's output if compilation fails, naming the cache folder if unwritable.
 JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& options = {});
-
-/// Wall time the calling thread has spent in JIT compilers so far [ms] (cache hits cost none).
-double jit_compile_ms();
 
 /// Where the JIT's progress messages go (one line each, without newline); an empty function
 /// silences them. Default: standard error. Process-wide; set it before compiling.

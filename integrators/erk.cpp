@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "platform/stopwatch.hpp"
+
 namespace stride::integrators {
 
 namespace {
@@ -49,6 +51,7 @@ void Erk::step(int, double h, const double* x, const double* u, const double* p,
 void Erk::step_hessian(int, double h, const double* x, const double* u, const double* p,
                        const double* mu, double* H) {
   if (!hessian_) {
+    const platform::CompileScope compiling;  // traced, differentiated and compiled now: not solve time
     const codegen::Function f =
         codegen::lagrangian_hessian(step_function_, -1, 0, {0, 1}, "erk_step_hessian");
     hessian_ = std::make_unique<codegen::Evaluator>(single(f, options_.backend));

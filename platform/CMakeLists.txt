@@ -1,16 +1,19 @@
 # stride_platform: what stride needs of the machine and of its build — starting programs without
-# a shell (process.hpp), the version, commit and build type (build_info.hpp), output folders
-# (output_folder.hpp). The bottom layer: it includes nothing else of stride.
+# a shell (process.hpp), the version, commit and build type (build_info.hpp, build_record.hpp),
+# output folders (output_folder.hpp), solve timings without compile time (stopwatch.hpp). The
+# bottom layer: it includes nothing else of stride.
+find_package(nlohmann_json 3.11 REQUIRED)
 set(commit_header ${PROJECT_BINARY_DIR}/generated/platform/commit.hpp)
 add_custom_target(stride_commit
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${commit_header}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/write_commit.cmake
   BYPRODUCTS ${commit_header}
   COMMENT "stride: recording the git commit")
-add_library(stride_platform STATIC process.cpp build_info.cpp output_folder.cpp)
+add_library(stride_platform STATIC process.cpp build_info.cpp output_folder.cpp stopwatch.cpp)
 add_dependencies(stride_platform stride_commit)
 target_include_directories(stride_platform PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(stride_platform PUBLIC nlohmann_json::nlohmann_json)  # build_record.hpp
 set(build_type ${CMAKE_BUILD_TYPE})
 if(NOT build_type)
   set(build_type "none")

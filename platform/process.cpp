@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
@@ -30,6 +31,29 @@ struct Descriptor {
   throw std::runtime_error("cannot start " + command_line(argv) + ": " + what + ": " + std::strerror(error));
 }
 
+// A started child, waited for exactly once: by wait(), or when it goes out of scope.
+class Child {
+ public:
+  explicit Child(pid_t pid) : pid_(pid) {}
+  ~Child() {
+    if (pid_ > 0) (void)wait();
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  /// The wait status, or -1 with errno set.
+  int wait() {
+    int status = 0;
+    pid_t done;
+    while ((done = ::waitpid(pid_, &status, 0)) < 0 && errno == EINTR) {
+    }
+    pid_ = 0;
+    return done < 0 ? -1 : status;
+  }
+
+ private:
+  pid_t pid_;
+};
+
 }  // namespace
 
 ProcessResult run_process(const std::vector<std::string>& argv) {
@@ -50,23 +74,28 @@ ProcessResult run_process(const std::vector<std::string>& argv) {
   pid_t pid = 0;
   const int spawned = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  // glibc (2.24 on) reports a failed exec here, as the errno of the exec.
   if (spawned != 0) fail(argv, "posix_spawnp", spawned);
+  Child child(pid);
   write_end.reset();  // the child holds the only write end now: EOF when it exits
 
   ProcessResult result;
   std::array<char, 4096> buffer;
+  std::size_t dropped = 0;
   for (;;) {
     const ssize_t n = ::read(read_end.fd, buffer.data(), buffer.size());
     if (n > 0) {
-      result.output.append(buffer.data(), static_cast<std::size_t>(n));
+      const std::size_t keep = std::min(static_cast<std::size_t>(n), kMaxOutput - result.output.size());
+      result.output.append(buffer.data(), keep);
+      dropped += static_cast<std::size_t>(n) - keep;
     } else if (n == 0 || errno != EINTR) {
       break;
     }
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) fail(argv, "waitpid", errno);
-  // glibc's posix_spawnp reports a failed exec as exit status 127 of the child.
+  if (dropped > 0) result.output += "\n[" + std::to_string(dropped) + " more bytes of output dropped]\n";
+  const int status = child.wait();
+  if (status < 0)
+    throw std::runtime_error("waiting for " + command_line(argv) + " failed: " + std::strerror(errno));
   if (WIFEXITED(status)) {
     result.exit_status = WEXITSTATUS(status);
   } else if (WIFSIGNALED(status)) {

@@ -1,7 +1,7 @@
 # stride_solvers: the dense QP solver (qp/); the NLP solvers of issue 4 follow.
 add_library(stride_solvers STATIC qp/dense_qp.cpp qp/kkt.cpp qp/soft_constraints.cpp)
 target_include_directories(stride_solvers PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(stride_solvers PUBLIC Eigen3::Eigen PRIVATE stride_codegen)
+target_link_libraries(stride_solvers PUBLIC Eigen3::Eigen stride_platform)
 
 # qp/qp_file.*: the JSON exchange format of dense QPs.
 find_package(nlohmann_json 3.11 REQUIRED)

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "codegen/stopwatch.hpp"
+#include "platform/stopwatch.hpp"
 
 namespace stride::solvers {
 
@@ -76,7 +76,7 @@ void MpcController::initialize(const Eigen::VectorXd& w) {
 
 const Eigen::VectorXd& MpcController::sample(const Eigen::VectorXd& x0) {
   nlp_.set_initial_state(x0);  // rejects NaN before any solve
-  const codegen::Stopwatch stopwatch;
+  const platform::Stopwatch stopwatch;
   sample_ = MpcSample{};
   try {
     if (rti_) {

@@ -3,12 +3,12 @@ include(GoogleTest)
 
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(stride_tests ${test_sources})
-target_link_libraries(stride_tests PRIVATE stride_models stride_generated stride_integrators stride_transcription stride_solvers stride_sqp stride_standard_problems stride_walking stride_walking3d GTest::gtest_main)
+target_link_libraries(stride_tests PRIVATE stride_platform stride_models stride_generated stride_integrators stride_transcription stride_solvers stride_sqp stride_standard_problems stride_walking stride_walking3d GTest::gtest_main)
 target_compile_definitions(stride_tests PRIVATE
   STRIDE_GENERATED_DIR="${STRIDE_GENERATED_DIR}"
   STRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(stride_tests
   PROPERTIES ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache"
-  DISCOVERY_TIMEOUT 60)
+  DISCOVERY_TIMEOUT 600)  # listing the tests at build time; generous for a loaded machine
 
 include(cli_tests.cmake)

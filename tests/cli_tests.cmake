@@ -13,7 +13,7 @@ add_test(NAME cli.no_subcommand COMMAND ${expect} 2 "subcommand" $<TARGET_FILE:s
 add_test(NAME cli.codegen_without_out
   COMMAND ${expect} 2 "--out DIR is required" $<TARGET_FILE:stride> codegen --model cart_pole)
 add_test(NAME cli.version
-  COMMAND ${expect} 0 "^stride [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit ([0-9a-f]{7}(-dirty)?|unknown), [A-Za-z]+\\)$"
+  COMMAND ${expect} 0 "^stride [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit ([0-9a-f]{7,}(-dirty)?|unknown), [A-Za-z]+\\)$"
           $<TARGET_FILE:stride> --version)
 add_test(NAME cli.help_exits_0 COMMAND ${expect} 0 "Exit status: 0 done" $<TARGET_FILE:stride> --help)
 add_test(NAME cli.not_a_number
@@ -72,7 +72,7 @@ add_test(NAME cli.qp_solve_infeasible
   COMMAND ${expect} 0 "infeasible,infeasible,"
           $<TARGET_FILE:stride> qp solve ${qp_data}/infeasible.json)
 add_test(NAME cli.qp_solve_warm_sequence_to_folder
-  COMMAND ${expect} 0 "wrote .*/qp_results.csv \\(2 QPs\\)"
+  COMMAND ${expect} 0 "wrote .*/qp_results.csv \\(2 QPs solved, 0 unreadable\\)"
           $<TARGET_FILE:stride> qp solve --warm-sequence ${qp_data}/box_2d.json ${qp_data}/box_2d_shifted.json
           --out ${CMAKE_CURRENT_BINARY_DIR}/qp-out)
 add_test(NAME cli.qp_solve_malformed
@@ -87,7 +87,7 @@ set(solve_out ${CMAKE_CURRENT_BINARY_DIR}/solve-out)
 add_test(NAME cli.solve_list COMMAND ${expect} 0 "hanging_chain_8 .*nx = 48" $<TARGET_FILE:stride> solve --list)
 add_test(NAME cli.solve_unknown_problem
   COMMAND ${expect} 2 "unknown problem 'no_such_problem'; known: cart_pole, hanging_chain_1"
-          $<TARGET_FILE:stride> solve no_such_problem)
+          $<TARGET_FILE:stride> solve no_such_problem --out ${solve_out}/unknown-problem)
 add_test(NAME cli.solve_unknown_solver
   COMMAND ${expect} 2 "--solver 'simplex' is not one of: ipopt, sqp, rti"
           $<TARGET_FILE:stride> solve cart_pole --solver simplex)
@@ -110,10 +110,21 @@ set_tests_properties(cli.solve_dumped_qp_solves PROPERTIES DEPENDS cli.solve_cha
 add_test(NAME cli.solve_outputs_written
   COMMAND sh -c "grep -q '\"kkt_inf\"' ${solve_out}/sqp/summary.json && grep -q '^stage,t,x0' ${solve_out}/sqp/solution.csv && grep -q '\"feedback_us\"' ${solve_out}/rti/summary.json")
 set_tests_properties(cli.solve_outputs_written PROPERTIES DEPENDS "cli.solve_chain_sqp;cli.solve_chain_rti_closed_loop")
+# A bad Ipopt option is a usage error found before anything is compiled (a fresh JIT cache stays
+# unused) or created.
 add_test(NAME cli.solve_ipopt_unknown_option
-  COMMAND ${expect} 2 "unknown Ipopt option \"no_such_option\""
-          $<TARGET_FILE:stride> solve cart_pole --solver ipopt --ipopt no_such_option=1 --backend interpreter
-          --out ${solve_out}/ipopt-bad)
+  COMMAND ${expect} --whole 2 "^stride: unknown Ipopt option \"no_such_option\"$"
+          env STRIDE_JIT_CACHE=${CMAKE_CURRENT_BINARY_DIR}/unused-jit-cache
+          $<TARGET_FILE:stride> solve hanging_chain_3 --solver ipopt --ipopt no_such_option=1 --out ${solve_out}/ipopt-bad)
+add_test(NAME cli.solve_usage_errors_create_nothing
+  COMMAND sh -c "rm -rf \"$1\" \"$2\" \"$3\"
+                 STRIDE_JIT_CACHE=\"$3\" \"$0\" solve hanging_chain_3 --solver ipopt --ipopt no_such_option=1 --out \"$1\"
+                 \"$0\" solve no_such_problem --out \"$2\"
+                 test ! -e \"$1\" && test ! -e \"$2\" && test ! -e \"$3\""
+          $<TARGET_FILE:stride> ${solve_out}/usage-error-1 ${solve_out}/usage-error-2 ${CMAKE_CURRENT_BINARY_DIR}/unused-jit-cache-2)
+add_test(NAME cli.solve_exact_hessian_without_one
+  COMMAND ${expect} 2 "hessian_approximation = \"exact\", but the Nlp has no exact Hessian"
+          $<TARGET_FILE:stride> solve cart_pole --solver ipopt --integrator cvodes --ipopt hessian_approximation=exact)
 add_test(NAME cli.solve_ipopt_options_file
   COMMAND ${expect} 1 "cart_pole by ipopt: iteration_limit, objective [0-9.]+, 3 iterations"
           $<TARGET_FILE:stride> solve cart_pole --solver ipopt --backend interpreter
@@ -203,7 +214,7 @@ add_test(NAME cli.qp_solve_without_format_and_version
   COMMAND ${expect} 0 "no_format,solved,-7\\.125,"
           $<TARGET_FILE:stride> qp solve ${qp_data}/no_format.json)
 add_test(NAME cli.qp_solve_malformed_among_good
-  COMMAND ${expect} 1 "box_2d,solved,-7,.*malformed_row,unreadable,,,,,,.*box_2d_shifted,solved,.*1 of 3 QP files could not be read"
+  COMMAND ${expect} --whole 1 "box_2d,solved,-7,.*malformed_row,unreadable,,,,,,.*box_2d_shifted,solved,.*1 of 3 QP files could not be read"
           $<TARGET_FILE:stride> qp solve ${qp_data}/box_2d.json ${qp_data}/malformed_row.json ${qp_data}/box_2d_shifted.json)
 
 # Sizes the machine cannot hold are refused before allocation, naming the key.
@@ -232,15 +243,20 @@ add_test(NAME cli.run_empty_scenario_warns
   COMMAND ${expect} 0 "warning: .*empty.yaml: the file is empty: running the default scenario"
           $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/empty.yaml --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/run-empty)
 
-# The output folder is checked before the run, not after it.
+# The output folder is checked before the run, not after it: the message comes after the
+# loader's warnings only, no progress or result line.
+set(one_line "[^[:cntrl:]]*")
 add_test(NAME cli.run_unwritable_out_before_the_run
-  COMMAND ${expect} 1 "^stride: cannot write to output folder /proc/stride-run: "
+  COMMAND ${expect} --whole 1 "^(stride run: warning: ${one_line}[[:cntrl:]])*stride: cannot write to output folder /proc/stride-run: ${one_line}$"
           $<TARGET_FILE:stride> run ${scenarios}/herdt2010.yaml --no-plots --out /proc/stride-run)
+add_test(NAME cli.run_3d_unwritable_out_before_the_run
+  COMMAND ${expect} --whole 1 "^stride: cannot write to output folder /proc/stride-run: ${one_line}$"
+          $<TARGET_FILE:stride> run ${scenarios}/stairs.yaml --no-plots --out /proc/stride-run)
 add_test(NAME cli.run_out_is_a_file
   COMMAND ${expect} 1 "cannot write to output folder .*herdt2010.yaml"
           $<TARGET_FILE:stride> run ${scenarios}/stairs.yaml --no-plots --out ${scenarios}/herdt2010.yaml)
 add_test(NAME cli.solve_unwritable_out_before_the_solve
-  COMMAND ${expect} 1 "^stride: cannot write to output folder /proc/stride-solve: "
+  COMMAND ${expect} --whole 1 "^stride: cannot write to output folder /proc/stride-solve: ${one_line}$"
           $<TARGET_FILE:stride> solve cart_pole --backend interpreter --out /proc/stride-solve)
 
 # No shell between stride and its plot scripts: folder names a shell would interpret.
@@ -276,7 +292,7 @@ set_tests_properties(cli.summaries_record_the_build PROPERTIES DEPENDS "cli.run_
 set(jit_cache ${CMAKE_CURRENT_BINARY_DIR}/cli-jit-cache)
 add_test(NAME cli.solve_jit_reports_its_compile
   COMMAND sh -c "rm -rf \"$0\" && STRIDE_JIT_CACHE=\"$0\" exec \"$@\"" ${jit_cache}
-          ${expect} 0 "stride: JIT: compiling [0-9]+ functions \\(.*lines of C\\) with .* into .*cli-jit-cache \\(cached for later runs\\).*stride: JIT: compiled .*cli-jit-cache/stride_[0-9a-f]+\\.so in [0-9.]+ s.*cart_pole by ipopt: solved.* ms \\(and [0-9.e+]+ ms of JIT compilation\\)"
+          ${expect} --whole 0 "stride: JIT: compiling [0-9]+ functions \\(.*lines of C\\) with .* into .*cli-jit-cache \\(cached for later runs\\).*stride: JIT: compiled .*cli-jit-cache/stride_[0-9a-f]+\\.so in [0-9.]+ s.*cart_pole by ipopt: solved.* ms \\(and [0-9.e+]+ ms of JIT compilation\\)"
           $<TARGET_FILE:stride> solve cart_pole --solver ipopt --out ${solve_out}/jit)
 add_test(NAME cli.solve_jit_compile_ms_in_summary
   COMMAND grep -Eq "\"compile_ms\": [1-9]" ${solve_out}/jit/summary.json)

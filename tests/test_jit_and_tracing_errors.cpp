@@ -5,6 +5,7 @@
 #include "test_support.hpp"
 
 #include <cstdlib>
+#include <optional>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -12,7 +13,7 @@
 #include <vector>
 
 #include "codegen/jit.hpp"
-#include "codegen/stopwatch.hpp"
+#include "platform/stopwatch.hpp"
 #include "models/cart_pole.hpp"
 #include "models/standard_problems.hpp"
 #include "ocp/model_functions.hpp"
@@ -55,19 +56,39 @@ TEST(Jit, CompilesOnceThenLoadsFromTheCache) {
   std::filesystem::remove_all(options.cache_dir);
 }
 
-// A compile says what it compiles, where, and how long it took; its time is counted on the
-// thread (jit_compile_ms) for stopwatches to leave out. A cache hit says nothing and costs none.
-TEST(Jit, SaysWhatItCompilesAndCountsItsTime) {
+// Sends the JIT's messages to `lines` for its lifetime, then silences them.
+struct CapturedJitMessages {
   std::vector<std::string> lines;
-  codegen::set_jit_messages([&](std::string_view line) { lines.emplace_back(line); });
+  CapturedJitMessages() {
+    codegen::set_jit_messages([this](std::string_view line) { lines.emplace_back(line); });
+  }
+  ~CapturedJitMessages() { codegen::set_jit_messages({}); }
+};
+
+// Sets an environment variable for its lifetime.
+struct ScopedEnvironment {
+  std::string name;
+  std::optional<std::string> old;
+  ScopedEnvironment(std::string n, const std::string& value) : name(std::move(n)) {
+    if (const char* v = std::getenv(name.c_str())) old = v;
+    ::setenv(name.c_str(), value.c_str(), 1);
+  }
+  ~ScopedEnvironment() { old ? (void)::setenv(name.c_str(), old->c_str(), 1) : (void)::unsetenv(name.c_str()); }
+};
+
+// A compile says what it does, where, and how long it took; it runs in a CompileScope, which
+// stopwatches leave out. A cache hit says nothing.
+TEST(Jit, SaysWhatItCompilesAndCountsItsTime) {
+  CapturedJitMessages messages;
+  std::vector<std::string>& lines = messages.lines;
   codegen::JitOptions options;
   options.cache_dir = fresh_cache("messages");
-  const double before = codegen::jit_compile_ms();
-  const codegen::Stopwatch stopwatch;
+  const double before = platform::compile_ms();
+  const platform::Stopwatch stopwatch;
   const auto compiled = codegen::jit_compile({small_function(0.75)}, options);
   EXPECT_GT(compiled.compile_ms, 0.0);
-  EXPECT_NEAR(codegen::jit_compile_ms() - before, compiled.compile_ms, 1e-9 * compiled.compile_ms);
-  EXPECT_NEAR(stopwatch.compile_ms(), compiled.compile_ms, 1e-9 * compiled.compile_ms);
+  EXPECT_GE(platform::compile_ms() - before, compiled.compile_ms);  // the compiler, and emitting, loading
+  EXPECT_EQ(stopwatch.compile_ms(), platform::compile_ms() - before);
   EXPECT_GE(stopwatch.elapsed_us(), 0.0);  // the wall time less the compile
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_EQ(lines[0].rfind("stride: JIT: compiling 1 function (f; ", 0), 0u) << lines[0];
@@ -75,19 +96,16 @@ TEST(Jit, SaysWhatItCompilesAndCountsItsTime) {
       << lines[0];
   EXPECT_EQ(lines[1].rfind("stride: JIT: compiled " + compiled.library.string() + " in ", 0), 0u) << lines[1];
 
-  const double after = codegen::jit_compile_ms();
   const auto cached = codegen::jit_compile({small_function(0.75)}, options);
   EXPECT_TRUE(cached.from_cache);
   EXPECT_EQ(cached.compile_ms, 0.0);
-  EXPECT_EQ(codegen::jit_compile_ms(), after);
   EXPECT_EQ(lines.size(), 2u);  // nothing said
-  codegen::set_jit_messages({});
   std::filesystem::remove_all(options.cache_dir);
 }
 
 // The compiler runs without a shell: a cache folder a shell would misread is just a folder.
 TEST(Jit, CacheFolderNamesReachNoShell) {
-  codegen::set_jit_messages({});
+  const CapturedJitMessages quiet;
   codegen::JitOptions options;
   options.cache_dir = fresh_cache("it's $(touch INJECTED) here");
   const auto compiled = codegen::jit_compile({small_function(1.25)}, options);
@@ -102,13 +120,15 @@ TEST(Jit, CacheFolderNamesReachNoShell) {
 // A function compiled on first use inside a solve (the ERK's exact Hessian, in Ipopt's first
 // iteration) is reported as compile_ms, not counted in time_ms; the next solve compiles nothing.
 TEST(Jit, CompileTimeInsideASolveIsReportedApart) {
-  codegen::set_jit_messages({});
+  const CapturedJitMessages messages;
   const std::filesystem::path cache = fresh_cache("solve");
-  ASSERT_EQ(::setenv("STRIDE_JIT_CACHE", cache.c_str(), 1), 0);
+  const ScopedEnvironment jit_cache("STRIDE_JIT_CACHE", cache.string());
   models::StandardProblem p = models::make_standard_problem("cart_pole", {});
   solvers::IpoptSolver ipopt;
+  const std::size_t setup_messages = messages.lines.size();  // the problem's first-order functions
   const solvers::NlpResult first = ipopt.solve(*p.nlp);
   EXPECT_EQ(first.status, solvers::SolveStatus::Solved) << first.message;
+  EXPECT_EQ(messages.lines.size(), setup_messages + 2);  // the Hessian: compiling, compiled
   EXPECT_GT(first.compile_ms, 0.0);
   EXPECT_GE(first.time_ms, 0.0);
   const solvers::NlpResult second = ipopt.solve(*p.nlp);

@@ -81,6 +81,7 @@ TEST(QpFile, MalformedFilesNameTheFileAndTheField) {
       {"not json {", "not valid JSON"},
       {R"({"format": "other", "version": 1, "H": [[1]], "g": [0]})", "\"format\" must be \"stride-dense-qp\""},
       {head + R"("g": [0]})", "missing field \"H\""},
+      {head + R"("H": [], "g": []})", "\"H\" is empty: a QP needs at least one variable"},
       {head + R"("H": [[1]]})", "missing field \"g\""},
       {head + R"("H": [[1]], "g": [0], "lbx": [0]})", "unknown field \"lbx\" (known: format, version, name, H, g, A"},
       {head + R"("H": [[1, 0], [0, 1]], "g": [0]})", "\"g\" has 1 entries, expected 2 (n, the size of H)"},

@@ -21,7 +21,7 @@
 #include <IpRegOptions.hpp>
 #include <IpTNLP.hpp>
 
-#include "codegen/stopwatch.hpp"
+#include "platform/stopwatch.hpp"
 
 namespace stride::solvers {
 namespace {
@@ -551,9 +551,9 @@ IpoptSolver::~IpoptSolver() = default;
 IpoptSolver::IpoptSolver(IpoptSolver&&) noexcept = default;
 IpoptSolver& IpoptSolver::operator=(IpoptSolver&&) noexcept = default;
 
-std::string IpoptSolver::check_options(const IpoptOptions& options) {
+std::string IpoptSolver::check_options(const IpoptOptions& options, bool nlp_has_hessian) {
   Application application;
-  return application.apply(options, /*nlp_has_hessian=*/true, /*warm_start=*/false);
+  return application.apply(options, nlp_has_hessian, /*warm_start=*/false);
 }
 
 void IpoptSolver::set_options(IpoptOptions options) {
@@ -563,7 +563,7 @@ void IpoptSolver::set_options(IpoptOptions options) {
 }
 
 NlpResult IpoptSolver::solve(ocp::Nlp& nlp, const NlpWarmStart* warm) {
-  const codegen::Stopwatch stopwatch;
+  const platform::Stopwatch stopwatch;
   NlpResult result;
   result.primal_infeasibility = result.dual_infeasibility = result.kkt_inf = kNaN;
   const auto finish = [&]() -> NlpResult {

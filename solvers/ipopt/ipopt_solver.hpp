@@ -114,9 +114,10 @@ class IpoptSolver {
 
   const IpoptOptions& options() const { return options_; }
   /// Why Ipopt would reject `options` (unknown name, wrong type, value out of range, a
-  /// warm_start_init_point set by hand), or "" if it takes them: what solve() would return as
-  /// InvalidInput, found without a problem to solve.
-  static std::string check_options(const IpoptOptions& options);
+  /// warm_start_init_point set by hand, hessian_approximation exact for an Nlp without a
+  /// Hessian), or "" if it takes them: what solve() would return as InvalidInput, found without
+  /// a problem to solve.
+  static std::string check_options(const IpoptOptions& options, bool nlp_has_hessian = true);
   /// Replaces the options for the following solves.
   void set_options(IpoptOptions options);
 

@@ -116,6 +116,7 @@ NamedQp read_qp_file(const std::filesystem::path& path) {
   // n is H's size; every other field is checked against it.
   if (!doc.at("H").is_array()) r.fail("\"H\" must be an array of rows");
   const int n = static_cast<int>(doc.at("H").size());
+  if (n == 0) r.fail("\"H\" is empty: a QP needs at least one variable");
   NamedQp qp;
   qp.name = doc.contains("name") ? doc.at("name").get<std::string>() : path.stem().string();
   QpProblem& p = qp.problem;

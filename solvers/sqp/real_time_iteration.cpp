@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "codegen/stopwatch.hpp"
+#include "platform/stopwatch.hpp"
 
 namespace stride::solvers {
 
@@ -44,7 +44,7 @@ const Eigen::VectorXd& RealTimeIteration::plan() {
 }
 
 void RealTimeIteration::prepare() {
-  const codegen::Stopwatch stopwatch;
+  const platform::Stopwatch stopwatch;
   if (pending_step_) apply_step();  // the full expansion of the last feedback's QP
   shifted_ = false;
   if (fed_back_ && options_.shift) {
@@ -62,7 +62,7 @@ void RealTimeIteration::prepare() {
 const Eigen::VectorXd& RealTimeIteration::feedback(const Eigen::VectorXd& x0) {
   nlp_.set_initial_state(x0);  // rejects NaN before any solve
   if (!prepared_) throw std::logic_error(nlp_.name() + ": RTI feedback() without prepare()");
-  const codegen::Stopwatch stopwatch;
+  const platform::Stopwatch stopwatch;
   sample_.status = SolveStatus::Solved;
   sample_.message.clear();
   sample_.qp_iterations = 0;

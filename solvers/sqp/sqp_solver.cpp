@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "codegen/stopwatch.hpp"
+#include "platform/stopwatch.hpp"
 
 namespace stride::solvers {
 
@@ -32,7 +32,7 @@ SqpSolver::SqpSolver(ocp::MultipleShooting& nlp, SqpOptions options)
     : nlp_(nlp), options_((check_options(options), options)), step_(nlp, options.step) {}
 
 NlpResult SqpSolver::solve(const NlpWarmStart* warm) {
-  const codegen::Stopwatch stopwatch;
+  const platform::Stopwatch stopwatch;
   const int n = nlp_.n_variables(), m = nlp_.n_constraints();
   NlpResult r;
   r.solver_status = "sqp";

@@ -6,8 +6,9 @@ rm -rf "$dir"
 "$stride" run "$scenario" --no-plots --out "$dir" >/dev/null 2>&1 &
 pid=$!
 rows() { [ -f "$dir/trajectory.csv" ] && wc -l <"$dir/trajectory.csv" || echo 0; }
-# Wait for the rows (not for a time): the run needs about a million samples to end by itself.
-while [ "$(rows)" -le 100 ] && kill -0 $pid 2>/dev/null; do sleep 0.1; done
+# Wait for the rows, not for a time (the run needs 200,000 samples to end by itself): tail
+# follows the file until head has 101 lines, or until the run ends.
+tail --pid=$pid -F -n +1 "$dir/trajectory.csv" 2>/dev/null | head -n 101 >/dev/null
 kill -TERM $pid 2>/dev/null
 wait $pid; got=$?
 n=$(rows)

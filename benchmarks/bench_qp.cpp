@@ -37,6 +37,7 @@ struct Sequence {
   std::vector<QpProblem> qps;
   std::vector<WorkingSet> warm;  // warm[i]: the solution of qps[i − 1], shifted by one sample
   double mean_cold_iterations = 0, mean_warm_iterations = 0;
+  int refined = 0;  // solves (cold or warm) that needed iterative refinement before their final check
   std::vector<QpProblem> infeasible;        // qps with contradicting coupling rows
   std::vector<SoftWorkingSet> soft_warm;    // as warm, of the softened solves of `infeasible`
   double mean_soft_warm_iterations = 0;
@@ -129,6 +130,7 @@ Sequence receding_horizon(int N, int samples) {
     if (i > 0) start = {shifted(previous.bounds, N), shifted(previous.constraints, N)};
     const auto& w = warm.solve(qp, i > 0 ? &start : nullptr);
     seq.mean_warm_iterations += w.iterations;
+    seq.refined += (c.refinements > 0) + (w.refinements > 0);
     previous = w.working_set;
     seq.warm.push_back(start);
     seq.qps.push_back(qp);
@@ -222,6 +224,8 @@ int main(int argc, char** argv) {
     if (c <= 0) continue;
     std::printf("%-22s %10.2f %10.2f %8.2f %10.2f %7.1f/%-6.1f\n", size.c_str(), c, w, w / c, ws,
                 sequence(N).mean_cold_iterations, sequence(N).mean_warm_iterations);
+    std::printf("%-22s solves refined before their final check: %d of %zu\n", "", sequence(N).refined,
+                2 * sequence(N).qps.size());
   }
   std::printf("\nsoftened (SoftConstraintQpSolver, rho = %g), median µs per solve\n%-22s %10s %10s %12s %12s %8s\n",
               kSoftPenalty, "size (n x m)", "cold", "warm", "infeas. cold", "infeas. warm", "it. warm");

@@ -12,3 +12,9 @@ gtest_discover_tests(stride_tests
   DISCOVERY_TIMEOUT 600)  # listing the tests at build time; generous for a loaded machine
 
 include(cli_tests.cmake)
+
+# The QP families of issue 14, each answer checked independently (tests/qp_families.hpp); the
+# long run is `qp_family_check --per-family 1500`.
+add_executable(qp_family_check qp_family_check.cpp)
+target_link_libraries(qp_family_check PRIVATE stride_solvers)
+add_test(NAME qp.families COMMAND qp_family_check --per-family 40)

@@ -177,6 +177,7 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
     s.solve_us = sol.build_us + sol.solve_us;
     s.qp_us = sol.solve_us;
     s.infeasible = sol.infeasible;
+    s.inaccurate = sol.inaccurate;
 
     // The foot in the air: towards the planned landing, or aligned with the support to stop.
     if (walking && j < P - 1) {
@@ -262,6 +263,7 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
     iterations += s.qp_iterations;
     m.qp_iterations_max = std::max(m.qp_iterations_max, s.qp_iterations);
     m.infeasible_samples += s.infeasible ? 1 : 0;
+    m.inaccurate_samples += s.inaccurate ? 1 : 0;
   }
   m.solve_us_median = percentile(times, 0.5);
   m.solve_us_p95 = percentile(times, 0.95);

@@ -33,6 +33,7 @@ struct WalkSample {
   double solve_us = 0.0;  // the whole controller step: QP assembly and solve
   double qp_us = 0.0;     // the QP solve alone
   bool infeasible = false;
+  bool inaccurate = false;  // its QP solution passed only approximately (MpcSolution::inaccurate)
 };
 
 struct SegmentMetrics {
@@ -54,6 +55,7 @@ struct WalkMetrics {
   double qp_iterations_mean = 0.0;
   int qp_iterations_max = 0;
   int infeasible_samples = 0;
+  int inaccurate_samples = 0;
   int steps = 0;  // touchdowns
   // The CoM got farther than its height from the support centre: the robot fell (the LIPM
   // diverged — no QP constraint stops that, §2.6), and the run stopped there.

@@ -95,6 +95,7 @@ void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenar
        {{"median", m.solve_us_median}, {"p95", m.solve_us_p95}, {"max", m.solve_us_max}}},
       {"qp_iterations", {{"mean", m.qp_iterations_mean}, {"max", m.qp_iterations_max}}},
       {"infeasible_samples", m.infeasible_samples},
+      {"inaccurate_samples", m.inaccurate_samples},
       {"fell", m.fell},
       {"fall_time", number(m.fall_time)},
       {"footprints", footprints},

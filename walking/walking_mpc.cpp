@@ -201,7 +201,7 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
   namespace qp = solvers::qp;
   const Clock::time_point start = Clock::now();
   MpcSolution& out = solution_;
-  out.infeasible = out.used_previous_plan = false;
+  out.infeasible = out.used_previous_plan = out.inaccurate = false;
 
   set_stage_data(gait, measurement);
   // The model is linear: its QP at w = 0 is the OCP itself, and one solve is exact.
@@ -235,7 +235,9 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
   const qp::QpResult* result = &solver.hard->solve(problem, warm);
   out.status = result->status;
   out.qp_iterations = result->iterations;
-  if (result->status != qp::QpStatus::Solved) {
+  // An inaccurate solution is the best plan there is: used, and counted (summary.json).
+  const auto usable = [](qp::QpStatus s) { return s == qp::QpStatus::Solved || s == qp::QpStatus::Inaccurate; };
+  if (!usable(result->status)) {
     out.infeasible = true;
     result = nullptr;
     if (qp::SoftConstraintQpSolver* softened = soft_solver(solver)) {
@@ -243,13 +245,14 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
           softened->solve(problem, static_cast<const qp::WorkingSet*>(nullptr));
       out.qp_iterations += soft.iterations;
       out.status = soft.status;
-      if (soft.status == qp::QpStatus::Solved) {
+      if (usable(soft.status)) {
         soft_view_.x = soft.x;
         soft_view_.working_set = soft.working_set.active;
         result = &soft_view_;
       }
     }
   }
+  out.inaccurate = result && out.status == qp::QpStatus::Inaccurate;
   out.solve_us = microseconds(built, Clock::now());
   out.build_us = microseconds(start, built);
 

@@ -53,6 +53,7 @@ struct MpcSolution {
   Eigen::Vector2d landing = Eigen::Vector2d::Zero();  // its planned landing position
   bool infeasible = false;          // the hard QP was infeasible (softened or previous plan used)
   bool used_previous_plan = false;  // the softened QP failed too: the shifted previous plan
+  bool inaccurate = false;          // the QP used passed only approximately (QpStatus::Inaccurate)
   solvers::qp::QpStatus status = solvers::qp::QpStatus::Solved;
   int qp_iterations = 0;
   int qp_variables = 0, qp_constraints = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <new>
 #include <stdexcept>
@@ -42,6 +43,8 @@ constexpr int kSkipped = 3;    // state_ of an inequality found dependent and sa
 constexpr int kMaxRefinements = 3;  // corrected seminormal steps after the first solve, at most
 constexpr double kGramPivot = 1e-4;  // factor_by_gram: smallest accepted relative pivot
 constexpr int kGramCacheLimit = 512; // n + m up to which the inner products are cached ((n + m)² doubles)
+constexpr int kPolishPasses = 3;     // refinement steps of one polish() round, at most
+constexpr int kMaxPolishRounds = 4;  // polish() rounds of one solve, at most
 
 std::string dims(Eigen::Index rows, Eigen::Index cols) {
   return std::to_string(rows) + "×" + std::to_string(cols);
@@ -65,6 +68,7 @@ Rotation givens(double a, double b) {
 const char* to_string(QpStatus status) {
   switch (status) {
     case QpStatus::Solved: return "solved";
+    case QpStatus::Inaccurate: return "inaccurate";
     case QpStatus::Infeasible: return "infeasible";
     case QpStatus::NotConvex: return "not convex";
     case QpStatus::IterationLimit: return "iteration limit";
@@ -89,6 +93,7 @@ DenseQpSolver::DenseQpSolver(int n, int m, QpSettings settings)
   check("tolerance", settings.tolerance, 0.0, 1.0, true);
   check("dependency_tolerance", settings.dependency_tolerance, 0.0, 1.0, true);
   check("convexity_tolerance", settings.convexity_tolerance, 0.0, 1.0, false);
+  check("accuracy", settings.accuracy, 0.0, 1.0, true);
   check("symmetry_tolerance", settings.symmetry_tolerance, 0.0, kInf, false);
 
   const auto size = [](int k) { return static_cast<std::size_t>(k); };
@@ -107,6 +112,8 @@ DenseQpSolver::DenseQpSolver(int n, int m, QpSettings settings)
   b_.resize(n);
   w_.resize(n);
   z_.resize(n);
+  residual_.resize(n);
+  polish_work_.resize(n);
   state_.assign(size(n + 2 * m), 0);
   equality_.assign(size(n + m), 0);
   block_norm_.resize(n + m);
@@ -287,13 +294,20 @@ bool DenseQpSolver::factorize(const QpProblem& p) {
     const double h_diagonal = p.H.diagonal().maxCoeff();
     if (llt_.info() != Eigen::Success ||
         llt_.matrixLLT().diagonal().cwiseAbs2().minCoeff() < settings_.convexity_tolerance * h_diagonal) {
-      fail(QpStatus::NotConvex, "the Cholesky factorisation of H failed: H is not (numerically) positive definite");
+      fail(QpStatus::NotConvex, "the Cholesky factorisation of H failed: H is not (numerically) positive definite "
+                                "(a pivot below convexity_tolerance · max H_ii: singular or indefinite)");
       return false;
     }
     // L⁻¹ explicitly (as G&I's J₀ = L⁻ᵀ): every product with it is then a triangular
     // matrix-vector product, several times faster than a triangular solve at these sizes.
     L_inverse_.setIdentity();
     llt_.matrixL().solveInPlace(L_inverse_);
+    if (!L_inverse_.allFinite()) {
+      fail(QpStatus::InvalidInput, "QpProblem.H's scale cannot be represented: the inverse of its Cholesky factor "
+                                   "overflows double (largest |H_ij| = " + std::to_string(h_diagonal) +
+                                   "); rescale the problem");
+      return false;
+    }
     factored_H_ = p.H;
     factored_ = true;
   }
@@ -348,7 +362,9 @@ double DenseQpSolver::slack(int c, int side) const {
 double DenseQpSolver::normal_norm(int c) const { return c >= n_ && c < n_ + m_ ? row_norm_(c - n_) : 1.0; }
 
 double DenseQpSolver::violation_tolerance(int c, double b) const {
-  return settings_.tolerance * (1.0 + std::abs(b) + normal_norm(c) * x_norm_);
+  // Relative to the row's own scale (a row of small coefficients is held as tightly as a scaled
+  // copy of it would be), as the primal residual of kkt.hpp.
+  return settings_.tolerance * (normal_norm(c) * (1.0 + x_norm_) + std::abs(b));
 }
 
 double DenseQpSolver::dependent_tolerance(int c, double b) const {
@@ -611,6 +627,16 @@ bool DenseQpSolver::refine_until_accurate() {
   return false;
 }
 
+bool DenseQpSolver::restart_with_equalities_only() {
+  for (int j = 0; j < q_; ++j) result_.warm_start_dropped += !active_equality_[static_cast<std::size_t>(j)];
+  std::fill(state_.begin(), state_.end(), 0);
+  std::fill(slack_free_.begin(), slack_free_.end(), 0);
+  candidates_ = 0;
+  for (int c = 0; c < n_ + m_; ++c)
+    if (is_equality(c)) push_candidate(c, +1, true);
+  return start();
+}
+
 bool DenseQpSolver::start() {
   Ax_current_ = false;
   verify_active_ = false;
@@ -658,8 +684,11 @@ bool DenseQpSolver::start() {
       state_[static_cast<std::size_t>(c)] = kRedundant;
       continue;
     }
-    fail(QpStatus::Infeasible, name(c) + " = " + std::to_string(b) +
-                                   " contradicts the other equalities (its normal is a combination of theirs)");
+    // A contradiction among the equalities alone is certified; one that involves the warm
+    // start's inequalities says nothing: the equalities are started again without them.
+    if (std::any_of(active_equality_.begin(), active_equality_.begin() + q_, [](char e) { return !e; }))
+      return restart_with_equalities_only();
+    certify_infeasible(c, +1, "contradicts the other equalities (its normal is a combination of theirs)");
     return false;
   }
 
@@ -667,12 +696,13 @@ bool DenseQpSolver::start() {
   // slack whose row's multiplier exceeds its penalty is released (its bound's multiplier
   // ρ − |y| would be negative). Then the set is solved again.
   for (;;) {
-    const double u_tolerance = settings_.tolerance * (1.0 + (q_ ? u_.head(q_).cwiseAbs().maxCoeff() : 0.0));
+    const double force_tolerance = settings_.tolerance * max_active_force();
     bool changed = false;
     for (int j = q_ - 1; j >= 0; --j) {
       const auto k = static_cast<std::size_t>(j);
       if (active_equality_[k]) continue;
       const int c = active_[k];
+      const double u_tolerance = force_tolerance / std::max(normal_norm(c), 1e-300);
       if (u_(j) < -u_tolerance) {
         ++result_.warm_start_dropped;
         if (active_slack_[k] >= 0) slack_free_[static_cast<std::size_t>(active_slack_[k])] = 0;  // held again
@@ -820,7 +850,11 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
                                           bool same_matrices) {
   result_.iterations = 0;
   result_.warm_start_dropped = 0;
+  result_.certificate_margin = result_.certificate_residual = 0.0;
   result_.message.clear();
+  polish_rounds_ = 0;
+  kkt_evaluated_ = false;
+  certificate_constraint_ = -1;
   problem_ = &p;
   soft_ = nullptr;
   Ax_current_ = false;
@@ -886,6 +920,7 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
   // active constraints whose multipliers reach zero first (and, for soft rows, release the slack
   // of a row whose multiplier reaches its penalty).
   int rechecks = 0;
+  bool polished_before_certificate = false;
   const int constraints = soft ? n_ + 2 * m_ : n_ + m_;
   for (;;) {
     int p_index = -1, p_side = 0;
@@ -904,8 +939,7 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
         const int c = active_[at];
         const double value = c < n_ ? x_(c) : Ax_(c - n_) + (active_slack_[at] >= 0 ? active_side_[at] * slack_(c - n_) : 0.0);
         step(j) = active_bound_(j) - active_side_[at] * value;
-        accurate = accurate && std::abs(step(j)) <= 1e-3 * settings_.tolerance *
-                                                     (1.0 + std::abs(active_bound_(j)) + normal_norm(c) * x_norm_);
+        accurate = accurate && std::abs(step(j)) <= 1e-3 * violation_tolerance(c, active_bound_(j));
       }
       if (!accurate && refinements_ < kMaxRefinements) {
         ++refinements_;
@@ -968,9 +1002,17 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
         state_[static_cast<std::size_t>(c)] = 0;
         skipped_violated = true;
       }
-      if (!skipped_violated) break;
+      if (!skipped_violated) {
+        // The final check: Solved only if the relative KKT residuals meet `accuracy`; else the
+        // active set's KKT system is refined in x-space, and the constraints scanned again.
+        // (A softened solve's residuals are SoftConstraintQpSolver's to judge.)
+        if (soft) break;
+        evaluate_kkt();
+        if (result_.kkt.max_scaled() <= settings_.accuracy || !polish()) break;
+        continue;
+      }
       if (++rechecks > 3) {
-        fail(QpStatus::Infeasible, "numerically dependent constraints could not all be satisfied");
+        fail(QpStatus::Inaccurate, "numerically dependent constraints could not all be satisfied");
         finish();
         return result_;
       }
@@ -994,17 +1036,23 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
       enum class Blocking { None, Drop, Release, ReleaseCandidate } blocking = Blocking::None;
       double t_dual = kInf;
       int blocking_position = -1;
-      const double r_tolerance = 1e-12 * (q_ ? r_.head(q_).cwiseAbs().maxCoeff() : 0.0);
+      // r_j compared as r_j ‖L⁻¹n_j‖, the length of its column's share of b: independent of
+      // the rows' scales.
+      double r_tolerance = 0.0;
+      for (int j = 0; j < q_; ++j)
+        r_tolerance = std::max(r_tolerance, std::abs(r_(j)) * normal_norm_(active_[static_cast<std::size_t>(j)]));
+      r_tolerance *= 1e-12;
       for (int j = 0; j < q_; ++j) {
         const auto k = static_cast<std::size_t>(j);
         if (active_equality_[k]) continue;
-        if (r_(j) > r_tolerance) {
+        const double r_weight = normal_norm_(active_[k]);
+        if (r_(j) * r_weight > r_tolerance) {
           if (const double t = u_(j) / r_(j); t < t_dual) {
             t_dual = t;
             blocking = Blocking::Drop;
             blocking_position = j;
           }
-        } else if (soft && r_(j) < -r_tolerance && active_slack_[k] < 0 && active_[k] >= n_ &&
+        } else if (soft && r_(j) * r_weight < -r_tolerance && active_slack_[k] < 0 && active_[k] >= n_ &&
                    soft_row(active_[k] - n_)) {
           if (const double t = std::max(0.0, (penalty(active_[k] - n_) - u_(j)) / -r_(j)); t < t_dual) {
             t_dual = t;
@@ -1031,9 +1079,13 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
         break;
       }
       if (no_primal_step && blocking == Blocking::None) {
-        fail(QpStatus::Infeasible, name(p_index) + (p_side > 0 ? " >= " : " <= ") +
-                                       std::to_string(bound(p_index, p_side)) +
-                                       " cannot be satisfied together with the active constraints");
+        // Infeasible, if a certificate says so; first the active set's solution is refined once
+        // (an inaccurate x can make a satisfiable constraint look violated).
+        if (!polished_before_certificate) {
+          polished_before_certificate = true;
+          if (polish()) break;  // scan again from the refined point
+        }
+        certify_infeasible(p_index, p_side);
         finish();
         return result_;
       }
@@ -1081,15 +1133,136 @@ const QpResult& DenseQpSolver::solve_impl(const QpProblem& p, const WorkingSet* 
   return result_;
 }
 
-void DenseQpSolver::finish() {
+double DenseQpSolver::max_active_force() const {
+  double force = 0.0;
+  for (int j = 0; j < q_; ++j) force = std::max(force, std::abs(u_(j)) * normal_norm(active_[static_cast<std::size_t>(j)]));
+  return force;
+}
+
+bool DenseQpSolver::polish() {
+  // Iterative refinement of the KKT system of the active set as equalities, with residuals in
+  // x-space (where cancellation in x = L⁻ᵀ(v₀ + B u) cannot hide them): with the active normals
+  // N (side-signed) and their bounds b',
+  //   r_d = Hx + g − N u,  r_p = Nᵀx − b',   H δx − N δu = −r_d,  Nᵀδx = −r_p,
+  // so, with e = L⁻¹r_d and B = L⁻¹N:  RᵀR δu = Bᵀe − r_p,  δx = −L⁻ᵀ(e − B δu). Each step
+  // gains a factor of about cond(H) ε. Not for free slacks (their coordinates are not in x).
+  if (released_active_ > 0 || polish_rounds_ >= kMaxPolishRounds) return false;
+  ++polish_rounds_;
+  kkt_evaluated_ = false;
   const QpProblem& p = *problem_;
-  // A free slack of an active row is what makes the row active (exactly, not as accumulated).
-  if (soft_)
-    for (int j = 0; j < q_; ++j)
-      if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0) {
-        const int side = active_side_[static_cast<std::size_t>(j)];
-        slack_(k) = side * (bound(n_ + k, side) - At_.col(k).dot(x_));
+  const auto refine = [&] {
+    for (int pass = 0; pass < kPolishPasses; ++pass) {
+      const int q = q_;
+      auto primal = correction_.head(q);
+      residual_.noalias() = p.H * x_;
+      residual_ += p.g;
+      for (int j = 0; j < q; ++j) {
+        const auto at = static_cast<std::size_t>(j);
+        const int c = active_[at], side = active_side_[at];
+        if (c < n_) {
+          residual_(c) -= side * u_(j);
+          primal(j) = side * x_(c) - active_bound_(j);
+        } else {
+          residual_.noalias() -= (side * u_(j)) * At_.col(c - n_);
+          primal(j) = side * At_.col(c - n_).dot(x_) - active_bound_(j);
+        }
       }
+      polish_work_.noalias() = L_inverse_.triangularView<Eigen::Lower>() * residual_;  // e
+      if (q > 0) {
+        primal = -primal;
+        primal.noalias() += B_.leftCols(q).transpose() * polish_work_;
+        Rt_.topLeftCorner(q, q).triangularView<Eigen::Lower>().solveInPlace(primal);
+        R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(primal);
+        u_.head(q) += primal;
+        polish_work_.noalias() -= B_.leftCols(q) * primal;
+      }
+      z_.noalias() = L_inverse_.triangularView<Eigen::Lower>().transpose() * polish_work_;
+      x_ -= z_;
+      if (z_.lpNorm<Eigen::Infinity>() <= 1e-15 * (1.0 + x_.lpNorm<Eigen::Infinity>())) break;
+    }
+  };
+  refine();
+  // An inequality whose multiplier the refinement turned negative is not active at the
+  // optimum: the most negative one is dropped, and the smaller set refined.
+  for (int round = 0; round < kMaxPolishRounds; ++round) {
+    const double force_tolerance = settings_.tolerance * max_active_force();
+    int worst = -1;
+    double most_negative = -force_tolerance;
+    for (int j = 0; j < q_; ++j) {
+      const int c = active_[static_cast<std::size_t>(j)];
+      if (!active_equality_[static_cast<std::size_t>(j)] && u_(j) * normal_norm(c) < most_negative) {
+        most_negative = u_(j) * normal_norm(c);
+        worst = j;
+      }
+    }
+    if (worst < 0) break;
+    drop_active(worst);
+    refine();
+  }
+  for (int j = 0; j < q_; ++j)
+    if (!active_equality_[static_cast<std::size_t>(j)]) u_(j) = std::max(u_(j), 0.0);
+  Ax_current_ = false;
+  x_norm_ = x_.lpNorm<Eigen::Infinity>();
+  return true;
+}
+
+void DenseQpSolver::certify_infeasible(int c, int side, const char* conflict) {
+  // The dual ray of the failed add: λ = 1 on side·n_c and λ_j = −r_j on the active normals
+  // (n_c = N r, and no r_j > 0 on an inequality blocks): Σ λ n = 0 with λ ≥ 0 on inequalities,
+  // so Σ λ (side·b) > 0 contradicts Σ λ (side·nᵀx) ≥ Σ λ (side·b) for any feasible x. It is
+  // checked in x-space from the data: the margin beyond `tolerance` of its scale, the residual
+  // Σ λ n (at the iterate's scale) below the margin. An equality candidate may be taken with
+  // either sign.
+  certificate_constraint_ = -1;
+  const double x_scale = 1.0 + x_.lpNorm<Eigen::Infinity>();
+  auto lambda = correction_.head(q_);
+  double margin = 0.0, scale = 0.0, sign = 1.0;
+  const bool certifiable = c < n_ + m_ && released_active_ == 0 && candidate_slack_ < 0;
+  const auto evaluate = [&](double s) {
+    residual_.setZero();
+    margin = scale = 0.0;
+    const auto add = [&](int d, int d_side, double weight) {
+      if (weight == 0.0) return;
+      if (d < n_)
+        residual_(d) += weight * d_side;
+      else
+        residual_.noalias() += (weight * d_side) * At_.col(d - n_);
+      const double b = bound(d, d_side);
+      margin += weight * d_side * b;
+      scale += std::abs(weight) * (normal_norm(d) * x_scale + std::abs(b));
+    };
+    add(c, side, s);
+    for (int j = 0; j < q_; ++j) {
+      const auto at = static_cast<std::size_t>(j);
+      lambda(j) = active_equality_[at] ? -s * r_(j) : std::max(-s * r_(j), 0.0);
+      add(active_[at], active_side_[at], lambda(j));
+    }
+  };
+  if (certifiable) {
+    evaluate(sign);
+    if (margin <= 0.0 && is_equality(c)) evaluate(sign = -1.0);
+  }
+  const double misfit = residual_.lpNorm<1>() * x_scale;
+  const bool verified = certifiable && margin > settings_.tolerance * scale && misfit < 0.5 * margin;
+  char text[200];
+  std::snprintf(text, sizeof text, " (certificate margin %.3g, residual %.3g, relative)", scale > 0 ? margin / scale : 0.0,
+                scale > 0 ? residual_.lpNorm<Eigen::Infinity>() / scale : 0.0);
+  const std::string what = name(c) + (is_equality(c) ? " = " : side > 0 ? " >= " : " <= ") + std::to_string(bound(c, side));
+  if (verified) {
+    certificate_constraint_ = c;
+    certificate_side_ = static_cast<int>(sign) * side;
+    result_.certificate_margin = margin / scale;
+    result_.certificate_residual = residual_.lpNorm<Eigen::Infinity>() / scale;
+    fail(QpStatus::Infeasible, what + " " + conflict + text);
+  } else {
+    fail(QpStatus::Inaccurate, what + " is violated, but no infeasibility certificate checks out" +
+                                   (certifiable ? std::string(text) : std::string(" (free slacks)")) +
+                                   ": the constraints are nearly infeasible or ill-conditioned");
+  }
+}
+
+void DenseQpSolver::evaluate_kkt() {
+  const QpProblem& p = *problem_;
   result_.x = x_;
   result_.y_bounds.setZero();
   result_.y_constraints.setZero();
@@ -1102,15 +1275,6 @@ void DenseQpSolver::finish() {
     else
       result_.y_constraints(c - n_) = y;
   }
-  const auto side_of = [&](int c) {
-    const int side = state_[static_cast<std::size_t>(c)];
-    return is_equality(c) ? ActiveSide::Equality
-           : side == +1   ? ActiveSide::Lower
-           : side == -1   ? ActiveSide::Upper
-                          : ActiveSide::Inactive;
-  };
-  for (int i = 0; i < n_; ++i) result_.working_set.bounds[static_cast<std::size_t>(i)] = side_of(i);
-  for (int k = 0; k < m_; ++k) result_.working_set.constraints[static_cast<std::size_t>(k)] = side_of(n_ + k);
   KktWorkspace& products = kkt_workspace_;
   if (caches_valid_) {
     // From the cached copies of H and A (bitwise equal, and in cache); Aᵀy over the active rows.
@@ -1126,11 +1290,63 @@ void DenseQpSolver::finish() {
         products.Ax.noalias() = cached_A_ * x_;
     }
     result_.kkt = kkt_residuals_from_products(p, result_.x, result_.y_bounds, result_.y_constraints, products.Hx,
-                                              products.Aty, products.Ax);
+                                              products.Aty, products.Ax, row_norm_);
   } else {
     result_.kkt = kkt_residuals(p, result_.x, result_.y_bounds, result_.y_constraints, products);
   }
   result_.objective = 0.5 * x_.dot(products.Hx) + p.g.dot(x_);
+  kkt_evaluated_ = true;
+}
+
+void DenseQpSolver::finish() {
+  // A free slack of an active row is what makes the row active (exactly, not as accumulated).
+  if (soft_)
+    for (int j = 0; j < q_; ++j)
+      if (const int k = active_slack_[static_cast<std::size_t>(j)]; k >= 0) {
+        const int side = active_side_[static_cast<std::size_t>(j)];
+        slack_(k) = side * (bound(n_ + k, side) - At_.col(k).dot(x_));
+      }
+  if (!kkt_evaluated_) evaluate_kkt();
+  result_.refinements = polish_rounds_;
+  const auto side_of = [&](int c) {
+    const int side = state_[static_cast<std::size_t>(c)];
+    return is_equality(c) ? ActiveSide::Equality
+           : side == +1   ? ActiveSide::Lower
+           : side == -1   ? ActiveSide::Upper
+                          : ActiveSide::Inactive;
+  };
+  for (int i = 0; i < n_; ++i) result_.working_set.bounds[static_cast<std::size_t>(i)] = side_of(i);
+  for (int k = 0; k < m_; ++k) result_.working_set.constraints[static_cast<std::size_t>(k)] = side_of(n_ + k);
+  if (result_.status == QpStatus::Solved || result_.status == QpStatus::Inaccurate) {
+    if (!result_.x.allFinite() || !std::isfinite(result_.objective)) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "the solution cannot be represented in double: the objective ½xᵀHx + gᵀx is %g (largest |x_i| = %g); "
+                    "rescale the problem",
+                    result_.objective, result_.x.cwiseAbs().maxCoeff());
+      fail(QpStatus::InvalidInput, text);
+    } else if (result_.status == QpStatus::Solved && !soft_ && result_.kkt.max_scaled() > settings_.accuracy) {
+      const KktResiduals& k = result_.kkt;
+      char text[240];
+      std::snprintf(text, sizeof text,
+                    "the final KKT check failed (relative residuals: stationarity %.3g, primal %.3g, complementarity %.3g, "
+                    "dual sign %.3g; accuracy %.3g)",
+                    k.stationarity_relative, k.primal_relative, k.complementarity_relative, k.dual_sign_relative,
+                    settings_.accuracy);
+      fail(QpStatus::Inaccurate, text);
+    }
+  }
+  if (result_.status == QpStatus::Infeasible && certificate_constraint_ >= 0) {
+    // The certificate replaces the multipliers (QpResult): y_c = side · λ_c.
+    result_.y_bounds.setZero();
+    result_.y_constraints.setZero();
+    const auto put = [&](int c, double y) { (c < n_ ? result_.y_bounds(c) : result_.y_constraints(c - n_)) += y; };
+    put(certificate_constraint_, certificate_side_);
+    for (int j = 0; j < q_; ++j) {
+      const auto at = static_cast<std::size_t>(j);
+      put(active_[at], active_side_[at] * correction_(j));
+    }
+  }
   problem_ = nullptr;
 }
 

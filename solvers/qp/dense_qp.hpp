@@ -43,11 +43,16 @@ struct WorkingSet {
 };
 
 enum class QpStatus {
-  Solved,          // KKT point within the tolerances
-  Infeasible,      // a violated constraint cannot be added: no primal step, no dual step
-  NotConvex,       // the Cholesky factorisation of H failed (H not numerically positive definite)
+  Solved,          // the final check passed: KktResiduals::max_scaled() ≤ QpSettings::accuracy
+  Inaccurate,      // the method ended, but neither the final KKT check nor an infeasibility
+                   // certificate passed (ill-conditioned or nearly infeasible data): x is the
+                   // best point found, kkt its residuals, message says which check failed
+  Infeasible,      // certified: a dual ray (y_bounds, y_constraints) with y_b + Aᵀy_c ≈ 0 and a
+                   // positive margin Σ lb·y⁺ − ub·y⁻ (QpResult::certificate_margin)
+  NotConvex,       // H is not numerically positive definite (smallest Cholesky pivot, relative)
   IterationLimit,  // max_iterations dual steps without reaching optimality
-  InvalidInput,    // wrong sizes, NaN/inf in H, g, A, NaN in bounds, lb > ub, bad warm start
+  InvalidInput,    // wrong sizes, NaN/inf in H, g, A, NaN in bounds, lb > ub, bad warm start, or
+                   // data whose solution double cannot represent (x or the objective overflows)
 };
 
 /// "solved", "infeasible", ...
@@ -61,12 +66,18 @@ struct QpSettings {
   double dependency_tolerance = 1e-10;  // a normal n is linearly dependent on the active ones
                                         // when the part of L⁻¹n orthogonal to theirs is
                                         // ≤ this · ‖L⁻¹n‖; in (0, 1)
-  double convexity_tolerance = 1e-14;   // NotConvex when min L_ii² < this · max H_ii; in [0, 1)
+  double convexity_tolerance = 1e-13;   // NotConvex when min L_ii² < this · max H_ii (numerically
+                                        // singular: min L_ii² ≥ λ_min, so cond(H) up to 1/this
+                                        // is accepted); in [0, 1)
+  double accuracy = 1e-9;               // Solved only when the relative KKT residuals
+                                        // (KktResiduals::max_scaled) are ≤ this; in (0, 1)
   double symmetry_tolerance = 1e-12;    // InvalidInput when |H_ij − H_ji| > this · max |H|; >= 0
 };
 
 /// Everything a solve returns. For a status other than Solved, x and the multipliers are the
-/// last iterate (not a solution); for InvalidInput they are zero.
+/// last iterate (not a solution); for InvalidInput they are zero; for Infeasible the multipliers
+/// are the certificate: y_bounds + Aᵀy_constraints ≈ 0 (y ≥ 0 on lower sides, ≤ 0 on upper ones)
+/// with Σ lb_c·y_c⁺ − ub_c·y_c⁻ > 0, which no x can satisfy.
 struct QpResult {
   QpStatus status = QpStatus::InvalidInput;
   std::string message;               // why, for any status but Solved; names the field or constraint
@@ -78,7 +89,13 @@ struct QpResult {
   int iterations = 0;                // dual steps of the main loop (the equalities and a warm
                                      // start's set, factorised before it, are not counted)
   int warm_start_dropped = 0;        // warm-start entries left out (dependent, wrong-sign, invalid)
+  int refinements = 0;               // rounds of iterative refinement of the active set's KKT
+                                     // system (the final check, or before a certificate); 0 mostly
   KktResiduals kkt;
+  // Infeasible: the certificate's margin Σ lb·y⁺ − ub·y⁻ and its residual ‖y_b + Aᵀy_c‖∞, each
+  // relative to Σ |y_c| (‖n_c‖₂ (1 + ‖x‖∞) + |b_c|); 0 otherwise.
+  double certificate_margin = 0.0;
+  double certificate_residual = 0.0;
 };
 
 /// Solves QPs of one size (n variables, m general constraints). The workspaces are sized in the
@@ -178,7 +195,19 @@ class DenseQpSolver {
   void solve_active_set();            // x, u (and slacks) for the active set as equalities, from v₀
   void refine_active_set(Eigen::Ref<Eigen::VectorXd> minus_slacks);  // one refinement step from the slacks
   bool refine_until_accurate();       // refine on fresh slacks; false: still inaccurate
+  // Iterative refinement of the active set's KKT system from its residuals in x-space (the
+  // final check, and before infeasibility is declared); drops an inequality whose multiplier it
+  // turns negative. False if not applicable (free slacks).
+  bool polish();
+  // max_j |u_j| ‖n_j‖: the largest force of an active constraint in the stationarity condition,
+  // the scale its multipliers' tolerances are relative to (independent of the rows' scales).
+  double max_active_force() const;
+  // Infeasible with a certificate from r (directions() for c on `side`), or Inaccurate.
+  // `conflict`: what the message says of c when certified.
+  void certify_infeasible(int c, int side, const char* conflict = "cannot be satisfied together with the active constraints");
+  bool restart_with_equalities_only();  // start() again without the warm set
   const Eigen::VectorXd& unconstrained_x();  // x₀ = L⁻ᵀv₀, computed when first needed
+  void evaluate_kkt();  // result_.x, y, kkt and objective of the current iterate
   void finish();
 
   int n_, m_;
@@ -264,6 +293,12 @@ class DenseQpSolver {
   Eigen::VectorXd slack_;                // s [m], 0 where held
   Eigen::VectorXd slack_beta_;           // 1/√(ηρ_k) [m]
   int released_active_ = 0;              // active positions with a free slack
+  Eigen::VectorXd residual_;             // polish: stationarity residual; certificate: Σ y n [n]
+  Eigen::VectorXd polish_work_;          // polish: L⁻¹ times it [n]
+  int polish_rounds_ = 0;                // polish() calls of this solve
+  bool kkt_evaluated_ = false;           // evaluate_kkt() ran at the current iterate
+  int certificate_constraint_ = -1;      // Infeasible: the constraint of the certificate, −1 if none
+  int certificate_side_ = 0;
   KktWorkspace kkt_workspace_;
   QpResult result_;
 };

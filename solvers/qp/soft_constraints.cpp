@@ -132,6 +132,13 @@ const SoftQpResult& SoftConstraintQpSolver::solve_impl(const QpProblem& problem,
     result_.message.assign(text);  // within the reserved capacity: no allocation
   }
   softened_kkt(problem);
+  if (result_.status == QpStatus::Solved && result_.kkt_max_scaled > settings_.qp.accuracy) {
+    char text[160];
+    std::snprintf(text, sizeof text, "the final KKT check of the softened problem failed (relative residual %.3g, accuracy %.3g)",
+                  result_.kkt_max_scaled, settings_.qp.accuracy);
+    result_.status = QpStatus::Inaccurate;
+    result_.message.assign(text);
+  }
   return result_;
 }
 

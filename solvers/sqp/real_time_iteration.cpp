@@ -75,7 +75,11 @@ const Eigen::VectorXd& RealTimeIteration::feedback(const Eigen::VectorXd& x0) {
     sample_.qp_iterations += qp.iterations;
     sample_.softened = step_.softened();
     sample_.max_violation = step_.max_violation();
-    if (qp.status != qp::QpStatus::Solved) {
+    if (qp.status == qp::QpStatus::Inaccurate) {
+      // A step all the same (RTI takes one per sample anyway), but not a "solved" sample.
+      sample_.status = SolveStatus::SolvedAcceptable;
+      sample_.message = "RTI: the QP is inaccurate: " + qp.message;
+    } else if (qp.status != qp::QpStatus::Solved) {
       sample_.status = qp.status == qp::QpStatus::Infeasible ? SolveStatus::Infeasible : SolveStatus::NumericalFailure;
       sample_.message = "RTI: the QP is " + std::string(qp::to_string(qp.status)) + ": " + qp.message;
       u0_ = w_.segment(u0_offset, nu);  // the previous plan, shifted

@@ -87,7 +87,8 @@ NlpResult SqpSolver::solve(const NlpWarmStart* warm) {
       return finish(acceptable ? SolveStatus::SolvedAcceptable : SolveStatus::IterationLimit, "SQP: " + std::to_string(iteration) + " iterations, scaled KKT residual " +
                                                      std::to_string(kkt.scaled_max()) + " > tolerance");
     const qp::QpResult& qp = step_.solve_qp(w);
-    if (qp.status != qp::QpStatus::Solved)
+    // An inaccurate QP still gives a step (the line search and the NLP's own KKT test judge it).
+    if (qp.status != qp::QpStatus::Solved && qp.status != qp::QpStatus::Inaccurate)
       return finish(qp_failure_status(qp.status), "SQP iteration " + std::to_string(iteration) + ": the QP is " +
                                                       qp::to_string(qp.status) + ": " + qp.message);
     step_.expand();

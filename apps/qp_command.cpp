@@ -13,6 +13,20 @@
 #include "solvers/qp/qp_file.hpp"
 
 namespace stride::apps {
+namespace {
+
+// A CSV field (RFC 4180): quoted, with quotes doubled, when it holds a comma, quote or line break.
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + '"';
+}
+
+}  // namespace
 
 int run_qp_solve(const std::vector<std::string>& files, bool warm_sequence, const std::string& out_dir) {
   using namespace solvers::qp;
@@ -29,7 +43,7 @@ int run_qp_solve(const std::vector<std::string>& files, bool warm_sequence, cons
     }
     out = &file;
   }
-  *out << "name,status,objective,iterations,primal_residual,dual_residual,complementarity,solve_us\n";
+  *out << "name,status,objective,iterations,primal_residual,dual_residual,complementarity,kkt_relative,solve_us\n";
   std::unique_ptr<DenseQpSolver> solver;
   std::optional<WorkingSet> previous;  // the last solved working set, for --warm-sequence
   int unreadable = 0;
@@ -45,7 +59,7 @@ int run_qp_solve(const std::vector<std::string>& files, bool warm_sequence, cons
       }
     } catch (const std::exception& e) {  // a row of its own; the other files are still solved
       std::cerr << "stride: " << e.what() << '\n';
-      *out << std::filesystem::path(path).stem().string() << ",unreadable,,,,,,\n";
+      *out << csv_field(std::filesystem::path(path).stem().string()) << ",unreadable,,,,,,,\n";
       ++unreadable;
       continue;
     }
@@ -64,11 +78,11 @@ int run_qp_solve(const std::vector<std::string>& files, bool warm_sequence, cons
     const QpResult& r = solver->solve(qp.problem, warm);
     if (r.status == QpStatus::Solved) previous = r.working_set;
     if (r.status != QpStatus::Solved) std::cerr << "stride: " << qp.name << ": " << to_string(r.status) << ": " << r.message << '\n';
-    char line[512];
-    std::snprintf(line, sizeof line, "%s,%s,%.17g,%d,%.3e,%.3e,%.3e,%.3f\n", qp.name.c_str(), to_string(r.status),
-                  r.objective, r.iterations, r.kkt.primal_infeasibility,
-                  std::max(r.kkt.stationarity, r.kkt.dual_sign_violation), r.kkt.complementarity, us);
-    *out << line;
+    char numbers[256];  // fixed width: at most 8 numbers of ≤ 25 characters
+    std::snprintf(numbers, sizeof numbers, ",%s,%.17g,%d,%.3e,%.3e,%.3e,%.3e,%.3f\n", to_string(r.status), r.objective,
+                  r.iterations, r.kkt.primal_infeasibility, std::max(r.kkt.stationarity, r.kkt.dual_sign_violation),
+                  r.kkt.complementarity, r.kkt.max_scaled(), us);
+    *out << csv_field(qp.name) << numbers;
   }
   if (!out_dir.empty()) {
     file.close();

@@ -78,6 +78,32 @@ add_test(NAME cli.qp_solve_warm_sequence_to_folder
 add_test(NAME cli.qp_solve_malformed
   COMMAND ${expect} 1 "malformed_row.json: \"H\" row 1 must have 2 entries"
           $<TARGET_FILE:stride> qp solve ${qp_data}/malformed_row.json)
+# The reproducers of issue 14 (tests/data/qp/repro/): statuses that mean what they say.
+set(qp_repro ${qp_data}/repro)
+foreach(case
+    "qp_illcond_wrong_objective|s0271,solved,12\\.00626834327"
+    "qp_psd_solved_residual7|p76,not convex,"
+    "qp_feasible_reported_infeasible|s1359,solved,"
+    "qp_tiny_row_violated|r0575,solved,"
+    "qp_big_g_objective0|g1e16,solved,-10000000000000000,"
+    "qp_huge_g_nan|cannot be represented in double"
+    "qp_denormal_H_nan|qp_denormal_H_nan,invalid input,"
+    "qp_huge_bounds_inf|qp_huge_bounds_inf,invalid input,")
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 file)
+  list(GET parts 1 regex)
+  add_test(NAME cli.qp_repro_${file}
+    COMMAND ${expect} 0 "${regex}" $<TARGET_FILE:stride> qp solve ${qp_repro}/${file}.json)
+endforeach()
+add_test(NAME cli.qp_solve_quotes_names  # the name "a,b<newline>c", quoted as one field
+  COMMAND ${expect} --whole 0 "solve_us.\"a,b.c\",solved,-0\\.5,"
+          $<TARGET_FILE:stride> qp solve ${qp_repro}/qp_name_csv_injection.json)
+add_test(NAME cli.qp_solve_long_name_keeps_its_row
+  COMMAND ${expect} 0 "^x{600},solved,-0\\.5,([^,]*,){5}[0-9.]+$"
+          $<TARGET_FILE:stride> qp solve ${qp_repro}/qp_name_600_csv_truncated.json)
+add_test(NAME cli.qp_solve_overflow_names_the_file
+  COMMAND ${expect} 1 "qp_overflow_no_filename.json: not valid JSON: .*number overflow"
+          $<TARGET_FILE:stride> qp solve ${qp_repro}/qp_overflow_no_filename.json)
 add_test(NAME cli.qp_solve_missing_file
   COMMAND ${expect} 2 "File does not exist"
           $<TARGET_FILE:stride> qp solve ${qp_data}/no_such_file.json)

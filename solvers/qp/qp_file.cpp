@@ -91,17 +91,7 @@ json matrix_rows(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-}  // namespace
-
-NamedQp read_qp_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw QpFileError(path.string() + ": cannot open");
-  json doc;
-  try {
-    doc = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw QpFileError(path.string() + ": not valid JSON: " + e.what());
-  }
+NamedQp read_qp(const std::filesystem::path& path, const json& doc) {
   const Reader r(path, doc);
   if (!doc.is_object()) r.fail("the top level must be an object");
   for (const auto& [key, value] : doc.items())
@@ -130,6 +120,26 @@ NamedQp read_qp_file(const std::filesystem::path& path) {
   p.ubA = r.vector("ubA", m, true, kInf, false);
   return qp;
 }
+
+
+}  // namespace
+
+NamedQp read_qp_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw QpFileError(path.string() + ": cannot open");
+  json doc;
+  try {
+    doc = json::parse(in);
+  } catch (const json::exception& e) {  // syntax, and numbers out of double's range
+    throw QpFileError(path.string() + ": not valid JSON: " + e.what());
+  }
+  try {
+    return read_qp(path, doc);
+  } catch (const json::exception& e) {  // a type the checks below did not foresee
+    throw QpFileError(path.string() + ": " + e.what());
+  }
+}
+
 
 void write_qp_file(const std::filesystem::path& path, const QpProblem& p, const std::string& name) {
   json doc = {{"format", "stride-dense-qp"}, {"version", 1}, {"name", name},

@@ -240,12 +240,31 @@ TEST(ScenarioWarnings, LateralCapForwardCapAndYawRate) {
 }
 
 TEST(ScenarioWarnings, MeanVelocityNeedsFourStepsOfHorizon) {
-  const Scenario s = load_scenario(write_file("short.yaml", "weights: {mean_velocity: 1}\n"));
+  const Scenario s =
+      load_scenario(write_file("short.yaml", "weights: {mean_velocity: 1}\nhorizon: {samples: 24}\n"));
   ASSERT_EQ(s.warnings.size(), 1u);
-  EXPECT_NE(s.warnings[0].find("horizon.samples: the horizon (1.6 s) is shorter than the four "
+  EXPECT_NE(s.warnings[0].find("horizon.samples: the horizon (2.4 s) is shorter than the four "
                                "steps (3.2 s)"),
             std::string::npos)
       << s.warnings[0];
+  // Two steps or fewer: an error where the file says so (before: found only by the MPC).
+  expect_error("weights: {mean_velocity: 1}\n", "1:26: weights.mean_velocity: ",
+               "needs a horizon longer than two steps (horizon.samples > 16");
+}
+
+TEST(ScenarioErrors, InputsThatWouldSilentlyChangeMeaning) {
+  // Issue 14's reproducers: 010 read as 8, a second document ignored, a name escaping results/.
+  expect_error("gait: {steps_before_stop: 010}\n", "1:27: gait.steps_before_stop: ", "010 has a leading zero");
+  expect_error("horizon: {samples: 0x10}\n", "1:20: horizon.samples: ", "expected a whole number");
+  expect_error("horizon: {samples: 1e3}\n", "1:20: horizon.samples: ", "expected a whole number");
+  expect_error("horizon: {samples: 99999999999}\n", "1:20: horizon.samples: ", "out of the range");
+  EXPECT_EQ(load_scenario(write_file("plus.yaml", "gait: {steps_before_stop: +3}\n")).gait.steps_before_stop, 3);
+  expect_error("name: '../../escaped'\n", "1:7: name: ", "must be a plain name without '/'");
+  expect_error("name: /an/absolute/name\n", "1:7: name: ", "must be a plain name without '/'");
+  expect_error("name: ..\n", "1:7: name: ", "must be a plain name");
+  expect_error("duration: 20.05\n", "1:11: duration: ", "is not a whole number of samples");
+  expect_error("duration: 10\n---\nduration: -5\n", "3: ", "a second YAML document");
+  expect_error("duration: 10\n---\n: : : [\n", "", "YAML syntax error");  // an invalid later one too
 }
 
 TEST(ScenarioReferences, AFirstSegmentAfterZeroGetsAnImplicitZeroSegment) {

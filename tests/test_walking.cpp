@@ -225,5 +225,20 @@ TEST(Walking, AFallIsReportedNotSimulatedToInfinity) {
   for (const WalkSample& w : r.samples) ASSERT_TRUE(w.com.allFinite());
 }
 
+TEST(Walking, APushAtTimeZeroActsOnTheInitialState) {
+  // Validation accepts t = 0 (the scenario is [0, duration]); before, such a push was skipped.
+  Scenario s = shipped("herdt2010");
+  s.duration = 1.0;
+  s.references.resize(1);
+  s.pushes = {Push{}};
+  s.pushes[0].time = 0.0;
+  s.pushes[0].dvx = 0.05;
+  s.pushes[0].dvy = -0.1;
+  const WalkResult r = simulate_walk(s);
+  ASSERT_FALSE(r.samples.empty());
+  EXPECT_EQ(r.samples[0].com(1), 0.05);  // ċ_x, ċ_y at the first sample: the push itself
+  EXPECT_EQ(r.samples[0].com(4), -0.1);
+}
+
 }  // namespace
 }  // namespace stride::walking

@@ -102,6 +102,12 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
   WalkResult result;
   result.samples.reserve(static_cast<std::size_t>(samples));
   result.footprints = {in.left, in.right};
+  // A push at t = 0 acts on the initial state (the later ones at their instants, below).
+  for (const Push& push : scenario.pushes)
+    if (push.time == 0.0) {
+      in.com(1) += push.dvx;
+      in.com(4) += push.dvy;
+    }
   for (int i = 0; i < samples; ++i) {
     const double t = i * T;
     const ReferenceSegment& ref = scenario.reference_at(t);

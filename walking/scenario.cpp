@@ -132,6 +132,14 @@ void check_values(const Scenario& s, const KeyLocations& at) {
   }
   check_whole_samples(at, "gait.single_support", s.gait.single_support, s.horizon.sample_time);
   check_whole_samples(at, "gait.double_support", s.gait.double_support, s.horizon.sample_time);
+  check_whole_samples(at, "duration", s.duration, s.horizon.sample_time);
+  // (2.29) compares positions two steps apart: the horizon must reach beyond them.
+  if (const long two_steps = std::lround(2 * (s.gait.single_support + s.gait.double_support) / s.horizon.sample_time);
+      s.weights.mean_velocity > 0 && s.horizon.samples <= two_steps) {
+    fail(at, "weights.mean_velocity",
+         "the two-step mean velocity (2.29) needs a horizon longer than two steps (horizon.samples > " +
+             std::to_string(two_steps) + ", §2.3.2 uses 4 steps)");
+  }
   check_positive(at, "gait.start_delay", s.gait.start_delay);
   if (s.gait.steps_before_stop < 0)
     fail(at, "gait.steps_before_stop", "must be at least 0, not " + std::to_string(s.gait.steps_before_stop));
@@ -400,7 +408,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
   } catch (const YAML::Exception& e) {  // not expected: the reader checks node types first
     throw ScenarioError(file.string() + ": " + e.what());
   }
-  if (scenario.name.empty()) reader.fail("name", "must not be empty");
+  yaml::check_plain_name(at, scenario.name);
 
   // A file may let the first segment start later than 0: the robot then stands still until it.
   std::vector<ReferenceSegment>& references = scenario.references;

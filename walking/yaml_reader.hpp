@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -76,6 +78,13 @@ class KeyLocations {
 
 [[noreturn]] inline void fail(const KeyLocations& at, const std::string& key, const std::string& what) {
   throw ScenarioError(at.prefix(key) + key + ": " + what);
+}
+
+/// The scenario name names the default output folder results/<name>: it must stay inside it.
+inline void check_plain_name(const KeyLocations& at, const std::string& name) {
+  if (name.empty()) fail(at, "name", "must not be empty");
+  if (name.find('/') != std::string::npos || name == "." || name == "..")
+    fail(at, "name", "'" + name + "' must be a plain name without '/' (it names the default output folder results/<name>)");
 }
 
 // ---- value rules ----
@@ -185,11 +194,19 @@ class Reader {
     const std::string what = "expected a whole number, got ";
     if (!node.IsScalar()) fail(key, what + describe(node));
     if (node.Tag() != "?") fail(key, what + "the string \"" + node.Scalar() + "\"");
-    try {
-      return node.as<int>();
-    } catch (const YAML::Exception&) {
+    // Decimal digits only: YAML readers disagree on 010 (8 in YAML 1.1, 10 in 1.2), 0x10, 1e3.
+    const std::string& text = node.Scalar();
+    const std::size_t first_digit = !text.empty() && (text[0] == '-' || text[0] == '+') ? 1 : 0;
+    const char* begin = text.data() + first_digit;
+    const char* end = text.data() + text.size();
+    int value = 0;
+    const auto [stop, error] = std::from_chars(begin, end, value, 10);
+    if (begin == end || stop != end || (error != std::errc() && error != std::errc::result_out_of_range))
       fail(key, what + describe(node));
-    }
+    if (error == std::errc::result_out_of_range) fail(key, text + " is out of the range of a whole number");
+    if (end - begin > 1 && *begin == '0')
+      fail(key, text + " has a leading zero: write it without (YAML readers disagree on whether 010 is 8 or 10)");
+    return text[0] == '-' ? -value : value;
   }
 
   bool boolean(const YAML::Node& node, const std::string& key) const {
@@ -260,7 +277,14 @@ inline std::string read_text(const std::filesystem::path& file) {
 inline YAML::Node load_document(const std::filesystem::path& file) {
   const std::string text = read_text(file);
   try {
-    return YAML::Load(text);
+    // Every document is parsed (a broken later one is an error too); a scenario is one.
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1) {
+      const YAML::Mark mark = documents[1].Mark();
+      throw ScenarioError(file.string() + (mark.is_null() ? std::string() : ":" + std::to_string(mark.line + 1)) +
+                          ": a second YAML document (after '---'): a scenario file holds exactly one");
+    }
+    return documents.empty() ? YAML::Node() : documents.front();
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(file.string() + ":" + std::to_string(e.mark.line + 1) + ":" +
                         std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);

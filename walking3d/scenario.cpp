@@ -305,7 +305,7 @@ Scenario3d load_scenario3d(const std::filesystem::path& file) {
   } catch (const YAML::Exception& e) {  // not expected: the reader checks node types first
     throw ScenarioError(file.string() + ": " + e.what());
   }
-  if (s.name.empty()) reader.fail("name", "must not be empty");
+  yaml::check_plain_name(at, s.name);
   fill_defaults(s);
   check_values(s, at);
   return s;

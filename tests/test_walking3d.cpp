@@ -134,6 +134,8 @@ TEST(Scenario3dFiles, ErrorsNameFileLineAndKey) {
       {"model: point_mass_3d\nhorizon: 100000\n", "2:10: horizon: 100000 stages is more than stride's limit of 500"},
       {"model: point_mass_3d\ngait: {steps: 100000000}\n", "gait.steps: 100000000 footsteps of 7 samples × 10 plant_substeps make 7e+09 trajectory rows, more than stride's limit of 1e+06"},
       {"model: point_mass_3d\nsolver: {erk_substeps: 1000000}\n", "solver.erk_substeps: must be between 1 and 100"},
+      // Ipopt's options at load, not at the first solve (issue 14's sc3d_ipopt_bogus_option).
+      {"model: point_mass_3d\nsolver: {name: ipopt, ipopt: {bogus_option: 1}}\n", "2:30: solver.ipopt: unknown Ipopt option \"bogus_option\""},
   };
   for (const auto& c : cases) {
     const std::string message = load_error(write_file("bad.yaml", c.text));

@@ -116,6 +116,11 @@ void check_values(const Scenario3d& s, const KeyLocations& at) {
   if (s.solver.erk_substeps < 1 || s.solver.erk_substeps > kMaxErkSubsteps)
     fail(at, "solver.erk_substeps", "must be between 1 and " + std::to_string(kMaxErkSubsteps) + " (each is traced into "
                                     "the stage's expression graph), not " + std::to_string(s.solver.erk_substeps));
+  // Ipopt options as Ipopt would take them (before: found at the first sample's solve). Checked
+  // whatever the solver, since `stride run --solver ipopt` may pick it.
+  if (const std::string why = solvers::IpoptSolver::check_options(s.solver.ipopt, s.solver.integrator != "cvodes");
+      !why.empty())
+    fail(at, "solver.ipopt", why);
   for (std::size_t i = 0; i < s.step_heights.size(); ++i)
     yaml::check_finite(at, "step_heights[" + std::to_string(i) + "]", s.step_heights[i]);
   for (int i = 0; i < 3; ++i) {

@@ -196,6 +196,10 @@ int run_2d(const RunCommand& command) {
     std::cerr << "stride run: " << scenario.name << ": the robot fell at t = " << m.fall_time
               << " s (the CoM left its support by more than its height; the run stopped there)\n";
     status = 1;
+  } else if (m.falling_at_end) {
+    std::cerr << "stride run: " << scenario.name << ": the run ended while the robot was falling: its capture point is "
+              << -1000.0 * m.final_capture_margin << " mm outside the support\n";
+    status = 1;
   }
   if (command.plots && !plot("plot_walk.py", dir, {"top_view.png", "velocity.png"})) return 1;
   return status;

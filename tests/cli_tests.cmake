@@ -326,3 +326,9 @@ set_tests_properties(cli.solve_jit_compile_ms_in_summary PROPERTIES DEPENDS cli.
 
 # scripts/test reports both suites even when the first fails, and fails then.
 add_test(NAME scripts.test_reports_both_suites COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts_test_reports.sh ${PROJECT_SOURCE_DIR})
+
+# A run that ends while the robot is falling says so and exits 1 (issue 14's reproducer).
+add_test(NAME cli.run_ending_mid_fall_exits_1
+  COMMAND ${expect} 1 "herdt2010: the run ended while the robot was falling: its capture point is [0-9.]+ mm outside the support"
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/walking/sc_falling_but_exit0_22s.yaml --no-plots
+          --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/mid-fall)

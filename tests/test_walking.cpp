@@ -225,6 +225,21 @@ TEST(Walking, AFallIsReportedNotSimulatedToInfinity) {
   for (const WalkSample& w : r.samples) ASSERT_TRUE(w.com.allFinite());
 }
 
+TEST(Walking, ARunEndingMidFallSaysSo) {
+  // herdt2010 cut at 22 s: the robot, standing after its stop, is falling backwards (issue 14's
+  // sc_falling_but_exit0_22s: before, "completed"). At 20 s it still stands.
+  Scenario s = shipped("herdt2010");
+  s.duration = 22.0;
+  const WalkResult falling = simulate_walk(s);
+  EXPECT_FALSE(falling.metrics.fell);
+  EXPECT_TRUE(falling.metrics.falling_at_end);
+  EXPECT_LT(falling.metrics.final_capture_margin, -0.05);
+  EXPECT_FALSE(falling.metrics.survived());
+  const WalkResult standing = simulate_walk(shipped("herdt2010"));
+  EXPECT_FALSE(standing.metrics.falling_at_end);
+  EXPECT_GT(standing.metrics.final_capture_margin, 0.0);
+}
+
 TEST(Walking, APushAtTimeZeroActsOnTheInitialState) {
   // Validation accepts t = 0 (the scenario is [0, duration]); before, such a push was skipped.
   Scenario s = shipped("herdt2010");

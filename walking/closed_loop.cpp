@@ -249,6 +249,19 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
 
   // Metrics.
   WalkMetrics& m = result.metrics;
+  if (!m.fell && !result.samples.empty()) {
+    const double omega = std::sqrt(robot.gravity / robot.com_height);
+    const Eigen::Vector2d capture(in.com(0) + in.com(1) / omega, in.com(3) + in.com(4) / omega);
+    const double hl = 0.5 * robot.sole_length, hw = 0.5 * robot.sole_width;
+    const Support support = result.samples.back().support;
+    const FootPose& stance = support == Support::Left ? in.left : in.right;
+    m.final_capture_margin =
+        support == Support::Double
+            ? sole_margin({0.5 * (in.left.position + in.right.position), 0.5 * (in.left.yaw + in.right.yaw)}, capture,
+                          hl, hw + 0.5 * robot.feet_distance)
+            : sole_margin(stance, capture, hl, hw);
+    m.falling_at_end = m.final_capture_margin < 0.0;
+  }
   m.min_cop_margin = m.min_cop_margin_double_support = std::numeric_limits<double>::infinity();
   std::vector<double> times;
   double iterations = 0.0;

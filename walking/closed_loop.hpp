@@ -61,8 +61,14 @@ struct WalkMetrics {
   // diverged — no QP constraint stops that, §2.6), and the run stopped there.
   bool fell = false;
   double fall_time = std::nan("");
+  // The run ended while the robot was falling: the capture point ξ = c + ċ/ω of the final
+  // state (ω = √(g/h), (2.39)) lies outside the support — the soles, or in double support the
+  // box spanning both — so no CoP inside it can stop the CoM. The signed distance [m] (< 0:
+  // outside; NaN if the run stopped at a fall).
+  bool falling_at_end = false;
+  double final_capture_margin = std::nan("");
   /// Walked the whole scenario, every sample's hard constraints met.
-  bool survived() const { return !fell && infeasible_samples == 0; }
+  bool survived() const { return !fell && !falling_at_end && infeasible_samples == 0; }
 };
 
 struct WalkResult {

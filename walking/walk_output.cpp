@@ -97,6 +97,8 @@ void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenar
       {"infeasible_samples", m.infeasible_samples},
       {"inaccurate_samples", m.inaccurate_samples},
       {"fell", m.fell},
+      {"falling_at_end", m.falling_at_end},
+      {"final_capture_margin_m", number(m.final_capture_margin)},
       {"fall_time", number(m.fall_time)},
       {"footprints", footprints},
       {"warnings", scenario.warnings}};

@@ -332,3 +332,7 @@ add_test(NAME cli.run_ending_mid_fall_exits_1
   COMMAND ${expect} 1 "herdt2010: the run ended while the robot was falling: its capture point is [0-9.]+ mm outside the support"
           $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/walking/sc_falling_but_exit0_22s.yaml --no-plots
           --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/mid-fall)
+add_test(NAME cli.run_com_height_1e12_exits_1  # 175 of 200 samples infeasible: before, exit 0
+  COMMAND ${expect} 1 "the run ended while the robot was falling"
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/walking/sc_com_height_1e12_exit0.yaml --no-plots
+          --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/com-height-1e12)

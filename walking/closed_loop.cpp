@@ -44,6 +44,18 @@ double sole_margin(const FootPose& pose, const Eigen::Vector2d& p, double half_l
   return std::min(half_length - std::abs(along), half_width - std::abs(across));
 }
 
+// Signed distance of p to the edges of the support (positive inside): the stance sole, or in
+// double support the box spanning both soles.
+double support_margin(const Robot& robot, Support support, const FootPose& left, const FootPose& right,
+                      const Eigen::Vector2d& p) {
+  const double hl = 0.5 * robot.sole_length, hw = 0.5 * robot.sole_width;
+  if (support != Support::Double) return sole_margin(support == Support::Left ? left : right, p, hl, hw);
+  const FootPose middle{0.5 * (left.position + right.position), 0.5 * (left.yaw + right.yaw)};
+  return sole_margin(middle, p, hl, hw + 0.5 * robot.feet_distance);
+}
+
+FootPose ground_pose(const FootState& foot) { return {foot.position.head<2>(), foot.yaw}; }
+
 }  // namespace
 
 Eigen::Vector2d world_reference(const WalkSample& s) {
@@ -252,32 +264,16 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
   if (!m.fell && !result.samples.empty()) {
     const double omega = std::sqrt(robot.gravity / robot.com_height);
     const Eigen::Vector2d capture(in.com(0) + in.com(1) / omega, in.com(3) + in.com(4) / omega);
-    const double hl = 0.5 * robot.sole_length, hw = 0.5 * robot.sole_width;
-    const Support support = result.samples.back().support;
-    const FootPose& stance = support == Support::Left ? in.left : in.right;
-    m.final_capture_margin =
-        support == Support::Double
-            ? sole_margin({0.5 * (in.left.position + in.right.position), 0.5 * (in.left.yaw + in.right.yaw)}, capture,
-                          hl, hw + 0.5 * robot.feet_distance)
-            : sole_margin(stance, capture, hl, hw);
+    m.final_capture_margin = support_margin(robot, result.samples.back().support, in.left, in.right, capture);
     m.falling_at_end = m.final_capture_margin < 0.0;
   }
   m.min_cop_margin = m.min_cop_margin_double_support = std::numeric_limits<double>::infinity();
   std::vector<double> times;
   double iterations = 0.0;
   for (const WalkSample& s : result.samples) {
-    const double hl = 0.5 * robot.sole_length, hw = 0.5 * robot.sole_width;
-    if (s.support == Support::Double) {
-      const FootPose middle{0.5 * (s.left.position.head<2>() + s.right.position.head<2>()),
-                            0.5 * (s.left.yaw + s.right.yaw)};
-      m.min_cop_margin_double_support =
-          std::min(m.min_cop_margin_double_support,
-                   sole_margin(middle, s.cop, hl, hw + 0.5 * robot.feet_distance));
-    } else {
-      const FootState& foot = s.support == Support::Left ? s.left : s.right;
-      m.min_cop_margin = std::min(m.min_cop_margin,
-                                  sole_margin({foot.position.head<2>(), foot.yaw}, s.cop, hl, hw));
-    }
+    const double margin = support_margin(robot, s.support, ground_pose(s.left), ground_pose(s.right), s.cop);
+    double& least = s.support == Support::Double ? m.min_cop_margin_double_support : m.min_cop_margin;
+    least = std::min(least, margin);
     times.push_back(s.solve_us);
     iterations += s.qp_iterations;
     m.qp_iterations_max = std::max(m.qp_iterations_max, s.qp_iterations);

@@ -361,6 +361,13 @@ double DenseQpSolver::slack(int c, int side) const {
 
 double DenseQpSolver::normal_norm(int c) const { return c >= n_ && c < n_ + m_ ? row_norm_(c - n_) : 1.0; }
 
+void DenseQpSolver::add_normal(int c, double weight, Eigen::VectorXd& v) const {
+  if (c < n_)
+    v(c) += weight;
+  else
+    v.noalias() += weight * At_.col(c - n_);
+}
+
 double DenseQpSolver::violation_tolerance(int c, double b) const {
   // Relative to the row's own scale (a row of small coefficients is held as tightly as a scaled
   // copy of it would be), as the primal residual of kkt.hpp.
@@ -702,13 +709,13 @@ bool DenseQpSolver::start() {
       const auto k = static_cast<std::size_t>(j);
       if (active_equality_[k]) continue;
       const int c = active_[k];
-      const double u_tolerance = force_tolerance / std::max(normal_norm(c), 1e-300);
-      if (u_(j) < -u_tolerance) {
+      if (u_(j) * normal_norm(c) < -force_tolerance) {
         ++result_.warm_start_dropped;
         if (active_slack_[k] >= 0) slack_free_[static_cast<std::size_t>(active_slack_[k])] = 0;  // held again
         drop_active(j);
         changed = true;
-      } else if (c >= n_ && soft_row(c - n_) && active_slack_[k] < 0 && u_(j) > penalty(c - n_) + u_tolerance) {
+      } else if (c >= n_ && soft_row(c - n_) && active_slack_[k] < 0 &&
+                 (u_(j) - penalty(c - n_)) * normal_norm(c) > force_tolerance) {
         slack_free_[static_cast<std::size_t>(c - n_)] = 1;
         replace_active(j);
         changed = true;
@@ -1158,14 +1165,8 @@ bool DenseQpSolver::polish() {
       residual_ += p.g;
       for (int j = 0; j < q; ++j) {
         const auto at = static_cast<std::size_t>(j);
-        const int c = active_[at], side = active_side_[at];
-        if (c < n_) {
-          residual_(c) -= side * u_(j);
-          primal(j) = side * x_(c) - active_bound_(j);
-        } else {
-          residual_.noalias() -= (side * u_(j)) * At_.col(c - n_);
-          primal(j) = side * At_.col(c - n_).dot(x_) - active_bound_(j);
-        }
+        add_normal(active_[at], -active_side_[at] * u_(j), residual_);
+        primal(j) = slack(active_[at], active_side_[at]);  // (no free slacks here)
       }
       polish_work_.noalias() = L_inverse_.triangularView<Eigen::Lower>() * residual_;  // e
       if (q > 0) {
@@ -1223,10 +1224,7 @@ void DenseQpSolver::certify_infeasible(int c, int side, const char* conflict) {
     margin = scale = 0.0;
     const auto add = [&](int d, int d_side, double weight) {
       if (weight == 0.0) return;
-      if (d < n_)
-        residual_(d) += weight * d_side;
-      else
-        residual_.noalias() += (weight * d_side) * At_.col(d - n_);
+      add_normal(d, weight * d_side, residual_);
       const double b = bound(d, d_side);
       margin += weight * d_side * b;
       scale += std::abs(weight) * (normal_norm(d) * x_scale + std::abs(b));

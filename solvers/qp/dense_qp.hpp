@@ -157,6 +157,7 @@ class DenseQpSolver {
   double bound(int c, int side) const;
   double slack(int c, int side) const;  // from x_ (and the slacks), fresh
   double normal_norm(int c) const;      // ‖n_c‖₂ in x-space
+  void add_normal(int c, double weight, Eigen::VectorXd& v) const;  // v += weight · n_c (c < n + m)
   // The residual above which constraint c is violated: tolerance · (1 + |b| + ‖n_c‖ ‖x‖∞), the
   // size of the rounding error in n_cᵀx − b.
   double violation_tolerance(int c, double b) const;

@@ -38,12 +38,18 @@ struct LipmWalking {
   // r = (ċ_{k+1} − ċ_ref [2], jerk_k [2], z_{k+1} − f_{k+1} [2]): (2.26), (2.27), (2.28).
   static constexpr int nr = 6, nr_terminal = 0;
   static constexpr int max_polygon_edges = 8;
-  // h = (CoP in the support frame [2] (2.57), foot placement rows of a right foot
-  // [max_polygon_edges] and of a left foot [max_polygon_edges] (2.62)).
-  static constexpr int nh = 2 + 2 * max_polygon_edges;
+  // h = (CoP in the support frame [2] (2.57), capture point in the support frame [2], foot
+  // placement rows of a right foot [max_polygon_edges] and of a left foot [max_polygon_edges]
+  // (2.62)).
+  static constexpr int nh = 4 + 2 * max_polygon_edges;
+  /// The first of the two capture-point rows: ξ = c + ċ/ω, ω = √(g/h), of x_{k+1} relative to
+  /// f_{k+1} in that support's frame. Not in the thesis: the controller bounds it at the last
+  /// stage of a preview that ends standing, so that the robot comes to rest where its CoP can
+  /// still hold it (walking/walking_mpc.cpp).
+  static constexpr int capture_row = 2;
   /// The first row of the foot-placement rows of a right (or left) foot.
   static constexpr int placement_row(bool right_foot) {
-    return right_foot ? 2 : 2 + max_polygon_edges;
+    return right_foot ? 4 : 4 + max_polygon_edges;
   }
   static constexpr bool linear_time_invariant = true;
 
@@ -110,11 +116,19 @@ struct LipmWalking {
 
   template <class T>
   void path_constraints(const T* x, const T* u, const T* p, T* h) const {
+    const Next<T> next_x = next_axis(x, u[0]), next_y = next_axis(x + 3, u[1]);
+    const T foot_x = x[6] + u[2], foot_y = x[7] + u[3];  // f_{k+1}
     // CoP of x_{k+1} relative to f_{k+1}, in the frame of that support foot (2.57).
-    const T dx = next_axis(x, u[0]).cop - (x[6] + u[2]);
-    const T dy = next_axis(x + 3, u[1]).cop - (x[7] + u[3]);
+    const T dx = next_x.cop - foot_x, dy = next_y.cop - foot_y;
     h[0] = p[2] * dx + p[3] * dy;
     h[1] = p[2] * dy - p[3] * dx;
+    // Its capture point, in the same frame: with the CoP held at ξ the LIPM comes to rest
+    // above it (ξ̇ = ω (ξ − z), the unstable mode of (2.39)).
+    const double inverse_omega = std::sqrt(com_height / gravity);
+    const T xi_x = next_x.position + inverse_omega * next_x.velocity - foot_x;
+    const T xi_y = next_y.position + inverse_omega * next_y.velocity - foot_y;
+    h[capture_row] = p[2] * xi_x + p[3] * xi_y;
+    h[capture_row + 1] = p[2] * xi_y - p[3] * xi_x;
     // The step Δf_k in the frame of the support foot f_k, against the polygon (2.62).
     const T sx = p[4] * u[2] + p[5] * u[3];
     const T sy = p[4] * u[3] - p[5] * u[2];

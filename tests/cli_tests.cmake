@@ -327,11 +327,21 @@ set_tests_properties(cli.solve_jit_compile_ms_in_summary PROPERTIES DEPENDS cli.
 # scripts/test reports both suites even when the first fails, and fails then.
 add_test(NAME scripts.test_reports_both_suites COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts_test_reports.sh ${PROJECT_SOURCE_DIR})
 
-# A run that ends while the robot is falling says so and exits 1 (issue 14's reproducer).
+# A run that ends while the robot is falling says so and exits 1: a standing robot pushed in
+# its last sample, its capture point 94 mm outside the soles.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/push_at_the_end.yaml "duration: 3\npushes: [{time: 2.95, dvx: 0.6}]\n")
 add_test(NAME cli.run_ending_mid_fall_exits_1
-  COMMAND ${expect} 1 "herdt2010: the run ended while the robot was falling: its capture point is [0-9.]+ mm outside the support"
-          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/walking/sc_falling_but_exit0_22s.yaml --no-plots
+  COMMAND ${expect} 1 "push_at_the_end: the run ended while the robot was falling: its capture point is [0-9.]+ mm outside the support"
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_BINARY_DIR}/push_at_the_end.yaml --no-plots
           --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/mid-fall)
+# Issue 14's reproducers of a robot falling while it stands after a stop (at 22.4 s and 15.6 s,
+# and mid-fall at 22 s): now they stand to the end.
+foreach(standing sc_falling_but_exit0_22s sc_fall_after_stop_23s sc_turning_40s)
+  add_test(NAME cli.run_${standing}_stands
+    COMMAND ${expect} 0 "min CoP margin (30|29\\.9999[0-9]*)( mm|[0-9]* mm), infeasible samples 0"
+            $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/walking/${standing}.yaml --no-plots
+            --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/${standing})
+endforeach()
 add_test(NAME cli.run_com_height_1e12_exits_1  # 175 of 200 samples infeasible: before, exit 0
   COMMAND ${expect} 1 "the run ended while the robot was falling"
           $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/walking/sc_com_height_1e12_exit0.yaml --no-plots

@@ -371,6 +371,16 @@ TEST(ScenarioErrors, CopMarginLeavesRoomInTheSole) {
   expect_error("robot: {cop_margin: -0.01}\n", "1:21: robot.cop_margin: ", "must not be negative");
 }
 
+TEST(ScenarioErrors, CaptureMarginLeavesRoomInTheStandingRegion) {
+  expect_error("controller: {capture_margin: 0.08}\n", "1:30: controller.capture_margin: ",
+               "less than half the sole length minus robot.cop_margin (0.0786 m)");
+  expect_error("controller: {capture_margin: -0.001}\n", "1:30: controller.capture_margin: ",
+               "must not be negative");
+  EXPECT_DOUBLE_EQ(load_scenario(write_file("capture.yaml", "controller: {capture_margin: 0}\n"))
+                       .controller.capture_margin,
+                   0.0);
+}
+
 TEST(ScenarioErrors, FootPolygonConvexCounterClockwise) {
   expect_error("robot:\n  foot_polygon: [[0, -0.2], [0.2, -0.3]]\n",
                "2:17: robot.foot_polygon: ", "needs at least 3 vertices, has 2");

@@ -226,10 +226,14 @@ TEST(Walking, AFallIsReportedNotSimulatedToInfinity) {
 }
 
 TEST(Walking, ARunEndingMidFallSaysSo) {
-  // herdt2010 cut at 22 s: the robot, standing after its stop, is falling backwards (issue 14's
-  // sc_falling_but_exit0_22s: before, "completed"). At 20 s it still stands.
+  // A standing robot pushed forward by 0.6 m/s in its last sample: its capture point is then
+  // 0.6 / ω = 17 cm ahead, beyond the soles, but the CoM has not left them yet.
   Scenario s = shipped("herdt2010");
-  s.duration = 22.0;
+  s.duration = 3.0;
+  s.references.resize(1);
+  s.pushes = {Push{}};
+  s.pushes[0].time = 2.95;
+  s.pushes[0].dvx = 0.6;
   const WalkResult falling = simulate_walk(s);
   EXPECT_FALSE(falling.metrics.fell);
   EXPECT_TRUE(falling.metrics.falling_at_end);
@@ -239,6 +243,57 @@ TEST(Walking, ARunEndingMidFallSaysSo) {
   EXPECT_FALSE(standing.metrics.falling_at_end);
   EXPECT_GT(standing.metrics.final_capture_margin, 0.0);
 }
+
+// Signed distance of p to the edges of the double support spanned by the aligned feet (positive
+// inside), in the frame of the feet.
+double standing_margin(const Robot& robot, const WalkSample& s, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d middle = 0.5 * (s.left.position.head<2>() + s.right.position.head<2>());
+  const double yaw = 0.5 * (s.left.yaw + s.right.yaw);
+  const Eigen::Vector2d local = rotate(-yaw, p - middle);
+  return std::min(0.5 * robot.sole_length - std::abs(local.x()),
+                  0.5 * (robot.sole_width + robot.feet_distance) - std::abs(local.y()));
+}
+
+// Issue 14: a robot told to stop stands indefinitely. Every shipped walk, extended by 60 s of
+// standing: it stays up, the CoP keeps its margin, and the CoM comes to rest inside the soles
+// where the CoP can hold it (controller.capture_margin further in). Before the terminal
+// capture-point bound, herdt2010 fell at 22.4 s and turning (to 40 s) at 15.6 s.
+class Standing : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Standing, SixtySecondsAfterTheStopTheRobotStandsStill) {
+  Scenario s = shipped(GetParam());
+  ASSERT_TRUE(s.references.back().is_zero()) << "the shipped walk ends with a stop";
+  s.duration += 60.0;
+  const WalkResult r = simulate_walk(s);
+  const WalkMetrics& m = r.metrics;
+  std::cout << "[ info     ] " << GetParam() << ": final capture margin "
+            << m.final_capture_margin << " m, min CoP margin " << m.min_cop_margin
+            << " m (standing " << m.min_cop_margin_double_support << ")\n";
+  ASSERT_FALSE(m.fell) << "fell at " << m.fall_time << " s";
+  EXPECT_FALSE(m.falling_at_end);
+  EXPECT_EQ(m.infeasible_samples, 0);
+  EXPECT_GE(m.min_cop_margin, s.robot.cop_margin - 1e-9);
+  EXPECT_GE(m.min_cop_margin_double_support, s.robot.cop_margin - 1e-9);
+  // Over the last 50 s: standing, at rest, the CoM and the CoP where the CoP can hold it, with
+  // room to correct.
+  const double hold = s.robot.cop_margin + s.controller.capture_margin;
+  int checked = 0;
+  for (const WalkSample& w : r.samples) {
+    if (w.t < s.duration - 50.0) continue;
+    ++checked;
+    ASSERT_EQ(w.support, Support::Double) << "t = " << w.t;
+    const Eigen::Vector2d com(w.com(0), w.com(3)), velocity(w.com(1), w.com(4));
+    ASSERT_LT(velocity.norm(), 1e-4) << "t = " << w.t;
+    // The CoM creeps onto the capture point of the plans' last stage (sub-millimetre).
+    ASSERT_GE(standing_margin(s.robot, w, com), hold - 1e-3) << "t = " << w.t;
+    ASSERT_GE(standing_margin(s.robot, w, w.cop), hold - 1e-3) << "t = " << w.t;
+  }
+  EXPECT_EQ(checked, 500);
+  EXPECT_GE(m.final_capture_margin, hold - 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedWalks, Standing,
+                         ::testing::Values("herdt2010", "lateral_mean_velocity", "turning"));
 
 TEST(Walking, APushAtTimeZeroActsOnTheInitialState) {
   // Validation accepts t = 0 (the scenario is [0, duration]); before, such a push was skipped.

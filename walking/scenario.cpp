@@ -160,6 +160,16 @@ void check_values(const Scenario& s, const KeyLocations& at) {
   check_non_negative(at, "controller.baseline_cop_weight", s.controller.baseline_cop_weight);
   check_non_negative(at, "controller.soft_constraint_penalty",
                      s.controller.soft_constraint_penalty);
+  check_non_negative(at, "controller.capture_margin", s.controller.capture_margin);
+  // The standing CoP region (2.57) spans both soles sideways: its length is the narrower side.
+  const double standing_half_length = 0.5 * robot.sole_length - robot.cop_margin;
+  if (s.controller.capture_margin >= standing_half_length) {
+    fail(at, "controller.capture_margin",
+         str(s.controller.capture_margin) +
+             " m leaves no room for the capture point of a standing robot: it must be less "
+             "than half the sole length minus robot.cop_margin (" +
+             str(standing_half_length) + " m)");
+  }
   if (s.controller.max_qp_iterations < 1) {
     fail(at, "controller.max_qp_iterations",
          "must be at least 1, not " + std::to_string(s.controller.max_qp_iterations));
@@ -378,7 +388,8 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
                    {"baseline_cop_weight", r.into(c.baseline_cop_weight)},
                    {"warm_start", r.into(c.warm_start)},
                    {"soft_constraint_penalty", r.into(c.soft_constraint_penalty)},
-                   {"max_qp_iterations", r.into(c.max_qp_iterations)}});
+                   {"max_qp_iterations", r.into(c.max_qp_iterations)},
+                   {"capture_margin", r.into(c.capture_margin)}});
           }},
          {"references", [&](const YAML::Node& v,
                             const std::string& k) { read_references(r, v, k, s.references); }},

@@ -93,6 +93,10 @@ struct ControllerOptions {
   // previous plan, shifted, is applied instead and the sample counted as infeasible).
   double soft_constraint_penalty = 1e4;
   int max_qp_iterations = 1000;
+  // A preview that ends standing keeps its last capture point c + ċ/ω this far inside the CoP
+  // region (2.57) [m]: the robot comes to rest there, with this much room left for the CoP to
+  // correct (not in the thesis; walking/walking_mpc.cpp).
+  double capture_margin = 0.01;
 };
 
 struct Scenario {

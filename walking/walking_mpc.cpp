@@ -129,6 +129,7 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
   const double half_y = 0.5 * robot.sole_width - robot.cop_margin;
   const double half_y_double = 0.5 * (robot.feet_distance + robot.sole_width) - robot.cop_margin;
   const double T = scenario_.horizon.sample_time;
+  constexpr int nh = models::LipmWalking::nh, capture_row = models::LipmWalking::capture_row;
 
   Support support = current;  // the support of sample k
   for (int k = 0; k < N_; ++k) {
@@ -183,8 +184,17 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
     const double hy = s.next_support == Support::Double ? half_y_double : half_y;
     h_lower_.head<2>() << -half_x, -hy;
     h_upper_.head<2>() << half_x, hy;
-    h_lower_.tail(2 * models::LipmWalking::max_polygon_edges).setConstant(-kInf);
-    h_upper_.tail(2 * models::LipmWalking::max_polygon_edges).setConstant(kInf);
+    h_lower_.tail(nh - 2).setConstant(-kInf);
+    h_upper_.tail(nh - 2).setConstant(kInf);
+    if (k == N_ - 1 && s.next_support == Support::Double) {
+      // The preview ends standing: its last capture point inside the CoP region shrunk by
+      // capture_margin, where the CoP can hold the CoM at rest and still has room to correct.
+      // Without it the velocity cost (2.26) brings the CoM to rest wherever it is, also on
+      // the edge of the region or just behind it, from where it slowly falls.
+      const double margin = scenario_.controller.capture_margin;
+      h_lower_.segment<2>(capture_row) << -half_x + margin, -half_y_double + margin;
+      h_upper_.segment<2>(capture_row) << half_x - margin, half_y_double - margin;
+    }
     if (free_step) {  // the foot-placement polygon of the landing foot (2.62)
       const int first = models::LipmWalking::placement_row(s.next_support == Support::Right);
       for (int j = 0; j < model_.polygon_edges; ++j)

@@ -134,6 +134,9 @@ TEST(Scenario3dFiles, ErrorsNameFileLineAndKey) {
       {"model: point_mass_3d\nhorizon: 100000\n", "2:10: horizon: 100000 stages is more than stride's limit of 500"},
       {"model: point_mass_3d\ngait: {steps: 100000000}\n", "gait.steps: 100000000 footsteps of 7 samples × 10 plant_substeps make 7e+09 trajectory rows, more than stride's limit of 1e+06"},
       {"model: point_mass_3d\nsolver: {erk_substeps: 1000000}\n", "solver.erk_substeps: must be between 1 and 100"},
+      {"model: point_mass_3d\ngait: {stand: -1}\n", "2:15: gait.stand: must not be negative"},
+      {"model: point_mass_3d\ngait: {stand: 0.25}\n", "2:15: gait.stand: must be a whole number of samples of 0.1 s, not 0.25"},
+      {"model: point_mass_3d\ngait: {stand: 1e9}\n", "gait.stand: 10 footsteps of 7 samples and 1e+10 standing samples × 10 plant_substeps make"},
       // Ipopt's options at load, not at the first solve (issue 14's sc3d_ipopt_bogus_option).
       {"model: point_mass_3d\nsolver: {name: ipopt, ipopt: {bogus_option: 1}}\n", "2:30: solver.ipopt: unknown Ipopt option \"bogus_option\""},
   };
@@ -144,6 +147,33 @@ TEST(Scenario3dFiles, ErrorsNameFileLineAndKey) {
 }
 
 // ---- the thesis' claims ----
+
+// Issue 14: the climb of stairs.yaml, then 60 s standing on its last footstep (gait.stand): the
+// CoM comes to rest above the foot at the nominal leg length, the forces still pushing.
+TEST(Walking3dStanding, StairsThenSixtySecondsOnTheLastFootstep) {
+  Scenario3d s = load_scenario3d(kScenarios / "stairs.yaml");
+  s.gait.stand = 60.0;
+  const RunResult3d r = simulate_3d(s);
+  ASSERT_EQ(r.end_status, "completed") << r.message;
+  EXPECT_EQ(r.failed_samples, 0);
+  EXPECT_EQ(r.samples, s.gait.steps * s.samples_per_step() + 600);
+  const double walked = s.gait.steps * s.gait.single_support;
+  int checked = 0;
+  for (const TrajectoryRow& row : r.rows) {
+    if (row.t < walked + 10.0) continue;  // the last 50 s
+    ++checked;
+    ASSERT_EQ(row.support, s.gait.steps - 1);
+    ASSERT_LT(row.velocity.norm(), 1e-4) << "t = " << row.t;
+    ASSERT_NEAR(row.leg_length, s.robot.leg_length, 1e-3) << "t = " << row.t;
+    // Above the foot, the CoP well inside it, every corner pushing.
+    const Eigen::Vector2d offset = row.cop - row.foot.head<2>();
+    ASSERT_LT(std::abs(offset.x()), 0.5 * s.robot.foot_length - 0.02) << "t = " << row.t;
+    ASSERT_LT(std::abs(offset.y()), 0.5 * s.robot.foot_width - 0.02) << "t = " << row.t;
+    ASSERT_NEAR((row.com - row.foot).head<2>().norm(), offset.norm(), 1e-4) << "t = " << row.t;
+    ASSERT_GT(row.min_contact_force, 0.0) << "t = " << row.t;
+  }
+  EXPECT_EQ(checked, 500 * s.plant_substeps);
+}
 
 TEST(Walking3dClaims, TheRobotClimbsTheStairsOnPendulumArcs) {
   const RunResult3d& r = run_of("stairs");

@@ -31,6 +31,10 @@ Eigen::Vector3d Scenario3d::footstep(int i) const {
   return {i * gait.step_length, side * 0.5 * gait.step_width, height};
 }
 
+int Scenario3d::standing_samples() const {
+  return static_cast<int>(std::lround(gait.stand / sample_time));
+}
+
 int Scenario3d::support_of_sample(int j) const {
   return std::min(j / samples_per_step(), gait.steps - 1);
 }
@@ -85,11 +89,16 @@ void check_values(const Scenario3d& s, const KeyLocations& at) {
                                         str(s.sample_time) + " s)");
   if (s.plant_substeps < 1)
     fail(at, "plant_substeps", "must be at least 1, not " + std::to_string(s.plant_substeps));
+  check_non_negative(at, "gait.stand", g.stand);
+  if (std::abs(g.stand / s.sample_time - std::round(g.stand / s.sample_time)) > 1e-9 * std::max(1.0, g.stand / s.sample_time))
+    fail(at, "gait.stand", "must be a whole number of samples of " + str(s.sample_time) + " s, not " + str(g.stand));
   // Sizes before anything is allocated (walking/limits.hpp).
-  if (const double rows = g.steps * (g.single_support / s.sample_time) * s.plant_substeps;
+  if (const double rows = (g.steps * (g.single_support / s.sample_time) + g.stand / s.sample_time) * s.plant_substeps;
       rows > walking::kMaxRunSamples)
-    fail(at, "gait.steps", std::to_string(g.steps) + " footsteps of " + str(g.single_support / s.sample_time) +
-                               " samples × " + std::to_string(s.plant_substeps) + " plant_substeps make " + str(rows) +
+    fail(at, g.stand > 0 ? "gait.stand" : "gait.steps",
+         std::to_string(g.steps) + " footsteps of " + str(g.single_support / s.sample_time) + " samples" +
+             (g.stand > 0 ? " and " + str(g.stand / s.sample_time) + " standing samples" : std::string()) + " × " +
+             std::to_string(s.plant_substeps) + " plant_substeps make " + str(rows) +
                                " trajectory rows, more than stride's limit of " + str(walking::kMaxRunSamples));
   if (std::abs(s.samples_per_step() * s.sample_time - g.single_support) > 1e-9)
     fail(at, "gait.single_support", "must be a whole number of samples of " + str(s.sample_time) + " s, not " +
@@ -210,6 +219,7 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario3d& s) {
                    {"step_length", r.into(gait.step_length)},
                    {"step_width", r.into(gait.step_width)},
                    {"steps", r.into(gait.steps)},
+                   {"stand", r.into(gait.stand)},
                    {"first_support",
                     [&](const YAML::Node& n, const std::string& kk) {
                       gait.first_support_left = r.choice(n, kk, {"left", "right"}) == 0;

@@ -54,7 +54,8 @@ struct Gait {
   double double_support = 0.1;  // [s], not sampled (only reported)
   double step_length = 0.2;     // [m], forward distance of consecutive footsteps
   double step_width = 0.2;      // [m], lateral distance of the feet
-  int steps = 10;               // footsteps walked; the run lasts steps · single_support
+  int steps = 10;               // footsteps walked; the run lasts steps · single_support + stand
+  double stand = 0.0;           // [s] standing on the last footstep after the walk
   bool first_support_left = true;  // footstep 0 is the left foot (y = +step_width / 2)
 };
 
@@ -97,7 +98,8 @@ struct Scenario3d {
   Eigen::Vector3d initial_velocity = Eigen::Vector3d::Constant(std::nan(""));
 
   int samples_per_step() const;
-  int total_samples() const { return gait.steps * samples_per_step(); }
+  int standing_samples() const;
+  int total_samples() const { return gait.steps * samples_per_step() + standing_samples(); }
   /// Centre of footstep i (its surface height in z), for any i ≥ 0: the pattern continues past
   /// the walked steps (support_of_sample clamps, so the horizon stands on the last one).
   Eigen::Vector3d footstep(int i) const;

@@ -105,7 +105,7 @@ void point_mass(benchmark::State& state) {
     constexpr int N = 10;
     ocp::Problem<models::PointMass3d> problem(model, N, 0.1);
     const double weight_per_corner = model.mass * model.gravity / 4;
-    problem.fill_parameters((VectorXd(7) << 0, 0, 0, weight_per_corner, weight_per_corner, weight_per_corner, weight_per_corner).finished());
+    problem.fill_parameters((VectorXd(8) << 0, 0, 0, 0, weight_per_corner, weight_per_corner, weight_per_corner, weight_per_corner).finished());
     loop = std::make_unique<Loop>();
     loop->x_start = (VectorXd(6) << 0.02, -0.01, 1.0, 0.1, 0.05, 0.0).finished();
     problem.set_initial_state(loop->x_start);

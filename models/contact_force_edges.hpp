@@ -37,12 +37,14 @@ struct ContactForceEdgesModel {
   static constexpr std::string_view name = Feet == 1 ? "contact_force_edges" : "contact_force_edges_2";
   static constexpr int kFeet = Feet, kCornersPerFoot = 4, kCorners = kCornersPerFoot * Feet, kEdges = 4;
   // x = (c, ċ) [6]; u = α_kj, corner k major (foot 0's four corners first) [16 F];
-  // p = (foot_0 centre (x, y, z = p_c^z), …, foot_{F−1} centre, u_prev [16 F]): the feet and the
+  // p = (foot_0 centre (x, y, z = p_c^z), …, foot_{F−1} centre, at_rest, u_prev [16 F]): the
+  // feet, whether the horizon ends standing (terminal stage only, models/leg_costs.hpp) and the
   // previous sample's coefficients for the rate term.
-  static constexpr int nx = 6, nu = kCorners * kEdges, np = 3 * Feet + nu;
-  // r = (‖c − p_foot0‖ − l0, u − u_prev [16 F], SLIP (4.43) [3]); terminal r = c − p_foot0 −
-  // (0, 0, l0) [3].
-  static constexpr int nr = 1 + nu + 3, nr_terminal = 3;
+  static constexpr int nx = 6, nu = kCorners * kEdges, np = 3 * Feet + 1 + nu;
+  static constexpr int at_rest_parameter = 3 * Feet;
+  // r = (‖c − p_foot0‖ − l0, u − u_prev [16 F], SLIP (4.43) [3]); terminal r = (c − p_foot0 −
+  // (0, 0, l0) [3], at_rest · ċ [3]).
+  static constexpr int nr = 1 + nu + 3, nr_terminal = 6;
   static constexpr int nh = 3;  // Σ_k (p_k − c) × f_k = 0
 
   double mass = 50.0;         // m [kg], §4.3.1
@@ -125,15 +127,16 @@ struct ContactForceEdgesModel {
   template <class T>
   void stage_residual(const T* x, const T* u, const T* p, T* r) const {
     r[0] = leg_length_residual(x, p, leg_length);  // (4.35)
-    for (int i = 0; i < nu; ++i) r[1 + i] = u[i] - p[3 * Feet + i];  // (4.36)
+    for (int i = 0; i < nu; ++i) r[1 + i] = u[i] - p[np - nu + i];  // (4.36)
     T xdot[nx];
     dynamics(x, u, p, xdot);
     slip.residual(x, xdot + 3, p, mass, gravity, leg_length, r + 1 + nu);  // (4.43)
   }
 
   template <class T>
-  void terminal_residual(const T* x, const T* p, T* r) const {  // (4.37)
+  void terminal_residual(const T* x, const T* p, T* r) const {  // (4.37), at rest standing
     com_above_foot_residual(x, p, leg_length, r);
+    rest_residual(x, p[at_rest_parameter], r + 3);
   }
 
   ocp::Bounds<nx, nu, nh> bounds() const {
@@ -153,7 +156,9 @@ struct ContactForceEdgesModel {
     return w;
   }
   std::array<double, nr_terminal> terminal_weights() const {
-    return {terminal_weight, terminal_weight, terminal_weight};
+    std::array<double, nr_terminal> w;
+    w.fill(terminal_weight);
+    return w;
   }
 };
 

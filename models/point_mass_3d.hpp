@@ -21,12 +21,14 @@ namespace stride::models {
 struct PointMass3d {
   static constexpr std::string_view name = "point_mass_3d";
   // x = (c^x, c^y, c^z, ċ^x, ċ^y, ċ^z); u = (f_0, f_1, f_2, f_3), vertical corner forces [N];
-  // p = (foot^x, foot^y, foot^z = p_c^z, u_prev[4]): the foot centre and the previous
+  // p = (foot^x, foot^y, foot^z = p_c^z, at_rest, u_prev[4]): the foot centre, whether the
+  // horizon ends standing (terminal stage only, models/leg_costs.hpp) and the previous
   // sample's forces for the force-rate term (4.36).
-  static constexpr int nx = 6, nu = 4, np = 7;
-  // r = (‖c − p_foot‖ − l0, u − u_prev [4], SLIP (4.43) [3]); terminal r = c − p_foot −
-  // (0, 0, l0) [3].
-  static constexpr int nr = 8, nr_terminal = 3;
+  static constexpr int nx = 6, nu = 4, np = 8;
+  static constexpr int at_rest_parameter = 3;
+  // r = (‖c − p_foot‖ − l0, u − u_prev [4], SLIP (4.43) [3]); terminal r = (c − p_foot −
+  // (0, 0, l0) [3], at_rest · ċ [3]).
+  static constexpr int nr = 8, nr_terminal = 6;
   static constexpr int nh = 0;
 
   double mass = 50.0;         // m [kg], §4.3.1
@@ -68,16 +70,18 @@ struct PointMass3d {
   template <class T>
   void stage_residual(const T* x, const T* u, const T* p, T* r) const {
     r[0] = leg_length_residual(x, p, leg_length);  // leg length (4.35)
-    for (int k = 0; k < 4; ++k) r[1 + k] = u[k] - p[3 + k];  // force rate (4.36)
+    for (int k = 0; k < 4; ++k) r[1 + k] = u[k] - p[np - nu + k];  // force rate (4.36)
     T xdot[nx];
     dynamics(x, u, p, xdot);
     slip.residual(x, xdot + 3, p, mass, gravity, leg_length, r + 5);  // (4.43)
   }
 
-  // CoM above the foot at the nominal leg length, c − p − c0 with c0 = (0, 0, l0) (4.37).
+  // CoM above the foot at the nominal leg length, c − p − c0 with c0 = (0, 0, l0) (4.37); at
+  // rest if the horizon ends standing.
   template <class T>
   void terminal_residual(const T* x, const T* p, T* r) const {
     com_above_foot_residual(x, p, leg_length, r);
+    rest_residual(x, p[at_rest_parameter], r + 3);
   }
 
   template <class T>
@@ -95,7 +99,9 @@ struct PointMass3d {
             force_rate_weight, slip.weight, slip.weight, slip.weight};
   }
   std::array<double, nr_terminal> terminal_weights() const {
-    return {terminal_weight, terminal_weight, terminal_weight};
+    std::array<double, nr_terminal> w;
+    w.fill(terminal_weight);
+    return w;
   }
 
   /// Horizontal coordinate `axis` (0 = x, 1 = y) of corner k, for the foot centre in p.

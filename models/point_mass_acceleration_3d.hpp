@@ -33,10 +33,13 @@ namespace stride::models {
 struct PointMassAcceleration3d {
   static constexpr std::string_view name = "point_mass_acceleration_3d";
   static constexpr int kCorners = 4, kRowsPerCorner = 5;
-  // x = (c, ċ); u = c̈ [3]; p = (foot^x, foot^y, foot^z = p_c^z, u_prev [3]).
-  static constexpr int nx = 6, nu = 3, np = 6;
-  // r = (‖c − p_foot‖ − l0, u − u_prev [3], SLIP (4.43) [3]); terminal c − p_foot − (0, 0, l0).
-  static constexpr int nr = 7, nr_terminal = 3;
+  // x = (c, ċ); u = c̈ [3]; p = (foot^x, foot^y, foot^z = p_c^z, at_rest, u_prev [3]), at_rest
+  // as in PointMass3d.
+  static constexpr int nx = 6, nu = 3, np = 7;
+  static constexpr int at_rest_parameter = 3;
+  // r = (‖c − p_foot‖ − l0, u − u_prev [3], SLIP (4.43) [3]); terminal (c − p_foot − (0, 0, l0),
+  // at_rest · ċ).
+  static constexpr int nr = 7, nr_terminal = 6;
   static constexpr int nh = kCorners * kRowsPerCorner;  // (4.49)
 
   double mass = 50.0;
@@ -130,13 +133,14 @@ struct PointMassAcceleration3d {
   template <class T>
   void stage_residual(const T* x, const T* u, const T* p, T* r) const {
     r[0] = leg_length_residual(x, p, leg_length);  // (4.35)
-    for (int i = 0; i < 3; ++i) r[1 + i] = u[i] - p[3 + i];                 // (4.36), weight α m²
+    for (int i = 0; i < 3; ++i) r[1 + i] = u[i] - p[np - nu + i];           // (4.36), weight α m²
     slip.residual(x, u, p, mass, gravity, leg_length, r + 4);               // (4.43)
   }
 
   template <class T>
-  void terminal_residual(const T* x, const T* p, T* r) const {  // (4.37)
+  void terminal_residual(const T* x, const T* p, T* r) const {  // (4.37), at rest standing
     com_above_foot_residual(x, p, leg_length, r);
+    rest_residual(x, p[at_rest_parameter], r + 3);
   }
 
   ocp::Bounds<nx, nu, nh> bounds() const {
@@ -150,7 +154,9 @@ struct PointMassAcceleration3d {
     return {leg_length_weight, rate, rate, rate, slip.weight, slip.weight, slip.weight};
   }
   std::array<double, nr_terminal> terminal_weights() const {
-    return {terminal_weight, terminal_weight, terminal_weight};
+    std::array<double, nr_terminal> w;
+    w.fill(terminal_weight);
+    return w;
   }
 };
 

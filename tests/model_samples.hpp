@@ -53,8 +53,9 @@ inline Point<PointMass3d> random_point(const PointMass3d&, std::mt19937& rng) {
   pt.x = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, 0.8, 1.1),
           uniform(rng, -1, 1),     uniform(rng, -1, 1),     uniform(rng, -1, 1)};
   for (double& f : pt.u) f = uniform(rng, 0, 600);
-  pt.p = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.05, 0.1)};
-  for (int k = 0; k < 4; ++k) pt.p[3 + k] = uniform(rng, 0, 600);
+  pt.p = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.05, 0.1),
+          uniform(rng, 0, 1)};  // at_rest: any weight of the terminal rest
+  for (int k = 0; k < 4; ++k) pt.p[4 + k] = uniform(rng, 0, 600);
   return pt;
 }
 
@@ -70,7 +71,8 @@ Point<ContactForceEdgesModel<Feet>> random_point(const ContactForceEdgesModel<Fe
     pt.p[static_cast<std::size_t>(3 * foot + 1)] = uniform(rng, -0.3, 0.3);
     pt.p[static_cast<std::size_t>(3 * foot + 2)] = uniform(rng, -0.05, 0.1);
   }
-  for (int i = 0; i < M::nu; ++i) pt.p[static_cast<std::size_t>(3 * Feet + i)] = uniform(rng, 0, 150);
+  pt.p[static_cast<std::size_t>(M::at_rest_parameter)] = uniform(rng, 0, 1);
+  for (int i = 0; i < M::nu; ++i) pt.p[static_cast<std::size_t>(M::np - M::nu + i)] = uniform(rng, 0, 150);
   return pt;
 }
 
@@ -79,7 +81,7 @@ inline Point<PointMassAcceleration3d> random_point(const PointMassAcceleration3d
   pt.x = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, 0.8, 1.1),
           uniform(rng, -1, 1),     uniform(rng, -1, 1),     uniform(rng, -1, 1)};
   for (double& a : pt.u) a = uniform(rng, -3, 3);
-  pt.p = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.05, 0.1),
+  pt.p = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, -0.05, 0.1), uniform(rng, 0, 1),
           uniform(rng, -3, 3),     uniform(rng, -3, 3),     uniform(rng, -3, 3)};
   return pt;
 }

@@ -283,7 +283,7 @@ TEST(PointMass3d, WeightOverTheCopGivesZeroAcceleration) {
                             uniform(rng, 0.0, 0.1)};
     double x[6] = {foot[0] + a * 0.10,  foot[1] + b * 0.05,  foot[2] + uniform(rng, 0.8, 1.0),
                    uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
-    const double p[7] = {foot[0], foot[1], foot[2], 0, 0, 0, 0};
+    const double p[8] = {foot[0], foot[1], foot[2], 0, 0, 0, 0, 0};
     double u[4];
     for (int k = 0; k < 4; ++k) {
       const auto& s = PointMass3d::kCornerSigns[static_cast<std::size_t>(k)];
@@ -322,21 +322,28 @@ TEST(PointMass3d, CopRelationOnRandomInputs) {
 
 TEST(PointMass3d, CornersResidualsAndBounds) {
   const PointMass3d model;
-  const double p[7] = {0.3, -0.1, 0.04, 10, 20, 30, 40};
+  double p[8] = {0.3, -0.1, 0.04, 0.0, 10, 20, 30, 40};  // walking: at_rest = 0
   EXPECT_DOUBLE_EQ(model.corner(p, 0, 0), 0.4);  // front-left
   EXPECT_DOUBLE_EQ(model.corner(p, 0, 1), -0.05);
   EXPECT_DOUBLE_EQ(model.corner(p, 2, 0), 0.2);  // rear-right
   EXPECT_DOUBLE_EQ(model.corner(p, 2, 1), -0.15);
 
-  // Standing straight above the foot: leg length and terminal residual vanish.
+  // Standing straight above the foot: leg length and terminal residual vanish while walking;
+  // a horizon that ends standing also asks the velocity to vanish.
   const double x[6] = {0.3, -0.1, 1.04, 0.5, 0, 0};
   const double u[4] = {11, 22, 33, 44};
-  double r[8], rt[3];
+  double r[8], rt[6];
   model.stage_residual(x, u, p, r);
   model.terminal_residual(x, p, rt);
   EXPECT_NEAR(r[0], 0.0, 1e-15);
-  for (int k = 0; k < 4; ++k) EXPECT_EQ(r[1 + k], u[k] - p[3 + k]);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(r[1 + k], u[k] - p[4 + k]);
   for (double v : rt) EXPECT_NEAR(v, 0.0, 1e-15);
+  p[PointMass3d::at_rest_parameter] = 1.0;
+  model.terminal_residual(x, p, rt);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(rt[i], 0.0, 1e-15);
+  EXPECT_EQ(rt[3], 0.5);
+  EXPECT_EQ(rt[4], 0.0);
+  EXPECT_EQ(rt[5], 0.0);
   const double x_leaning[6] = {0.9, 0.7, 0.04, 0, 0, 0};  // ‖c − p‖ = 1 horizontally
   model.stage_residual(x_leaning, u, p, r);
   EXPECT_NEAR(r[0], 0.0, 1e-15);
@@ -347,7 +354,7 @@ TEST(PointMass3d, CornersResidualsAndBounds) {
     EXPECT_DOUBLE_EQ(b.u_upper[static_cast<std::size_t>(k)], 2 * 50 * 9.81);
   }
   EXPECT_EQ(model.stage_weights(), (std::array<double, 8>{1, 1e-8, 1e-8, 1e-8, 1e-8, 0, 0, 0}));
-  EXPECT_EQ(model.terminal_weights(), (std::array<double, 3>{1e3, 1e3, 1e3}));
+  EXPECT_EQ(model.terminal_weights(), (std::array<double, 6>{1e3, 1e3, 1e3, 1e3, 1e3, 1e3}));
 }
 
 // The SLIP term (4.43): zero on the spring-mass motion (4.42) as printed; the gravity-
@@ -669,7 +676,7 @@ TEST(ContactForceEdges, StandingOverTheFootIsAnEquilibrium) {
     p[0] = 0.2, p[1] = -0.1, p[2] = height;
     std::array<double, ContactForceEdges::nu> u;
     u.fill(model.mass * model.gravity / ContactForceEdges::nu);  // equal edges: no tangential force
-    double xdot[6], h[3], r[ContactForceEdges::nr], rt[3];
+    double xdot[6], h[3], r[ContactForceEdges::nr], rt[ContactForceEdges::nr_terminal];
     model.dynamics(x, u.data(), p.data(), xdot);
     model.path_constraints(x, u.data(), p.data(), h);
     model.stage_residual(x, u.data(), p.data(), r);

@@ -235,7 +235,7 @@ TEST(ProblemValidate, InitialState) {
 
 TEST(ProblemValidate, Parameters) {
   Problem<PointMass3d> problem(PointMass3d{}, 6, 0.1);
-  Eigen::VectorXd p = Eigen::VectorXd::Zero(7);
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(PointMass3d::np);
   p(4) = kInfinity;
   problem.set_parameters(3, p);
   EXPECT_PROBLEM_ERROR(problem.validate(),
@@ -261,7 +261,7 @@ TEST(ProblemValidate, Weights) {
   w(1) = 0.0;  // a zero weight switches a residual off: fine
   problem.set_stage_weights(2, w);
   EXPECT_NO_THROW(problem.validate());
-  problem.set_terminal_weights(vec({1, kInfinity, 1}));
+  problem.set_terminal_weights(vec({1, kInfinity, 1, 1, 1, 1}));
   EXPECT_PROBLEM_ERROR(problem.validate(), "terminal weights[1] is inf");
 }
 

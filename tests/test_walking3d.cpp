@@ -148,15 +148,23 @@ TEST(Scenario3dFiles, ErrorsNameFileLineAndKey) {
 
 // ---- the thesis' claims ----
 
-// Issue 14: the climb of stairs.yaml, then 60 s standing on its last footstep (gait.stand): the
-// CoM comes to rest above the foot at the nominal leg length, the forces still pushing.
-TEST(Walking3dStanding, StairsThenSixtySecondsOnTheLastFootstep) {
-  Scenario3d s = load_scenario3d(kScenarios / "stairs.yaml");
+// Issue 14: each shipped climb, then 60 s standing on its last footstep (gait.stand): the CoM
+// comes to rest above the foot at the nominal leg length, the forces still pushing. Without the
+// terminal rest (models/leg_costs.hpp) the SLIP term's bounce grew until stairs_slip fell at
+// 45 s. The controller does not know how long the run records: the walk is the shipped run's.
+class Walking3dStanding : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Walking3dStanding, SixtySecondsOnTheLastFootstep) {
+  Scenario3d s = load_scenario3d(kScenarios / (GetParam() + ".yaml"));
   s.gait.stand = 60.0;
   const RunResult3d r = simulate_3d(s);
   ASSERT_EQ(r.end_status, "completed") << r.message;
   EXPECT_EQ(r.failed_samples, 0);
   EXPECT_EQ(r.samples, s.gait.steps * s.samples_per_step() + 600);
+  const RunResult3d& walk = run_of(GetParam());
+  ASSERT_LT(walk.rows.size(), r.rows.size());
+  for (std::size_t i = 0; i < walk.rows.size(); ++i)
+    ASSERT_LT((r.rows[i].com - walk.rows[i].com).norm(), 1e-9) << "t = " << walk.rows[i].t;
   const double walked = s.gait.steps * s.gait.single_support;
   int checked = 0;
   for (const TrajectoryRow& row : r.rows) {
@@ -174,6 +182,8 @@ TEST(Walking3dStanding, StairsThenSixtySecondsOnTheLastFootstep) {
   }
   EXPECT_EQ(checked, 500 * s.plant_substeps);
 }
+
+INSTANTIATE_TEST_SUITE_P(ShippedClimbs, Walking3dStanding, ::testing::Values("stairs", "stairs_slip"));
 
 TEST(Walking3dClaims, TheRobotClimbsTheStairsOnPendulumArcs) {
   const RunResult3d& r = run_of("stairs");

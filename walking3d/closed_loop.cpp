@@ -68,10 +68,11 @@ Eigen::VectorXd standing_controls(const M& model) {
   return Eigen::VectorXd::Constant(M::nu, model.mass * model.gravity / M::nu);
 }
 
-// Stage parameters p = (foot centre, u_prev), the layout of both 3D models.
+// Stage parameters p = (foot centre, at_rest, u_prev), the layout of the 3D models.
 template <class M>
-void fill_parameters(const Vector3d& foot, const double* u_prev, VectorXd& p) {
+void fill_parameters(const Vector3d& foot, bool at_rest, const double* u_prev, VectorXd& p) {
   p.head<3>() = foot;
+  p(M::at_rest_parameter) = at_rest ? 1.0 : 0.0;
   p.tail<M::nu>() = Eigen::Map<const Eigen::Matrix<double, M::nu, 1>>(u_prev);
 }
 
@@ -85,7 +86,7 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
   ocp::Problem<M> problem(model, N, T);
   const VectorXd u_stand = standing_controls(model);
   VectorXd p(M::np);
-  fill_parameters<M>(s.footstep(0), u_stand.data(), p);
+  fill_parameters<M>(s.footstep(0), false, u_stand.data(), p);
   problem.fill_parameters(p);
   VectorXd x(nx);
   x << s.initial_com, s.initial_velocity;
@@ -120,11 +121,15 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
   VectorXd plan = nlp->constant_guess(x, u_stand);  // the previous plan, for u_prev of each stage
   VectorXd u_applied = u_stand;
 
-  // The horizon of sample j: support foot per stage, the previous plan's forces for (4.36).
+  // The horizon of sample j: support foot per stage, the previous plan's forces for (4.36),
+  // and whether it ends standing on the last footstep, past the walk's sampled time (the
+  // terminal rest of models/leg_costs.hpp).
+  const int walked_samples = s.gait.steps * s.samples_per_step();
   auto set_horizon = [&](int j) {
     for (int k = 0; k <= N; ++k) {
       const double* u_prev = k == 0 ? u_applied.data() : plan.data() + nlp->u_offset(std::min(k, N - 1));
-      fill_parameters<M>(s.footstep(s.support_of_sample(j + k)), u_prev, p);
+      const bool ends_standing = k == N && j + N >= walked_samples;
+      fill_parameters<M>(s.footstep(s.support_of_sample(j + k)), ends_standing, u_prev, p);
       nlp->set_parameters(k, p);
     }
   };
@@ -172,7 +177,7 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
     plan = controller.plan();
     const int support = s.support_of_sample(j);
     const Vector3d foot = s.footstep(support);
-    fill_parameters<M>(foot, u_applied.data(), p);
+    fill_parameters<M>(foot, false, u_applied.data(), p);
     for (int i = 0; i < substeps; ++i) {
       TrajectoryRow row;
       row.t = t0 + i * dt;

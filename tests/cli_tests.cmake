@@ -342,7 +342,13 @@ foreach(standing sc_falling_but_exit0_22s sc_fall_after_stop_23s sc_turning_40s)
             $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/walking/${standing}.yaml --no-plots
             --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/${standing})
 endforeach()
-add_test(NAME cli.run_com_height_1e12_exits_1  # 175 of 200 samples infeasible: before, exit 0
-  COMMAND ${expect} 1 "the run ended while the robot was falling"
+# Scales the MPC cannot sample (issue 14): com_height 1e12 ran with 175 of 200 samples
+# infeasible and exit 0; gravity 1e-300 failed with "every control is fixed by equal bounds".
+add_test(NAME cli.run_com_height_1e12_is_refused
+  COMMAND ${expect} 2 "sc_com_height_1e12_exit0.yaml:11:15: robot.com_height: the pendulum's time constant sqrt\\(robot.com_height / robot.gravity\\) = sqrt\\(1e\\+12 / 9.81\\) = 319275 s must lie within"
           $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/walking/sc_com_height_1e12_exit0.yaml --no-plots
           --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/com-height-1e12)
+add_test(NAME cli.run_gravity_1e-300_is_refused
+  COMMAND ${expect} 2 "stairs_g_tiny.yaml:12:12: robot.gravity: the pendulum's time constant sqrt\\(robot.leg_length / robot.gravity\\) = sqrt\\(1 / 1e-300\\) = 1e\\+150 s must lie within \\[T/100, 100 T\\]"
+          $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/walking3d/stairs_g_tiny.yaml --no-plots
+          --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/gravity-1e-300)

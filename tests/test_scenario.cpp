@@ -371,6 +371,15 @@ TEST(ScenarioErrors, CopMarginLeavesRoomInTheSole) {
   expect_error("robot: {cop_margin: -0.01}\n", "1:21: robot.cop_margin: ", "must not be negative");
 }
 
+TEST(ScenarioErrors, PendulumTimeConstantWithinTheSampling) {
+  // √(h/g) within [T/100, 100 T]; the key named is the one farther from its default.
+  expect_error("robot: {com_height: 1.0e12}\n", "1:21: robot.com_height: ",
+               "sqrt(1e+12 / 9.81) = 319275 s must lie within [T/100, 100 T] for horizon.sample_time T = 0.1 s");
+  expect_error("robot: {com_height: 0.8, gravity: 1.0e-6}\n", "1:35: robot.gravity: ", "must lie within");
+  expect_error("robot: {com_height: 1.0e-6}\n", "1:21: robot.com_height: ", "= 0.000319275 s must lie within");
+  EXPECT_NO_THROW(load_scenario(write_file("moon.yaml", "robot: {gravity: 1.62}\n")));
+}
+
 TEST(ScenarioErrors, CaptureMarginLeavesRoomInTheStandingRegion) {
   expect_error("controller: {capture_margin: 0.08}\n", "1:30: controller.capture_margin: ",
                "less than half the sole length minus robot.cop_margin (0.0786 m)");

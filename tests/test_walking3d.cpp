@@ -134,6 +134,7 @@ TEST(Scenario3dFiles, ErrorsNameFileLineAndKey) {
       {"model: point_mass_3d\nhorizon: 100000\n", "2:10: horizon: 100000 stages is more than stride's limit of 500"},
       {"model: point_mass_3d\ngait: {steps: 100000000}\n", "gait.steps: 100000000 footsteps of 7 samples × 10 plant_substeps make 7e+09 trajectory rows, more than stride's limit of 1e+06"},
       {"model: point_mass_3d\nsolver: {erk_substeps: 1000000}\n", "solver.erk_substeps: must be between 1 and 100"},
+      {"model: point_mass_3d\nrobot: {gravity: 1.0e-300}\n", "2:18: robot.gravity: the pendulum's time constant sqrt(robot.leg_length / robot.gravity) = sqrt(1 / 1e-300) = 1e+150 s must lie within"},
       {"model: point_mass_3d\ngait: {stand: -1}\n", "2:15: gait.stand: must not be negative"},
       {"model: point_mass_3d\ngait: {stand: 0.25}\n", "2:15: gait.stand: must be a whole number of samples of 0.1 s, not 0.25"},
       {"model: point_mass_3d\ngait: {stand: 1e9}\n", "gait.stand: 10 footsteps of 7 samples and 1e+10 standing samples × 10 plant_substeps make"},

@@ -133,6 +133,9 @@ void check_values(const Scenario& s, const KeyLocations& at) {
   check_whole_samples(at, "gait.single_support", s.gait.single_support, s.horizon.sample_time);
   check_whole_samples(at, "gait.double_support", s.gait.double_support, s.horizon.sample_time);
   check_whole_samples(at, "duration", s.duration, s.horizon.sample_time);
+  yaml::check_pendulum_time_constant(at, {"robot.com_height", robot.com_height, Robot{}.com_height},
+                                     {"robot.gravity", robot.gravity, Robot{}.gravity},
+                                     {"horizon.sample_time", s.horizon.sample_time, Horizon{}.sample_time});
   // (2.29) compares positions two steps apart: the horizon must reach beyond them.
   if (const long two_steps = std::lround(2 * (s.gait.single_support + s.gait.double_support) / s.horizon.sample_time);
       s.weights.mean_velocity > 0 && s.horizon.samples <= two_steps) {

@@ -98,6 +98,31 @@ inline void check_positive(const KeyLocations& at, const std::string& key, doubl
   if (value <= 0) fail(at, key, "must be positive, not " + str(value));
 }
 
+/// A value and its default, for check_pendulum_time_constant.
+struct Scaled {
+  std::string key;
+  double value, default_value;
+  double log_distance() const { return std::abs(std::log(value / default_value)); }
+};
+
+/// The pendulum's time constant √(l/g) against the sample time T: within [T/100, 100 T] the
+/// controller samples its dynamics; beyond, the unstable mode grows by e^100 per sample or is
+/// invisible over any horizon, and the QPs lose their conditioning (issue 14: com_height 1e12
+/// made 175 of 200 samples infeasible, gravity 1e-300 fixed every control). Names the one of
+/// the three keys farthest from its default (log scale). Call after all are checked positive.
+inline void check_pendulum_time_constant(const KeyLocations& at, const Scaled& length, const Scaled& gravity,
+                                         const Scaled& sample_time) {
+  const double time_constant = std::sqrt(length.value / gravity.value), T = sample_time.value;
+  if (time_constant >= T / 100 && time_constant <= 100 * T) return;
+  const Scaled* culprit = &length;
+  for (const Scaled* s : {&gravity, &sample_time})
+    if (s->log_distance() > culprit->log_distance()) culprit = s;
+  fail(at, culprit->key,
+       "the pendulum's time constant sqrt(" + length.key + " / " + gravity.key + ") = sqrt(" + str(length.value) +
+           " / " + str(gravity.value) + ") = " + str(time_constant) + " s must lie within [T/100, 100 T] for " +
+           sample_time.key + " T = " + str(T) + " s: beyond, the MPC cannot sample its dynamics");
+}
+
 inline void check_non_negative(const KeyLocations& at, const std::string& key, double value) {
   check_finite(at, key, value);
   if (value < 0) fail(at, key, "must not be negative, not " + str(value));

@@ -103,6 +103,9 @@ void check_values(const Scenario3d& s, const KeyLocations& at) {
   if (std::abs(s.samples_per_step() * s.sample_time - g.single_support) > 1e-9)
     fail(at, "gait.single_support", "must be a whole number of samples of " + str(s.sample_time) + " s, not " +
                                         str(g.single_support));
+  yaml::check_pendulum_time_constant(at, {"robot.leg_length", r.leg_length, Robot{}.leg_length},
+                                     {"robot.gravity", r.gravity, Robot{}.gravity},
+                                     {"sample_time", s.sample_time, Scenario3d{}.sample_time});
   yaml::check_finite(at, "gait.step_length", g.step_length);
   check_non_negative(at, "gait.step_width", g.step_width);
   if (s.horizon < 1) fail(at, "horizon", "must be at least 1, not " + std::to_string(s.horizon));

@@ -104,6 +104,10 @@ add_test(NAME cli.qp_solve_long_name_keeps_its_row
 add_test(NAME cli.qp_solve_overflow_names_the_file
   COMMAND ${expect} 1 "qp_overflow_no_filename.json: not valid JSON: .*number overflow"
           $<TARGET_FILE:stride> qp solve ${qp_repro}/qp_overflow_no_filename.json)
+add_test(NAME cli.qp_solve_refuses_what_it_cannot_read  # issue 14: n = 0, versions 1.5 and "1"
+  COMMAND ${expect} --whole 1 "qp_n0.json: .H. is empty: a QP needs at least one variable.*qp_version_1_5_accepted.json: unsupported .version..*qp_version_string_no_filename.json: unsupported .version..*3 of 3 QP files could not be read"
+          $<TARGET_FILE:stride> qp solve ${qp_repro}/qp_n0.json ${qp_repro}/qp_version_1_5_accepted.json
+          ${qp_repro}/qp_version_string_no_filename.json)
 add_test(NAME cli.qp_solve_missing_file
   COMMAND ${expect} 2 "File does not exist"
           $<TARGET_FILE:stride> qp solve ${qp_data}/no_such_file.json)
@@ -352,3 +356,30 @@ add_test(NAME cli.run_gravity_1e-300_is_refused
   COMMAND ${expect} 2 "stairs_g_tiny.yaml:12:12: robot.gravity: the pendulum's time constant sqrt\\(robot.leg_length / robot.gravity\\) = sqrt\\(1 / 1e-300\\) = 1e\\+150 s must lie within \\[T/100, 100 T\\]"
           $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/walking3d/stairs_g_tiny.yaml --no-plots
           --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/gravity-1e-300)
+
+# Issue 14's scenario reproducers (tests/data/repro/, copied from the issue): each now an error
+# naming file, line, column and key, or a run that behaves as the issue asks.
+foreach(case
+    "dur_2005|2|dur_2005.yaml:8:11: duration: 20.05 s is not a whole number of samples"
+    "meanvel_16|2|meanvel_16.yaml:40:18: weights.mean_velocity: the two-step mean velocity \\(2.29\\) needs a horizon longer"
+    "sc2d_int_overflow_4_samples|2|sc2d_int_overflow_4_samples.yaml:8:11: duration: .* more than stride's limit"
+    "sc3d_int_overflow_0_samples|2|sc3d_int_overflow_0_samples.yaml:26:10: gait.steps: .* more than stride's limit"
+    "sc3d_ipopt_bogus_option|2|sc3d_ipopt_bogus_option.yaml:48:10: solver.ipopt: unknown Ipopt option \"bogus_option\""
+    "sc3d_plant_substeps_1e6|2|sc3d_plant_substeps_1e6.yaml:26:10: gait.steps: 10 footsteps of 7 samples × 1000000 plant_substeps"
+    "sc_binary|2|sc_binary.yaml:1:1: : expected a map of sections"
+    "sc_name_absolute|2|sc_name_absolute.yaml:7:7: name: '/an/absolute/name' must be a plain name"
+    "sc_name_traversal|2|sc_name_traversal.yaml:7:7: name: '../../../escaped_by_name' must be a plain name"
+    "sc_octal_010|2|sc_octal_010.yaml:47:22: controller.max_qp_iterations: 010 has a leading zero"
+    "sc_octal_samples_010|2|sc_octal_samples_010.yaml:34:12: horizon.samples: 010 has a leading zero"
+    "sc_samples_intmax|2|sc_samples_intmax.yaml:34:12: horizon.samples: 2147483647 is more than stride's limit of 500"
+    "sc_second_document_ignored|2|sc_second_document_ignored.yaml:65:1: YAML syntax error"
+    "sc_push_at_t0_ignored|1|the robot fell at t = 2.2 s"
+    "sc_push_at_t005_falls|1|the robot fell at t = ")
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 file)
+  list(GET parts 1 status)
+  list(GET parts 2 regex)
+  add_test(NAME cli.run_repro_${file}
+    COMMAND ${expect} ${status} "${regex}" $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/repro/${file}.yaml
+            --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/repro-${file})
+endforeach()

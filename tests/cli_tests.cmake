@@ -366,7 +366,7 @@ foreach(case
     "sc3d_int_overflow_0_samples|2|sc3d_int_overflow_0_samples.yaml:26:10: gait.steps: .* more than stride's limit"
     "sc3d_ipopt_bogus_option|2|sc3d_ipopt_bogus_option.yaml:48:10: solver.ipopt: unknown Ipopt option \"bogus_option\""
     "sc3d_plant_substeps_1e6|2|sc3d_plant_substeps_1e6.yaml:26:10: gait.steps: 10 footsteps of 7 samples × 1000000 plant_substeps"
-    "sc_binary|2|sc_binary.yaml:1:1: : expected a map of sections"
+    "sc_binary|2|sc_binary.yaml:1:1: expected a map of sections .*, got binary data \\([0-9]+ bytes, not text\\)$"
     "sc_name_absolute|2|sc_name_absolute.yaml:7:7: name: '/an/absolute/name' must be a plain name"
     "sc_name_traversal|2|sc_name_traversal.yaml:7:7: name: '../../../escaped_by_name' must be a plain name"
     "sc_octal_010|2|sc_octal_010.yaml:47:22: controller.max_qp_iterations: 010 has a leading zero"

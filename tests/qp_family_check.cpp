@@ -40,6 +40,10 @@ int main(int argc, char** argv) {
       verbose = true;
       continue;
     }
+    if (arg == "--help" || arg == "-h") {
+      std::cout << "usage: qp_family_check [--per-family N] [--seed S] [--write-wrong DIR] [--verbose]\n";
+      return 0;
+    }
     if (i + 1 >= argc) return usage(("missing value after " + arg).c_str());
     char* end = nullptr;
     if (arg == "--per-family") {

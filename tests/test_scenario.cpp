@@ -335,7 +335,7 @@ TEST(ScenarioErrors, WrongTypes) {
                "2:26: robot.foot_polygon[1]: ", "expected a point [x, y], got 3 numbers");
   expect_error("robot:\n  foot_polygon: [[0, 0], [1, x], [0, 1]]\n",
                "2:30: robot.foot_polygon[1][1]: ", "expected a number, got 'x'");
-  expect_error("- 1\n", "1:1: : ", "expected a map of sections");
+  expect_error("- 1\n", "1:1: ", "expected a map of sections");
 }
 
 TEST(ScenarioErrors, NonFiniteNumbers) {

@@ -77,7 +77,8 @@ class KeyLocations {
 };
 
 [[noreturn]] inline void fail(const KeyLocations& at, const std::string& key, const std::string& what) {
-  throw ScenarioError(at.prefix(key) + key + ": " + what);
+  // The file's top level has no key: "FILE:1:1: what".
+  throw ScenarioError(at.prefix(key) + (key.empty() ? what : key + ": " + what));
 }
 
 /// The scenario name names the default output folder results/<name>: it must stay inside it.
@@ -137,8 +138,16 @@ inline std::string describe(const YAML::Node& node) {
       return "a map";
     case YAML::NodeType::Sequence:
       return "a list";
-    case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Scalar: {
+      // Text as written; a binary file's bytes are not echoed to the terminal.
+      const std::string& text = node.Scalar();
+      const bool binary = std::any_of(text.begin(), text.end(), [](char c) {
+        const auto byte = static_cast<unsigned char>(c);
+        return (byte < 0x20 && c != '\t' && c != '\n') || byte == 0x7f;
+      });
+      if (binary) return "binary data (" + std::to_string(text.size()) + " bytes, not text)";
+      return "'" + (text.size() > 200 ? text.substr(0, 200) + "…" : text) + "'";
+    }
     default:
       return "nothing";
   }

@@ -1,4 +1,4 @@
-#include "apps/progress.hpp"
+#include <stride/apps/progress.hpp>
 
 #include <unistd.h>
 

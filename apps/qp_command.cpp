@@ -1,4 +1,4 @@
-#include "apps/qp_command.hpp"
+#include <stride/apps/qp_command.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -9,8 +9,8 @@
 #include <memory>
 #include <optional>
 
-#include "solvers/qp/dense_qp.hpp"
-#include "solvers/qp/qp_file.hpp"
+#include <stride/solvers/qp/dense_qp.hpp>
+#include <stride/solvers/qp/qp_file.hpp>
 
 namespace stride::apps {
 namespace {

@@ -1,4 +1,4 @@
-#include "apps/run_command.hpp"
+#include <stride/apps/run_command.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -6,16 +6,16 @@
 #include <stdexcept>
 #include <vector>
 
-#include "apps/progress.hpp"
-#include "platform/output_folder.hpp"
-#include "platform/process.hpp"
-#include "walking/closed_loop.hpp"
-#include "walking/push_envelope.hpp"
-#include "walking/scenario.hpp"
-#include "walking/walk_output.hpp"
-#include "walking3d/closed_loop.hpp"
-#include "walking3d/output.hpp"
-#include "walking3d/scenario.hpp"
+#include <stride/apps/progress.hpp>
+#include <stride/platform/output_folder.hpp>
+#include <stride/platform/process.hpp>
+#include <stride/walking/closed_loop.hpp>
+#include <stride/walking/push_envelope.hpp>
+#include <stride/walking/scenario.hpp>
+#include <stride/walking/walk_output.hpp>
+#include <stride/walking3d/closed_loop.hpp>
+#include <stride/walking3d/output.hpp>
+#include <stride/walking3d/scenario.hpp>
 
 namespace stride::apps {
 

@@ -1,4 +1,4 @@
-#include "apps/solve_command.hpp"
+#include <stride/apps/solve_command.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -14,17 +14,17 @@
 
 #include <nlohmann/json.hpp>
 
-#include "apps/progress.hpp"
-#include "platform/stopwatch.hpp"
-#include "models/standard_problems.hpp"
-#include "platform/build_record.hpp"
-#include "platform/output_folder.hpp"
-#include "solvers/ipopt/ipopt_options_file.hpp"
-#include "solvers/ipopt/ipopt_solver.hpp"
-#include "solvers/mpc_controller.hpp"
-#include "solvers/qp/qp_file.hpp"
-#include "solvers/sqp/real_time_iteration.hpp"
-#include "solvers/sqp/sqp_solver.hpp"
+#include <stride/apps/progress.hpp>
+#include <stride/platform/stopwatch.hpp>
+#include <stride/models/standard_problems.hpp>
+#include <stride/platform/build_record.hpp>
+#include <stride/platform/output_folder.hpp>
+#include <stride/solvers/ipopt/ipopt_options_file.hpp>
+#include <stride/solvers/ipopt/ipopt_solver.hpp>
+#include <stride/solvers/mpc_controller.hpp>
+#include <stride/solvers/qp/qp_file.hpp>
+#include <stride/solvers/sqp/real_time_iteration.hpp>
+#include <stride/solvers/sqp/sqp_solver.hpp>
 
 namespace stride::apps {
 

@@ -11,11 +11,11 @@
 #include <iomanip>
 #include <iostream>
 
-#include "apps/qp_command.hpp"
-#include "apps/run_command.hpp"
-#include "apps/solve_command.hpp"
-#include "models/registry.hpp"
-#include "platform/build_info.hpp"
+#include <stride/apps/qp_command.hpp>
+#include <stride/apps/run_command.hpp>
+#include <stride/apps/solve_command.hpp>
+#include <stride/models/registry.hpp>
+#include <stride/platform/build_info.hpp>
 
 namespace {
 

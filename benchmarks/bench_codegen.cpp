@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "codegen/dual.hpp"
-#include "codegen/evaluator.hpp"
-#include "models/generated.hpp"
-#include "models/registry.hpp"
-#include "ocp/model_functions.hpp"
+#include <stride/codegen/dual.hpp>
+#include <stride/codegen/evaluator.hpp>
+#include <stride/models/generated.hpp>
+#include <stride/models/registry.hpp>
+#include <stride/ocp/model_functions.hpp>
 
 namespace {
 

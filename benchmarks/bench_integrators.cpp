@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "integrators/factory.hpp"
-#include "models/cart_pole.hpp"
-#include "models/hanging_chain.hpp"
-#include "models/jerk_point_mass.hpp"
-#include "models/point_mass_3d.hpp"
+#include <stride/integrators/factory.hpp>
+#include <stride/models/cart_pole.hpp>
+#include <stride/models/hanging_chain.hpp>
+#include <stride/models/jerk_point_mass.hpp>
+#include <stride/models/point_mass_3d.hpp>
 
 namespace {
 

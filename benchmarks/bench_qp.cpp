@@ -16,10 +16,10 @@
 #include <map>
 #include <vector>
 
-#include "integrators/exact_lti.hpp"
+#include <stride/integrators/exact_lti.hpp>
 #include "median_reporter.hpp"
-#include "solvers/qp/dense_qp.hpp"
-#include "solvers/qp/soft_constraints.hpp"
+#include <stride/solvers/qp/dense_qp.hpp>
+#include <stride/solvers/qp/soft_constraints.hpp>
 
 namespace {
 

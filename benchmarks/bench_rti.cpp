@@ -17,11 +17,11 @@
 #include <memory>
 #include <vector>
 
-#include "integrators/erk.hpp"
+#include <stride/integrators/erk.hpp>
 #include "median_reporter.hpp"
-#include "models/point_mass_3d.hpp"
-#include "models/standard_problems.hpp"
-#include "solvers/sqp/real_time_iteration.hpp"
+#include <stride/models/point_mass_3d.hpp>
+#include <stride/models/standard_problems.hpp>
+#include <stride/solvers/sqp/real_time_iteration.hpp>
 
 namespace {
 

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "median_reporter.hpp"
-#include "walking/percentile.hpp"
-#include "walking3d/closed_loop.hpp"
-#include "walking3d/scenario.hpp"
+#include <stride/walking/percentile.hpp>
+#include <stride/walking3d/closed_loop.hpp>
+#include <stride/walking3d/scenario.hpp>
 
 namespace {
 

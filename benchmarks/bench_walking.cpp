@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "median_reporter.hpp"
-#include "walking/closed_loop.hpp"
+#include <stride/walking/closed_loop.hpp>
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "models/point_mass_3d.hpp"
+#include <stride/models/point_mass_3d.hpp>
 
 namespace stride::bench {
 

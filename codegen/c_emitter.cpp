@@ -1,4 +1,4 @@
-#include "codegen/c_emitter.hpp"
+#include <stride/codegen/c_emitter.hpp>
 
 #include <cctype>
 #include <charconv>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "codegen/tape.hpp"
+#include <stride/codegen/tape.hpp>
 
 namespace stride::codegen {
 

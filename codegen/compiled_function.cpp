@@ -1,4 +1,4 @@
-#include "codegen/compiled_function.hpp"
+#include <stride/codegen/compiled_function.hpp>
 
 #include <stdexcept>
 

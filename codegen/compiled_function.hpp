@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "codegen/c_abi.h"
-#include "codegen/sparsity.hpp"
+#include <stride/codegen/c_abi.h>
+#include <stride/codegen/sparsity.hpp>
 
 namespace stride::codegen {
 
@@ -50,4 +50,4 @@ std::vector<std::vector<double>> evaluate_dense(const std::string& name,
 
 }  // namespace stride::codegen
 
-#include "codegen/evaluate_dense.inl"
+#include <stride/codegen/evaluate_dense.inl>

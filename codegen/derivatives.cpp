@@ -1,4 +1,4 @@
-#include "codegen/derivatives.hpp"
+#include <stride/codegen/derivatives.hpp>
 
 #include <algorithm>
 #include <map>

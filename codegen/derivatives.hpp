@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "codegen/function.hpp"
+#include <stride/codegen/function.hpp>
 
 namespace stride::codegen {
 

@@ -3,10 +3,10 @@
 // (build-time generated or JIT). Same calling convention and sparsity either way.
 #include <variant>
 
-#include "codegen/compiled_function.hpp"
-#include "codegen/function.hpp"
-#include "codegen/jit.hpp"
-#include "codegen/tape.hpp"
+#include <stride/codegen/compiled_function.hpp>
+#include <stride/codegen/function.hpp>
+#include <stride/codegen/jit.hpp>
+#include <stride/codegen/tape.hpp>
 
 namespace stride::codegen {
 

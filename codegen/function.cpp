@@ -1,9 +1,9 @@
-#include "codegen/function.hpp"
+#include <stride/codegen/function.hpp>
 
 #include <stdexcept>
 
-#include "codegen/compiled_function.hpp"
-#include "codegen/tape.hpp"
+#include <stride/codegen/compiled_function.hpp>
+#include <stride/codegen/tape.hpp>
 
 namespace stride::codegen {
 

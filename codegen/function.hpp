@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "codegen/graph.hpp"
-#include "codegen/sparsity.hpp"
-#include "codegen/sym.hpp"
+#include <stride/codegen/graph.hpp>
+#include <stride/codegen/sparsity.hpp>
+#include <stride/codegen/sym.hpp>
 
 namespace stride::codegen {
 

@@ -1,4 +1,4 @@
-#include "codegen/graph.hpp"
+#include <stride/codegen/graph.hpp>
 
 #include <bit>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "codegen/jit.hpp"
+#include <stride/codegen/jit.hpp>
 
 #include <dlfcn.h>
 #include <unistd.h>
@@ -15,9 +15,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "codegen/c_emitter.hpp"
-#include "platform/process.hpp"
-#include "platform/stopwatch.hpp"
+#include <stride/codegen/c_emitter.hpp>
+#include <stride/platform/process.hpp>
+#include <stride/platform/stopwatch.hpp>
 
 #ifndef STRIDE_C_COMPILER
 #define STRIDE_C_COMPILER "cc"

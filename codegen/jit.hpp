@@ -14,8 +14,8 @@
 #include <string_view>
 #include <vector>
 
-#include "codegen/compiled_function.hpp"
-#include "codegen/function.hpp"
+#include <stride/codegen/compiled_function.hpp>
+#include <stride/codegen/function.hpp>
 
 namespace stride::codegen {
 

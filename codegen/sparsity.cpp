@@ -1,4 +1,4 @@
-#include "codegen/sparsity.hpp"
+#include <stride/codegen/sparsity.hpp>
 
 #include <algorithm>
 #include <numeric>

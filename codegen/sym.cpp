@@ -1,4 +1,4 @@
-#include "codegen/sym.hpp"
+#include <stride/codegen/sym.hpp>
 
 #include <stdexcept>
 

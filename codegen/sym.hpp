@@ -4,7 +4,7 @@
 // active for the current thread; Sym values are meaningful only inside it.
 #include <memory>
 
-#include "codegen/graph.hpp"
+#include <stride/codegen/graph.hpp>
 
 namespace stride::codegen {
 

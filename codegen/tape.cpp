@@ -1,4 +1,4 @@
-#include "codegen/tape.hpp"
+#include <stride/codegen/tape.hpp>
 
 #include <algorithm>
 #include <vector>

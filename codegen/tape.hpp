@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "codegen/function.hpp"
+#include <stride/codegen/function.hpp>
 
 namespace stride::codegen {
 

@@ -1,4 +1,4 @@
-#include "integrators/butcher_table.hpp"
+#include <stride/integrators/butcher_table.hpp>
 
 #include <cmath>
 #include <stdexcept>

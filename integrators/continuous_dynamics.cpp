@@ -1,4 +1,4 @@
-#include "integrators/continuous_dynamics.hpp"
+#include <stride/integrators/continuous_dynamics.hpp>
 
 #include <algorithm>
 

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "codegen/derivatives.hpp"
-#include "codegen/evaluator.hpp"
-#include "ocp/model_functions.hpp"
+#include <stride/codegen/derivatives.hpp>
+#include <stride/codegen/evaluator.hpp>
+#include <stride/ocp/model_functions.hpp>
 
 namespace stride::integrators {
 

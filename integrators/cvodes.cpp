@@ -1,4 +1,4 @@
-#include "integrators/cvodes.hpp"
+#include <stride/integrators/cvodes.hpp>
 
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>

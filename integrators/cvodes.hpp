@@ -10,8 +10,8 @@
 #include <optional>
 #include <string_view>
 
-#include "integrators/continuous_dynamics.hpp"
-#include "integrators/integrator.hpp"
+#include <stride/integrators/continuous_dynamics.hpp>
+#include <stride/integrators/integrator.hpp>
 
 namespace stride::integrators {
 

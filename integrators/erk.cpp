@@ -1,8 +1,8 @@
-#include "integrators/erk.hpp"
+#include <stride/integrators/erk.hpp>
 
 #include <algorithm>
 
-#include "platform/stopwatch.hpp"
+#include <stride/platform/stopwatch.hpp>
 
 namespace stride::integrators {
 

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "codegen/derivatives.hpp"
-#include "codegen/evaluator.hpp"
-#include "integrators/butcher_table.hpp"
-#include "integrators/integrator.hpp"
-#include "ocp/model_functions.hpp"
+#include <stride/codegen/derivatives.hpp>
+#include <stride/codegen/evaluator.hpp>
+#include <stride/integrators/butcher_table.hpp>
+#include <stride/integrators/integrator.hpp>
+#include <stride/ocp/model_functions.hpp>
 
 namespace stride::integrators {
 

@@ -1,4 +1,4 @@
-#include "integrators/exact_lti.hpp"
+#include <stride/integrators/exact_lti.hpp>
 
 #include <unsupported/Eigen/MatrixFunctions>
 

@@ -15,9 +15,9 @@
 
 #include <Eigen/Core>
 
-#include "codegen/dual.hpp"
-#include "integrators/integrator.hpp"
-#include "ocp/model.hpp"
+#include <stride/codegen/dual.hpp>
+#include <stride/integrators/integrator.hpp>
+#include <stride/ocp/model.hpp>
 
 namespace stride::integrators {
 

@@ -6,10 +6,10 @@
 #include <string>
 #include <string_view>
 
-#include "integrators/continuous_dynamics.hpp"
-#include "integrators/cvodes.hpp"
-#include "integrators/erk.hpp"
-#include "integrators/exact_lti.hpp"
+#include <stride/integrators/continuous_dynamics.hpp>
+#include <stride/integrators/cvodes.hpp>
+#include <stride/integrators/erk.hpp>
+#include <stride/integrators/exact_lti.hpp>
 
 namespace stride::integrators {
 

@@ -1,4 +1,4 @@
-#include "integrators/integrator.hpp"
+#include <stride/integrators/integrator.hpp>
 
 #include <cmath>
 

@@ -1,6 +1,6 @@
 # stride_models: the shipped models and their registry.
 add_library(stride_models STATIC registry.cpp)
-target_include_directories(stride_models PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(stride_models PUBLIC $<BUILD_INTERFACE:${STRIDE_INCLUDE_DIR}>)
 target_link_libraries(stride_models PUBLIC stride_ocp stride_integrators)
 
 # Build-time code generation: stride-modelgen writes every shipped model's C into the build
@@ -24,7 +24,8 @@ add_custom_command(
   DEPENDS stride-modelgen
   COMMENT "Generating the C code of the shipped models")
 add_library(stride_generated STATIC ${generated_sources} generated.cpp)
-target_include_directories(stride_generated PUBLIC ${PROJECT_SOURCE_DIR} ${generated_dir})
+target_include_directories(stride_generated PUBLIC $<BUILD_INTERFACE:${STRIDE_INCLUDE_DIR}>
+  PRIVATE ${generated_dir})
 target_link_libraries(stride_generated PUBLIC stride_codegen m)
 set_source_files_properties(${generated_sources} PROPERTIES COMPILE_OPTIONS "-O2")
 set(STRIDE_GENERATED_DIR ${generated_dir} PARENT_SCOPE)

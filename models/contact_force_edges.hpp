@@ -25,9 +25,9 @@
 #include <array>
 #include <string_view>
 
-#include "models/leg_costs.hpp"
-#include "models/slip.hpp"
-#include "ocp/model.hpp"
+#include <stride/models/leg_costs.hpp>
+#include <stride/models/slip.hpp>
+#include <stride/ocp/model.hpp>
 
 namespace stride::models {
 

@@ -1,4 +1,4 @@
-#include "models/generated.hpp"
+#include <stride/models/generated.hpp>
 
 #include <stdexcept>
 

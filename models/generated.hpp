@@ -4,7 +4,7 @@
 #include <string_view>
 #include <vector>
 
-#include "codegen/compiled_function.hpp"
+#include <stride/codegen/compiled_function.hpp>
 
 namespace stride::models {
 

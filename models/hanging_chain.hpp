@@ -10,7 +10,7 @@
 #include <array>
 #include <string_view>
 
-#include "ocp/model.hpp"
+#include <stride/ocp/model.hpp>
 
 namespace stride::models {
 

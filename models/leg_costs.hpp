@@ -4,7 +4,7 @@
 //   leg length (4.35):          ‖c − foot‖ − l0
 //   terminal CoM above the foot (4.37): c − foot − (0, 0, l0)
 //   terminal rest, when the horizon ends standing: at_rest · ċ (at_rest ∈ {0, 1})
-#include "ocp/scalar_math.hpp"
+#include <stride/ocp/scalar_math.hpp>
 
 namespace stride::models {
 

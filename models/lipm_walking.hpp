@@ -28,7 +28,7 @@
 
 #include <Eigen/Core>
 
-#include "ocp/model.hpp"
+#include <stride/ocp/model.hpp>
 
 namespace stride::models {
 

@@ -23,10 +23,10 @@
 #include <array>
 #include <string_view>
 
-#include "models/leg_costs.hpp"
-#include "models/slip.hpp"
-#include "ocp/scalar_math.hpp"
-#include "ocp/model.hpp"
+#include <stride/models/leg_costs.hpp>
+#include <stride/models/slip.hpp>
+#include <stride/ocp/scalar_math.hpp>
+#include <stride/ocp/model.hpp>
 
 namespace stride::models {
 

@@ -1,10 +1,10 @@
-#include "models/registry.hpp"
+#include <stride/models/registry.hpp>
 
 #include <stdexcept>
 
-#include "codegen/c_emitter.hpp"
-#include "integrators/erk.hpp"
-#include "ocp/model_functions.hpp"
+#include <stride/codegen/c_emitter.hpp>
+#include <stride/integrators/erk.hpp>
+#include <stride/ocp/model_functions.hpp>
 
 namespace stride::models {
 

@@ -13,7 +13,7 @@
 // the spring's acceleration pattern. Which one reproduces figure 4.4 is a scenario's choice.
 #include <cstdint>
 
-#include "ocp/scalar_math.hpp"
+#include <stride/ocp/scalar_math.hpp>
 
 namespace stride::models {
 

@@ -1,4 +1,4 @@
-#include "models/standard_problems.hpp"
+#include <stride/models/standard_problems.hpp>
 
 #include <cstdlib>
 #include <fstream>
@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "integrators/factory.hpp"
-#include "models/cart_pole.hpp"
-#include "models/hanging_chain.hpp"
+#include <stride/integrators/factory.hpp>
+#include <stride/models/cart_pole.hpp>
+#include <stride/models/hanging_chain.hpp>
 
 namespace stride::models {
 

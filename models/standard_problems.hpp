@@ -15,9 +15,9 @@
 
 #include <Eigen/Core>
 
-#include "codegen/evaluator.hpp"
-#include "integrators/integrator.hpp"
-#include "ocp/multiple_shooting.hpp"
+#include <stride/codegen/evaluator.hpp>
+#include <stride/integrators/integrator.hpp>
+#include <stride/ocp/multiple_shooting.hpp>
 
 namespace stride::models {
 

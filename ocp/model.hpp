@@ -26,10 +26,10 @@
 #include <concepts>
 #include <string_view>
 
-#include "codegen/dual.hpp"
-#include "codegen/sym.hpp"
-#include "ocp/bounds.hpp"
-#include "ocp/scalar_math.hpp"
+#include <stride/codegen/dual.hpp>
+#include <stride/codegen/sym.hpp>
+#include <stride/ocp/bounds.hpp>
+#include <stride/ocp/scalar_math.hpp>
 
 namespace stride::ocp {
 

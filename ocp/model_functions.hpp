@@ -21,9 +21,9 @@
 #include <string_view>
 #include <vector>
 
-#include "codegen/derivatives.hpp"
-#include "codegen/function.hpp"
-#include "ocp/model.hpp"
+#include <stride/codegen/derivatives.hpp>
+#include <stride/codegen/function.hpp>
+#include <stride/ocp/model.hpp>
 
 namespace stride::ocp {
 

@@ -1,4 +1,4 @@
-#include "ocp/multiple_shooting.hpp"
+#include <stride/ocp/multiple_shooting.hpp>
 
 #include <algorithm>
 #include <cstring>

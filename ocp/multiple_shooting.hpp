@@ -18,11 +18,11 @@
 
 #include <Eigen/Core>
 
-#include "integrators/integrator.hpp"
-#include "ocp/nlp.hpp"
-#include "ocp/ocp_functions.hpp"
-#include "ocp/ocp_qp.hpp"
-#include "ocp/problem.hpp"
+#include <stride/integrators/integrator.hpp>
+#include <stride/ocp/nlp.hpp>
+#include <stride/ocp/ocp_functions.hpp>
+#include <stride/ocp/ocp_qp.hpp>
+#include <stride/ocp/problem.hpp>
 
 namespace stride::ocp {
 

@@ -1,4 +1,4 @@
-#include "ocp/ocp_functions.hpp"
+#include <stride/ocp/ocp_functions.hpp>
 
 #include <algorithm>
 #include <stdexcept>

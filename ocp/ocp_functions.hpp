@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "codegen/evaluator.hpp"
-#include "ocp/model_functions.hpp"
+#include <stride/codegen/evaluator.hpp>
+#include <stride/ocp/model_functions.hpp>
 
 namespace stride::ocp {
 

@@ -1,9 +1,9 @@
-#include "ocp/problem.hpp"
+#include <stride/ocp/problem.hpp>
 
 #include <charconv>
 #include <cmath>
 
-#include "ocp/format_number.hpp"
+#include <stride/ocp/format_number.hpp>
 
 namespace stride::ocp::detail {
 

@@ -13,8 +13,8 @@
 
 #include <Eigen/Core>
 
-#include "ocp/model.hpp"
-#include "ocp/ocp_functions.hpp"
+#include <stride/ocp/model.hpp>
+#include <stride/ocp/ocp_functions.hpp>
 
 namespace stride::ocp {
 

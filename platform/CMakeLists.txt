@@ -11,7 +11,7 @@ add_custom_target(stride_commit
   COMMENT "stride: recording the git commit")
 add_library(stride_platform STATIC process.cpp build_info.cpp output_folder.cpp stopwatch.cpp)
 add_dependencies(stride_platform stride_commit)
-target_include_directories(stride_platform PUBLIC ${PROJECT_SOURCE_DIR}
+target_include_directories(stride_platform PUBLIC $<BUILD_INTERFACE:${STRIDE_INCLUDE_DIR}>
   PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(stride_platform PUBLIC nlohmann_json::nlohmann_json)  # build_record.hpp
 set(build_type ${CMAKE_BUILD_TYPE})

@@ -1,4 +1,4 @@
-#include "platform/build_info.hpp"
+#include <stride/platform/build_info.hpp>
 
 #include <ctime>
 

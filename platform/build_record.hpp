@@ -2,7 +2,7 @@
 // The build's identity in a summary.json: "stride": {version, commit, build_type} and "date".
 #include <nlohmann/json.hpp>
 
-#include "platform/build_info.hpp"
+#include <stride/platform/build_info.hpp>
 
 namespace stride::platform {
 

@@ -1,4 +1,4 @@
-#include "platform/output_folder.hpp"
+#include <stride/platform/output_folder.hpp>
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "platform/process.hpp"
+#include <stride/platform/process.hpp>
 
 #include <fcntl.h>
 #include <spawn.h>

@@ -1,4 +1,4 @@
-#include "platform/stopwatch.hpp"
+#include <stride/platform/stopwatch.hpp>
 
 namespace stride::platform {
 

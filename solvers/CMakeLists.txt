@@ -1,6 +1,6 @@
 # stride_solvers: the dense QP solver (qp/); the NLP solvers of issue 4 follow.
 add_library(stride_solvers STATIC qp/dense_qp.cpp qp/kkt.cpp qp/soft_constraints.cpp)
-target_include_directories(stride_solvers PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(stride_solvers PUBLIC $<BUILD_INTERFACE:${STRIDE_INCLUDE_DIR}>)
 target_link_libraries(stride_solvers PUBLIC Eigen3::Eigen stride_platform)
 
 # qp/qp_file.*: the JSON exchange format of dense QPs.

@@ -1,8 +1,8 @@
-#include "solvers/mpc_controller.hpp"
+#include <stride/solvers/mpc_controller.hpp>
 
 #include <stdexcept>
 
-#include "platform/stopwatch.hpp"
+#include <stride/platform/stopwatch.hpp>
 
 namespace stride::solvers {
 

@@ -19,10 +19,10 @@
 
 #include <Eigen/Core>
 
-#include "ocp/multiple_shooting.hpp"
-#include "solvers/ipopt/ipopt_solver.hpp"
-#include "solvers/sqp/real_time_iteration.hpp"
-#include "solvers/sqp/sqp_solver.hpp"
+#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/solvers/ipopt/ipopt_solver.hpp>
+#include <stride/solvers/sqp/real_time_iteration.hpp>
+#include <stride/solvers/sqp/sqp_solver.hpp>
 
 namespace stride::solvers {
 

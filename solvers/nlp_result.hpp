@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "solvers/status.hpp"
+#include <stride/solvers/status.hpp>
 
 namespace stride::solvers {
 

@@ -51,7 +51,7 @@ foreach(case missing_dynamics:dynamics double_only_residual:stage_residual)
   list(GET parts 1 what)
   add_test(NAME model_concept.${file}
     COMMAND ${expect} 1 "stride model: missing `template <class T> void ${what}"
-            ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}
+            ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${STRIDE_INCLUDE_DIR}
             ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${file}.cpp)
 endforeach()
 
@@ -383,3 +383,18 @@ foreach(case
     COMMAND ${expect} ${status} "${regex}" $<TARGET_FILE:stride> run ${CMAKE_CURRENT_SOURCE_DIR}/data/repro/${file}.yaml
             --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/run-out/repro-${file})
 endforeach()
+
+# Every include of a stride header reads <stride/FOLDER/…> (issue 15).
+add_test(NAME layout.include_spelling COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_spelling.sh ${PROJECT_SOURCE_DIR})
+
+# stride as a package (issue 15): installed into a temporary prefix, a user's project (its own
+# models/ folder, a model in its own namespace) builds against it with nothing but
+# CMAKE_PREFIX_PATH and runs. Not in the sanitizer build: the exported targets do not carry
+# its -fsanitize flags.
+if(NOT STRIDE_SANITIZE)
+  add_test(NAME package.consumer_builds_against_the_install
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+endif()
+add_test(NAME package.subproject_leaves_the_parent_alone
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/subproject.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/subproject)

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "ocp/model.hpp"
+#include <stride/ocp/model.hpp>
 
 namespace stride::models {
 

@@ -6,13 +6,13 @@
 #include <numbers>
 #include <random>
 
-#include "models/cart_pole.hpp"
-#include "models/contact_force_edges.hpp"
-#include "models/point_mass_acceleration_3d.hpp"
-#include "models/hanging_chain.hpp"
-#include "models/jerk_point_mass.hpp"
-#include "models/lipm_walking.hpp"
-#include "models/point_mass_3d.hpp"
+#include <stride/models/cart_pole.hpp>
+#include <stride/models/contact_force_edges.hpp>
+#include <stride/models/point_mass_acceleration_3d.hpp>
+#include <stride/models/hanging_chain.hpp>
+#include <stride/models/jerk_point_mass.hpp>
+#include <stride/models/lipm_walking.hpp>
+#include <stride/models/point_mass_3d.hpp>
 
 namespace stride::models {
 

@@ -36,7 +36,7 @@
 #include <Eigen/QR>
 
 #include "random_qp.hpp"
-#include "solvers/qp/dense_qp.hpp"
+#include <stride/solvers/qp/dense_qp.hpp>
 
 namespace stride::testing {
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "qp_families.hpp"
-#include "solvers/qp/qp_file.hpp"
+#include <stride/solvers/qp/qp_file.hpp>
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <random>
 
-#include "solvers/qp/problem.hpp"
+#include <stride/solvers/qp/problem.hpp>
 
 namespace stride::testing {
 

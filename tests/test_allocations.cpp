@@ -13,13 +13,13 @@
 #include <random>
 #include <vector>
 
-#include "integrators/factory.hpp"
+#include <stride/integrators/factory.hpp>
 #include "model_samples.hpp"
-#include "models/standard_problems.hpp"
+#include <stride/models/standard_problems.hpp>
 #include "random_qp.hpp"
-#include "solvers/qp/dense_qp.hpp"
-#include "solvers/qp/soft_constraints.hpp"
-#include "solvers/sqp/real_time_iteration.hpp"
+#include <stride/solvers/qp/dense_qp.hpp>
+#include <stride/solvers/qp/soft_constraints.hpp>
+#include <stride/solvers/sqp/real_time_iteration.hpp>
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -13,12 +13,12 @@
 #include <string>
 #include <tuple>
 
-#include "codegen/dual.hpp"
-#include "codegen/jit.hpp"
+#include <stride/codegen/dual.hpp>
+#include <stride/codegen/jit.hpp>
 #include "model_samples.hpp"
-#include "models/generated.hpp"
-#include "models/registry.hpp"
-#include "ocp/model_functions.hpp"
+#include <stride/models/generated.hpp>
+#include <stride/models/registry.hpp>
+#include <stride/ocp/model_functions.hpp>
 
 namespace stride::models {
 namespace {

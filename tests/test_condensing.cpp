@@ -6,10 +6,10 @@
 
 #include <random>
 
-#include "integrators/exact_lti.hpp"
-#include "models/jerk_point_mass.hpp"
-#include "solvers/condensing/condenser.hpp"
-#include "solvers/qp/dense_qp.hpp"
+#include <stride/integrators/exact_lti.hpp>
+#include <stride/models/jerk_point_mass.hpp>
+#include <stride/solvers/condensing/condenser.hpp>
+#include <stride/solvers/qp/dense_qp.hpp>
 
 namespace stride::solvers {
 namespace {

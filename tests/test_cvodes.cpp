@@ -20,10 +20,10 @@
 #include <tuple>
 #include <vector>
 
-#include "integrators/cvodes.hpp"
+#include <stride/integrators/cvodes.hpp>
 #include "model_samples.hpp"
-#include "models/registry.hpp"
-#include "ocp/model.hpp"
+#include <stride/models/registry.hpp>
+#include <stride/ocp/model.hpp>
 
 namespace stride::integrators {
 namespace {

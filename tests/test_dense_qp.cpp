@@ -10,7 +10,7 @@
 
 #include <Eigen/LU>
 
-#include "solvers/qp/dense_qp.hpp"
+#include <stride/solvers/qp/dense_qp.hpp>
 #include "random_qp.hpp"
 #include "test_support.hpp"
 

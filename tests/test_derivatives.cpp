@@ -7,9 +7,9 @@
 #include <functional>
 #include <random>
 
-#include "codegen/derivatives.hpp"
-#include "codegen/dual.hpp"
-#include "ocp/scalar_math.hpp"
+#include <stride/codegen/derivatives.hpp>
+#include <stride/codegen/dual.hpp>
+#include <stride/ocp/scalar_math.hpp>
 
 namespace stride {
 namespace {

@@ -9,9 +9,9 @@
 #include <random>
 
 #include "integrator_test_models.hpp"
-#include "integrators/erk.hpp"
+#include <stride/integrators/erk.hpp>
 #include "model_samples.hpp"
-#include "models/registry.hpp"
+#include <stride/models/registry.hpp>
 
 namespace stride::integrators {
 namespace {

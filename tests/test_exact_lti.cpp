@@ -8,8 +8,8 @@
 #include <cmath>
 #include <random>
 
-#include "integrators/erk.hpp"
-#include "integrators/exact_lti.hpp"
+#include <stride/integrators/erk.hpp>
+#include <stride/integrators/exact_lti.hpp>
 #include "model_samples.hpp"
 
 namespace stride::integrators {

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "walking/gait_schedule.hpp"
+#include <stride/walking/gait_schedule.hpp>
 
 namespace stride::walking {
 namespace {

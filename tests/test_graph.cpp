@@ -5,11 +5,11 @@
 #include <cmath>
 #include <limits>
 
-#include "codegen/function.hpp"
-#include "codegen/graph.hpp"
-#include "codegen/sym.hpp"
-#include "codegen/tape.hpp"
-#include "ocp/scalar_math.hpp"
+#include <stride/codegen/function.hpp>
+#include <stride/codegen/graph.hpp>
+#include <stride/codegen/sym.hpp>
+#include <stride/codegen/tape.hpp>
+#include <stride/ocp/scalar_math.hpp>
 
 namespace stride {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "integrators/factory.hpp"
+#include <stride/integrators/factory.hpp>
 #include "model_samples.hpp"
 
 namespace stride::integrators {

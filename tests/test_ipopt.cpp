@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "random_qp.hpp"
-#include "solvers/ipopt/ipopt_solver.hpp"
-#include "solvers/ipopt/qp_nlp.hpp"
-#include "solvers/qp/dense_qp.hpp"
+#include <stride/solvers/ipopt/ipopt_solver.hpp>
+#include <stride/solvers/ipopt/qp_nlp.hpp>
+#include <stride/solvers/qp/dense_qp.hpp>
 
 namespace stride::solvers {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <variant>
 
-#include "solvers/ipopt/ipopt_options_file.hpp"
+#include <stride/solvers/ipopt/ipopt_options_file.hpp>
 
 namespace stride::solvers {
 namespace {

@@ -12,12 +12,12 @@
 #include <unistd.h>
 #include <vector>
 
-#include "codegen/jit.hpp"
-#include "platform/stopwatch.hpp"
-#include "models/cart_pole.hpp"
-#include "models/standard_problems.hpp"
-#include "ocp/model_functions.hpp"
-#include "solvers/ipopt/ipopt_solver.hpp"
+#include <stride/codegen/jit.hpp>
+#include <stride/platform/stopwatch.hpp>
+#include <stride/models/cart_pole.hpp>
+#include <stride/models/standard_problems.hpp>
+#include <stride/ocp/model_functions.hpp>
+#include <stride/solvers/ipopt/ipopt_solver.hpp>
 
 namespace stride {
 namespace {

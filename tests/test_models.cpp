@@ -13,18 +13,18 @@
 
 #include <Eigen/Geometry>
 
-#include "codegen/dual.hpp"
-#include "codegen/graph.hpp"
-#include "codegen/sym.hpp"
-#include "models/cart_pole.hpp"
-#include "models/contact_force_edges.hpp"
-#include "models/hanging_chain.hpp"
-#include "models/jerk_point_mass.hpp"
-#include "models/point_mass_3d.hpp"
-#include "models/point_mass_acceleration_3d.hpp"
-#include "integrators/erk.hpp"
-#include "ocp/multiple_shooting.hpp"
-#include "solvers/sqp/sqp_solver.hpp"
+#include <stride/codegen/dual.hpp>
+#include <stride/codegen/graph.hpp>
+#include <stride/codegen/sym.hpp>
+#include <stride/models/cart_pole.hpp>
+#include <stride/models/contact_force_edges.hpp>
+#include <stride/models/hanging_chain.hpp>
+#include <stride/models/jerk_point_mass.hpp>
+#include <stride/models/point_mass_3d.hpp>
+#include <stride/models/point_mass_acceleration_3d.hpp>
+#include <stride/integrators/erk.hpp>
+#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/solvers/sqp/sqp_solver.hpp>
 #include "model_samples.hpp"
 
 namespace stride::models {

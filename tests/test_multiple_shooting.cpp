@@ -9,9 +9,9 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "integrators/erk.hpp"
+#include <stride/integrators/erk.hpp>
 #include "model_samples.hpp"
-#include "ocp/multiple_shooting.hpp"
+#include <stride/ocp/multiple_shooting.hpp>
 #include "test_support.hpp"
 
 namespace stride::ocp {

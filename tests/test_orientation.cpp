@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "walking/orientation.hpp"
+#include <stride/walking/orientation.hpp>
 #include "test_support.hpp"
 
 namespace stride::walking {

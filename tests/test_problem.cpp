@@ -6,11 +6,11 @@
 #include <limits>
 #include <string>
 
-#include "models/cart_pole.hpp"
-#include "models/hanging_chain.hpp"
-#include "models/jerk_point_mass.hpp"
-#include "models/point_mass_3d.hpp"
-#include "ocp/problem.hpp"
+#include <stride/models/cart_pole.hpp>
+#include <stride/models/hanging_chain.hpp>
+#include <stride/models/jerk_point_mass.hpp>
+#include <stride/models/point_mass_3d.hpp>
+#include <stride/ocp/problem.hpp>
 
 // Every member of the class template compiles for every shipped model.
 template class stride::ocp::Problem<stride::models::JerkPointMass>;

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "platform/build_info.hpp"
-#include "platform/output_folder.hpp"
-#include "platform/process.hpp"
+#include <stride/platform/build_info.hpp>
+#include <stride/platform/output_folder.hpp>
+#include <stride/platform/process.hpp>
 #include "test_support.hpp"
 
 namespace stride::platform {

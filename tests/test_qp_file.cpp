@@ -8,7 +8,7 @@
 #include <random>
 #include <unistd.h>
 
-#include "solvers/qp/qp_file.hpp"
+#include <stride/solvers/qp/qp_file.hpp>
 #include "test_support.hpp"
 
 namespace stride::solvers::qp {

@@ -1,5 +1,5 @@
 // "Solved" means solved (issue 14): the reproducers of wrong statuses found by a generated
-// campaign (tests/data/qp/repro/, from ../shared/data/repro), the final KKT check and its
+// campaign (tests/data/qp/repro/, the reproducers of issue 14), the final KKT check and its
 // Inaccurate status, infeasibility certificates, the relative (row-scaled) residuals, and the
 // generated families of qp_families.hpp at a small size (the ctest qp.families runs more).
 #include <gtest/gtest.h>
@@ -10,8 +10,8 @@
 
 #include "qp_families.hpp"
 #include "random_qp.hpp"
-#include "solvers/qp/dense_qp.hpp"
-#include "solvers/qp/qp_file.hpp"
+#include <stride/solvers/qp/dense_qp.hpp>
+#include <stride/solvers/qp/qp_file.hpp>
 
 namespace stride::solvers::qp {
 namespace {

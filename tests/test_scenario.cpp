@@ -9,9 +9,9 @@
 #include <limits>
 #include <string>
 
-#include "walking/limits.hpp"
-#include "walking/scenario.hpp"
-#include "walking3d/scenario.hpp"
+#include <stride/walking/limits.hpp>
+#include <stride/walking/scenario.hpp>
+#include <stride/walking3d/scenario.hpp>
 
 namespace stride::walking {
 namespace {

@@ -10,8 +10,8 @@
 #include <random>
 
 #include "random_qp.hpp"
-#include "solvers/qp/dense_qp.hpp"
-#include "solvers/qp/soft_constraints.hpp"
+#include <stride/solvers/qp/dense_qp.hpp>
+#include <stride/solvers/qp/soft_constraints.hpp>
 #include "test_support.hpp"
 
 namespace stride::solvers::qp {

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <random>
 
-#include "integrators/erk.hpp"
-#include "integrators/exact_lti.hpp"
-#include "models/cart_pole.hpp"
-#include "models/jerk_point_mass.hpp"
-#include "models/standard_problems.hpp"
-#include "solvers/sqp/real_time_iteration.hpp"
-#include "solvers/sqp/sqp_solver.hpp"
+#include <stride/integrators/erk.hpp>
+#include <stride/integrators/exact_lti.hpp>
+#include <stride/models/cart_pole.hpp>
+#include <stride/models/jerk_point_mass.hpp>
+#include <stride/models/standard_problems.hpp>
+#include <stride/solvers/sqp/real_time_iteration.hpp>
+#include <stride/solvers/sqp/sqp_solver.hpp>
 #include "test_support.hpp"
 
 namespace stride::solvers {

@@ -3,9 +3,9 @@
 // relative, controls to 1e-5 — on the cart-pole swing-up and the hanging chain.
 #include <gtest/gtest.h>
 
-#include "models/standard_problems.hpp"
-#include "solvers/ipopt/ipopt_solver.hpp"
-#include "solvers/sqp/sqp_solver.hpp"
+#include <stride/models/standard_problems.hpp>
+#include <stride/solvers/ipopt/ipopt_solver.hpp>
+#include <stride/solvers/sqp/sqp_solver.hpp>
 
 namespace stride::solvers {
 namespace {

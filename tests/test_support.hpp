@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "models/registry.hpp"
+#include <stride/models/registry.hpp>
 
 namespace stride::testing {
 

@@ -11,7 +11,7 @@
 
 #include <Eigen/Dense>
 
-#include "walking/swing_foot.hpp"
+#include <stride/walking/swing_foot.hpp>
 #include "test_support.hpp"
 
 namespace stride::walking {

@@ -6,9 +6,9 @@
 #include <iostream>
 #include <string>
 
-#include "walking/closed_loop.hpp"
-#include "walking/push_envelope.hpp"
-#include "walking/walking_mpc.hpp"
+#include <stride/walking/closed_loop.hpp>
+#include <stride/walking/push_envelope.hpp>
+#include <stride/walking/walking_mpc.hpp>
 
 namespace stride::walking {
 namespace {

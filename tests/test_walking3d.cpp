@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "walking3d/closed_loop.hpp"
-#include "walking3d/scenario.hpp"
+#include <stride/walking3d/closed_loop.hpp>
+#include <stride/walking3d/scenario.hpp>
 
 namespace stride::walking3d {
 namespace {

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "walking/walking_mpc.hpp"
+#include <stride/walking/walking_mpc.hpp>
 
 namespace stride::walking {
 namespace {

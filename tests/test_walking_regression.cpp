@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "walking/closed_loop.hpp"
+#include <stride/walking/closed_loop.hpp>
 
 namespace stride::walking {
 namespace {

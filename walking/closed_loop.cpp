@@ -1,12 +1,12 @@
-#include "walking/closed_loop.hpp"
+#include <stride/walking/closed_loop.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "walking/orientation.hpp"
-#include "walking/percentile.hpp"
-#include "walking/walking_mpc.hpp"
+#include <stride/walking/orientation.hpp>
+#include <stride/walking/percentile.hpp>
+#include <stride/walking/walking_mpc.hpp>
 
 namespace stride::walking {
 

@@ -12,10 +12,10 @@
 
 #include <Eigen/Core>
 
-#include "walking/gait_schedule.hpp"
-#include "walking/scenario.hpp"
-#include "walking/swing_foot.hpp"
-#include "walking/walking_mpc.hpp"
+#include <stride/walking/gait_schedule.hpp>
+#include <stride/walking/scenario.hpp>
+#include <stride/walking/swing_foot.hpp>
+#include <stride/walking/walking_mpc.hpp>
 
 namespace stride::walking {
 

@@ -1,4 +1,4 @@
-#include "walking/gait_schedule.hpp"
+#include <stride/walking/gait_schedule.hpp>
 
 #include <stdexcept>
 #include <string>

@@ -1,4 +1,4 @@
-#include "walking/orientation.hpp"
+#include <stride/walking/orientation.hpp>
 
 #include <algorithm>
 #include <array>
@@ -33,7 +33,7 @@
 //       it as the acceleration limit allows), so the result is feasible whenever that
 //       conservative target is and turns as much as the bisection resolution allows.
 
-#include "ocp/format_number.hpp"
+#include <stride/ocp/format_number.hpp>
 
 namespace stride::walking {
 

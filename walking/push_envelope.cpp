@@ -1,8 +1,8 @@
-#include "walking/push_envelope.hpp"
+#include <stride/walking/push_envelope.hpp>
 
 #include <string>
 
-#include "walking/closed_loop.hpp"
+#include <stride/walking/closed_loop.hpp>
 
 namespace stride::walking {
 

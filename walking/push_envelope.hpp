@@ -3,7 +3,7 @@
 // size found by bisection on WalkMetrics::survived() (no fall, no infeasible sample).
 #include <cstddef>
 
-#include "walking/scenario.hpp"
+#include <stride/walking/scenario.hpp>
 
 namespace stride::walking {
 

@@ -1,12 +1,12 @@
-#include "walking/scenario.hpp"
+#include <stride/walking/scenario.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string_view>
 
-#include "walking/limits.hpp"
-#include "walking/yaml_reader.hpp"
+#include <stride/walking/limits.hpp>
+#include <stride/walking/yaml_reader.hpp>
 
 namespace stride::walking {
 

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "walking/scenario_error.hpp"
+#include <stride/walking/scenario_error.hpp>
 
 namespace stride::walking {
 

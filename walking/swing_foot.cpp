@@ -1,11 +1,11 @@
-#include "walking/swing_foot.hpp"
+#include <stride/walking/swing_foot.hpp>
 
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "ocp/format_number.hpp"
+#include <stride/ocp/format_number.hpp>
 
 namespace stride::walking {
 

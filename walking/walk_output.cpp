@@ -1,4 +1,4 @@
-#include "walking/walk_output.hpp"
+#include <stride/walking/walk_output.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "platform/build_record.hpp"
+#include <stride/platform/build_record.hpp>
 
 namespace stride::walking {
 

@@ -4,11 +4,11 @@
 // and keys are documented in scenarios/README.md.
 #include <filesystem>
 
-#include "walking/csv_file.hpp"
+#include <stride/walking/csv_file.hpp>
 
-#include "walking/closed_loop.hpp"
-#include "walking/push_envelope.hpp"
-#include "walking/scenario.hpp"
+#include <stride/walking/closed_loop.hpp>
+#include <stride/walking/push_envelope.hpp>
+#include <stride/walking/scenario.hpp>
 
 namespace stride::walking {
 

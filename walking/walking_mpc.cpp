@@ -1,11 +1,11 @@
-#include "walking/walking_mpc.hpp"
+#include <stride/walking/walking_mpc.hpp>
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
-#include "integrators/exact_lti.hpp"
+#include <stride/integrators/exact_lti.hpp>
 
 namespace stride::walking {
 

@@ -11,14 +11,14 @@
 
 #include <Eigen/Core>
 
-#include "models/lipm_walking.hpp"
-#include "ocp/multiple_shooting.hpp"
-#include "ocp/ocp_qp.hpp"
-#include "solvers/condensing/condenser.hpp"
-#include "solvers/qp/dense_qp.hpp"
-#include "solvers/qp/soft_constraints.hpp"
-#include "walking/gait_schedule.hpp"
-#include "walking/scenario.hpp"
+#include <stride/models/lipm_walking.hpp>
+#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/ocp/ocp_qp.hpp>
+#include <stride/solvers/condensing/condenser.hpp>
+#include <stride/solvers/qp/dense_qp.hpp>
+#include <stride/solvers/qp/soft_constraints.hpp>
+#include <stride/walking/gait_schedule.hpp>
+#include <stride/walking/scenario.hpp>
 
 namespace stride::walking {
 

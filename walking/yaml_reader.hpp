@@ -21,7 +21,7 @@
 #include <utility>
 #include <vector>
 
-#include "walking/scenario_error.hpp"
+#include <stride/walking/scenario_error.hpp>
 
 namespace stride::walking::yaml {
 

@@ -1,16 +1,16 @@
-#include "walking3d/closed_loop.hpp"
+#include <stride/walking3d/closed_loop.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <type_traits>
 
-#include "integrators/factory.hpp"
-#include "models/contact_force_edges.hpp"
-#include "models/point_mass_3d.hpp"
-#include "models/point_mass_acceleration_3d.hpp"
-#include "ocp/multiple_shooting.hpp"
-#include "solvers/mpc_controller.hpp"
+#include <stride/integrators/factory.hpp>
+#include <stride/models/contact_force_edges.hpp>
+#include <stride/models/point_mass_3d.hpp>
+#include <stride/models/point_mass_acceleration_3d.hpp>
+#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/solvers/mpc_controller.hpp>
 
 namespace stride::walking3d {
 

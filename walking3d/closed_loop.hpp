@@ -19,8 +19,8 @@
 
 #include <Eigen/Core>
 
-#include "codegen/evaluator.hpp"
-#include "walking3d/scenario.hpp"
+#include <stride/codegen/evaluator.hpp>
+#include <stride/walking3d/scenario.hpp>
 
 namespace stride::walking3d {
 

@@ -1,4 +1,4 @@
-#include "walking3d/output.hpp"
+#include <stride/walking3d/output.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "platform/build_record.hpp"
-#include "walking/percentile.hpp"
+#include <stride/platform/build_record.hpp>
+#include <stride/walking/percentile.hpp>
 
 namespace stride::walking3d {
 

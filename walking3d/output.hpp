@@ -4,9 +4,9 @@
 // run ended). The columns and keys are listed in scenarios/README.md ("3D scenarios").
 #include <filesystem>
 
-#include "walking/csv_file.hpp"
+#include <stride/walking/csv_file.hpp>
 
-#include "walking3d/closed_loop.hpp"
+#include <stride/walking3d/closed_loop.hpp>
 
 namespace stride::walking3d {
 

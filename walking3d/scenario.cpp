@@ -1,10 +1,10 @@
-#include "walking3d/scenario.hpp"
+#include <stride/walking3d/scenario.hpp>
 
 #include <algorithm>
 #include <cmath>
 
-#include "walking/limits.hpp"
-#include "walking/yaml_reader.hpp"
+#include <stride/walking/limits.hpp>
+#include <stride/walking/yaml_reader.hpp>
 
 namespace stride::walking3d {
 

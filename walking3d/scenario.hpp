@@ -15,10 +15,10 @@
 
 #include <Eigen/Core>
 
-#include "models/slip.hpp"
-#include "solvers/ipopt/ipopt_solver.hpp"
-#include "solvers/mpc_controller.hpp"
-#include "walking/scenario_error.hpp"
+#include <stride/models/slip.hpp>
+#include <stride/solvers/ipopt/ipopt_solver.hpp>
+#include <stride/solvers/mpc_controller.hpp>
+#include <stride/walking/scenario_error.hpp>
 
 namespace stride::walking3d {
 

@@ -1,11 +1,11 @@
-#include "solvers/condensing/condenser.hpp"
+#include <stride/solvers/condensing/condenser.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "solvers/bitwise_equal.hpp"
+#include <stride/solvers/bitwise_equal.hpp>
 
 namespace stride::solvers {
 

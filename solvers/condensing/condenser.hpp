@@ -22,9 +22,9 @@
 
 #include <Eigen/Core>
 
-#include "ocp/ocp_qp.hpp"
-#include "solvers/qp/dense_qp.hpp"
-#include "solvers/qp/problem.hpp"
+#include <stride/ocp/ocp_qp.hpp>
+#include <stride/solvers/qp/dense_qp.hpp>
+#include <stride/solvers/qp/problem.hpp>
 
 namespace stride::solvers {
 

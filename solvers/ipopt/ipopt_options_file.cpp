@@ -1,4 +1,4 @@
-#include "solvers/ipopt/ipopt_options_file.hpp"
+#include <stride/solvers/ipopt/ipopt_options_file.hpp>
 
 #include <cerrno>
 #include <cstdlib>

@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-#include "solvers/ipopt/ipopt_solver.hpp"
+#include <stride/solvers/ipopt/ipopt_solver.hpp>
 
 namespace stride::solvers {
 

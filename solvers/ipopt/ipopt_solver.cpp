@@ -1,4 +1,4 @@
-#include "solvers/ipopt/ipopt_solver.hpp"
+#include <stride/solvers/ipopt/ipopt_solver.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -21,7 +21,7 @@
 #include <IpRegOptions.hpp>
 #include <IpTNLP.hpp>
 
-#include "platform/stopwatch.hpp"
+#include <stride/platform/stopwatch.hpp>
 
 namespace stride::solvers {
 namespace {

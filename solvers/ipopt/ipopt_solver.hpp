@@ -20,8 +20,8 @@
 #include <variant>
 #include <vector>
 
-#include "ocp/nlp.hpp"
-#include "solvers/nlp_result.hpp"
+#include <stride/ocp/nlp.hpp>
+#include <stride/solvers/nlp_result.hpp>
 
 namespace stride::solvers {
 

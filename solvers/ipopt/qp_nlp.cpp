@@ -1,4 +1,4 @@
-#include "solvers/ipopt/qp_nlp.hpp"
+#include <stride/solvers/ipopt/qp_nlp.hpp>
 
 #include <stdexcept>
 #include <utility>

@@ -12,9 +12,9 @@
 
 #include <Eigen/Core>
 
-#include "ocp/nlp.hpp"
-#include "solvers/nlp_result.hpp"
-#include "solvers/qp/problem.hpp"
+#include <stride/ocp/nlp.hpp>
+#include <stride/solvers/nlp_result.hpp>
+#include <stride/solvers/qp/problem.hpp>
 
 namespace stride::solvers {
 

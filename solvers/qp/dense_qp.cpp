@@ -1,4 +1,4 @@
-#include "solvers/qp/dense_qp.hpp"
+#include <stride/solvers/qp/dense_qp.hpp>
 
 #include <algorithm>
 #include <cassert>
@@ -10,7 +10,7 @@
 
 #include <Eigen/Householder>
 
-#include "solvers/bitwise_equal.hpp"
+#include <stride/solvers/bitwise_equal.hpp>
 
 // Goldfarb & Idnani, "A numerically stable dual method for solving strictly convex quadratic
 // programs", Math. Programming 27 (1983), with constraints nᵀx ≥ b and, for the constraint p

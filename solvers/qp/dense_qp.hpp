@@ -27,8 +27,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
-#include "solvers/qp/kkt.hpp"
-#include "solvers/qp/problem.hpp"
+#include <stride/solvers/qp/kkt.hpp>
+#include <stride/solvers/qp/problem.hpp>
 
 namespace stride::solvers::qp {
 

@@ -1,4 +1,4 @@
-#include "solvers/qp/kkt.hpp"
+#include <stride/solvers/qp/kkt.hpp>
 
 #include <algorithm>
 #include <cmath>

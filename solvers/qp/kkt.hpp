@@ -4,7 +4,7 @@
 //   H x + g − y_bounds − Aᵀ y_constraints = 0,  y ≥ 0 at a lower side, y ≤ 0 at an upper side.
 #include <Eigen/Core>
 
-#include "solvers/qp/problem.hpp"
+#include <stride/solvers/qp/problem.hpp>
 
 namespace stride::solvers::qp {
 

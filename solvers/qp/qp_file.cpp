@@ -1,4 +1,4 @@
-#include "solvers/qp/qp_file.hpp"
+#include <stride/solvers/qp/qp_file.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -20,7 +20,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "solvers/qp/problem.hpp"
+#include <stride/solvers/qp/problem.hpp>
 
 namespace stride::solvers::qp {
 

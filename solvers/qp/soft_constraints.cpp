@@ -1,4 +1,4 @@
-#include "solvers/qp/soft_constraints.hpp"
+#include <stride/solvers/qp/soft_constraints.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -23,7 +23,7 @@
 
 #include <Eigen/Core>
 
-#include "solvers/qp/dense_qp.hpp"
+#include <stride/solvers/qp/dense_qp.hpp>
 
 namespace stride::solvers::qp {
 

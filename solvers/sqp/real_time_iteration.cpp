@@ -1,9 +1,9 @@
-#include "solvers/sqp/real_time_iteration.hpp"
+#include <stride/solvers/sqp/real_time_iteration.hpp>
 
 #include <stdexcept>
 #include <string>
 
-#include "platform/stopwatch.hpp"
+#include <stride/platform/stopwatch.hpp>
 
 namespace stride::solvers {
 

@@ -8,8 +8,8 @@
 // the first QP (the thesis' §4.3 uses 2). Both phases are timed separately.
 #include <Eigen/Core>
 
-#include "solvers/status.hpp"
-#include "solvers/sqp/sqp_step.hpp"
+#include <stride/solvers/status.hpp>
+#include <stride/solvers/sqp/sqp_step.hpp>
 
 namespace stride::solvers {
 

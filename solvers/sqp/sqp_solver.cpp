@@ -1,4 +1,4 @@
-#include "solvers/sqp/sqp_solver.hpp"
+#include <stride/solvers/sqp/sqp_solver.hpp>
 
 #include <cstdio>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "platform/stopwatch.hpp"
+#include <stride/platform/stopwatch.hpp>
 
 namespace stride::solvers {
 

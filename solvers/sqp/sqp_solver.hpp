@@ -4,8 +4,8 @@
 // from the previous iteration's working set; ℓ1-merit backtracking line search (Armijo on the
 // merit's directional derivative ∇fᵀΔw − ρ‖c‖₁, ρ ≥ 1.1 ‖(λ⁺, ν⁺)‖∞); stops when feasibility,
 // and stationarity and complementarity relative to 1 + ‖∇f‖∞, are below the tolerance.
-#include "solvers/nlp_result.hpp"
-#include "solvers/sqp/sqp_step.hpp"
+#include <stride/solvers/nlp_result.hpp>
+#include <stride/solvers/sqp/sqp_step.hpp>
 
 namespace stride::solvers {
 

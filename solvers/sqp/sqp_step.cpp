@@ -1,4 +1,4 @@
-#include "solvers/sqp/sqp_step.hpp"
+#include <stride/solvers/sqp/sqp_step.hpp>
 
 #include <cmath>
 #include <limits>

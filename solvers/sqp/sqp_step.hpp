@@ -15,10 +15,10 @@
 
 #include <Eigen/Core>
 
-#include "ocp/multiple_shooting.hpp"
-#include "solvers/condensing/condenser.hpp"
-#include "solvers/qp/dense_qp.hpp"
-#include "solvers/qp/soft_constraints.hpp"
+#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/solvers/condensing/condenser.hpp>
+#include <stride/solvers/qp/dense_qp.hpp>
+#include <stride/solvers/qp/soft_constraints.hpp>
 
 namespace stride::solvers {
 

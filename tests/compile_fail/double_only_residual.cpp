@@ -1,5 +1,5 @@
 // Must NOT compile: stage_residual is written for double only, so it cannot be traced.
-#include "ocp/model.hpp"
+#include <stride/ocp/model.hpp>
 
 struct DoubleOnly {
   static constexpr std::string_view name = "double_only";

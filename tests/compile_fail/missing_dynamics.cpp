@@ -1,5 +1,5 @@
 // Must NOT compile: the model has no dynamics. The test checks the compiler's message names it.
-#include "ocp/model.hpp"
+#include <stride/ocp/model.hpp>
 
 struct NoDynamics {
   static constexpr std::string_view name = "no_dynamics";

@@ -9,6 +9,7 @@
 #include <stride/apps/progress.hpp>
 #include <stride/platform/output_folder.hpp>
 #include <stride/platform/process.hpp>
+#include <stride/platform/resources.hpp>
 #include <stride/walking/closed_loop.hpp>
 #include <stride/walking/push_envelope.hpp>
 #include <stride/walking/scenario.hpp>
@@ -32,7 +33,7 @@ bool plot(const std::string& script, const fs::path& dir, const std::vector<std:
   for (const std::string& file : plots) fs::remove(dir / file, ec);
   const char* python = std::getenv("STRIDE_PYTHON");
   const std::vector<std::string> command = {python && *python ? python : "/usr/bin/python3",
-                                            std::string(STRIDE_SOURCE_DIR "/tools/") + script, dir.string()};
+                                            (platform::resource_folder("tools") / script).string(), dir.string()};
   const char* hint = "; needs python3-matplotlib at /usr/bin/python3, or STRIDE_PYTHON";
   platform::ProcessResult result;
   try {

@@ -16,6 +16,7 @@
 #include <stride/apps/solve_command.hpp>
 #include <stride/models/registry.hpp>
 #include <stride/platform/build_info.hpp>
+#include <stride/platform/resources.hpp>
 
 namespace {
 
@@ -45,7 +46,9 @@ int run_codegen(bool list, bool all, const std::vector<std::string>& names, cons
 int main(int argc, char** argv) {
   CLI::App app{"stride: nonlinear MPC for legged locomotion"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", stride::platform::version_line(), "print the version and commit, then exit");
+  app.set_version_flag("--version",
+                       stride::platform::version_line() + "\nresources: " + stride::platform::resource_root().string(),
+                       "print the version, commit and where the plot scripts and data are, then exit");
   app.footer(
       "Exit status: 0 done; 1 the run or solve failed (solver failure, fall, unwritable output, plot failure); "
       "2 a usage error (unknown option or name, bad value, malformed scenario or options file).");

@@ -10,6 +10,7 @@
 #include <stride/integrators/factory.hpp>
 #include <stride/models/cart_pole.hpp>
 #include <stride/models/hanging_chain.hpp>
+#include <stride/platform/resources.hpp>
 
 namespace stride::models {
 
@@ -18,7 +19,7 @@ namespace {
 std::string resolve_data_dir(const std::string& given) {
   if (!given.empty()) return given;
   if (const char* env = std::getenv("STRIDE_DATA_DIR"); env && *env) return env;
-  return STRIDE_DEFAULT_DATA_DIR;
+  return platform::resource_folder("data").string();
 }
 
 integrators::IntegratorOptions integrator_options(const StandardProblemOptions& o, int substeps) {

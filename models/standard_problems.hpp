@@ -24,7 +24,7 @@ namespace stride::models {
 struct StandardProblemOptions {
   std::string integrator = "erk";  // "erk" (the problem's RK4) or "cvodes"
   codegen::Backend backend = codegen::Backend::Jit;
-  std::string data_dir;            // where chain_acados.json is; empty: $STRIDE_DATA_DIR or the source tree's data/
+  std::string data_dir;            // where chain_acados.json is; empty: $STRIDE_DATA_DIR or stride's data/ (platform/resources.hpp)
 };
 
 struct StandardProblem {

@@ -9,7 +9,7 @@ add_custom_target(stride_commit
           -P ${CMAKE_CURRENT_SOURCE_DIR}/write_commit.cmake
   BYPRODUCTS ${commit_header}
   COMMENT "stride: recording the git commit")
-add_library(stride_platform STATIC process.cpp build_info.cpp output_folder.cpp stopwatch.cpp)
+add_library(stride_platform STATIC process.cpp build_info.cpp output_folder.cpp stopwatch.cpp resources.cpp)
 add_dependencies(stride_platform stride_commit)
 target_include_directories(stride_platform PUBLIC $<BUILD_INTERFACE:${STRIDE_INCLUDE_DIR}>
   PRIVATE ${PROJECT_BINARY_DIR}/generated)
@@ -19,4 +19,5 @@ if(NOT build_type)
   set(build_type "none")
 endif()
 target_compile_definitions(stride_platform PRIVATE
-  STRIDE_VERSION="${PROJECT_VERSION}" STRIDE_BUILD_TYPE="${build_type}")
+  STRIDE_VERSION="${PROJECT_VERSION}" STRIDE_BUILD_TYPE="${build_type}"
+  STRIDE_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}" STRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # resources.cpp

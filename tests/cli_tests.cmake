@@ -398,3 +398,10 @@ if(NOT STRIDE_SANITIZE)
 endif()
 add_test(NAME package.subproject_leaves_the_parent_alone
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/subproject.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/subproject)
+add_test(NAME package.relocated_prefix_finds_its_resources
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/relocated_install.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/relocated)
+# `cmake --install` writes install_manifest.txt into the build tree: one install at a time.
+set_tests_properties(package.relocated_prefix_finds_its_resources PROPERTIES RESOURCE_LOCK stride_install)
+if(NOT STRIDE_SANITIZE)
+  set_tests_properties(package.consumer_builds_against_the_install PROPERTIES RESOURCE_LOCK stride_install)
+endif()

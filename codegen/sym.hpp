@@ -2,6 +2,7 @@
 // The tracing scalar. A model's templated functions, instantiated with Sym, record every
 // operation into the active Graph instead of computing it. A TraceScope makes a graph
 // active for the current thread; Sym values are meaningful only inside it.
+#include <concepts>
 #include <memory>
 
 #include <stride/codegen/graph.hpp>
@@ -35,6 +36,18 @@ class Sym {
   NodeId id() const { return id_; }
   bool is_unassigned() const { return id_ == kUnassigned; }
   bool is_guard() const { return id_ == kGuard; }
+
+  // A branch on a traced value (`if (x[0] < 0.0)`, `a > b ? a : b`, `!x`) cannot be recorded:
+  // the trace would keep one side for every input. Say what to write instead.
+  template <class B>
+    requires std::same_as<B, bool>
+  explicit operator B() const {
+    static_assert(!std::same_as<B, bool>,
+                  "stride: a branch on a traced value (if, ?:, !, && or || on a codegen::Sym) "
+                  "cannot be recorded; write if_else(condition, if_true, if_false), e.g. "
+                  "if_else(x[0] < 0.0, -x[0], x[0]), or fmin / fmax / abs");
+    return false;
+  }
 
   Sym& operator+=(const Sym& o);
   Sym& operator-=(const Sym& o);

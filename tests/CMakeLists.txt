@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(stride_tests ${test_sources})
+add_executable(stride_tests ${test_sources} user_models.cpp)
 target_link_libraries(stride_tests PRIVATE stride_platform stride_models stride_generated stride_integrators stride_transcription stride_solvers stride_sqp stride_standard_problems stride_walking stride_walking3d GTest::gtest_main)
 target_compile_definitions(stride_tests PRIVATE
   STRIDE_GENERATED_DIR="${STRIDE_GENERATED_DIR}"

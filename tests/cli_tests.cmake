@@ -55,6 +55,11 @@ foreach(case missing_dynamics:dynamics double_only_residual:stage_residual)
             ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${file}.cpp)
 endforeach()
 
+add_test(NAME model_concept.branch_on_traced_value
+  COMMAND ${expect} 1 "a branch on a traced value .* cannot be recorded; write if_else\\(condition, if_true, if_false\\)"
+          ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${STRIDE_INCLUDE_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/branch_on_traced_value.cpp)
+
 # `stride codegen --model NAME --out DIR` writes C that compiles alone.
 set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli-codegen)
 add_test(NAME cli.codegen_writes_model

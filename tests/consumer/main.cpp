@@ -7,6 +7,7 @@
 
 #include <stride/integrators/erk.hpp>
 #include <stride/models/lipm_walking.hpp>  // stride's, beside the user's file of the same name
+#include <stride/ocp/model_check.hpp>
 #include <stride/ocp/multiple_shooting.hpp>
 #include <stride/solvers/qp/dense_qp.hpp>
 #include <stride/solvers/sqp/sqp_solver.hpp>
@@ -18,6 +19,7 @@ int main() {
 
   // Point to point in 2 s: from rest at 0 to rest at 1, |F| ≤ 1 N.
   const user::Cart cart;
+  stride::ocp::check_traced_matches_double(cart);  // throws if doubles and tracing disagree
   stride::ocp::Problem<user::Cart> problem(cart, 20, 0.1);
   problem.set_initial_state(Eigen::Vector2d(0.0, 0.0));
   stride::integrators::ErkOptions erk;

@@ -5,8 +5,11 @@
 #include <string_view>
 
 #include <stride/ocp/model.hpp>
+#include <stride/ocp/scalar_math.hpp>
 
 namespace user {
+
+using namespace stride::math;  // abs, sqrt, if_else… resolve to stride's for every scalar
 
 // A cart on a rail pushed by a force: x = (position, velocity), u = (force).
 struct Cart {

@@ -61,7 +61,7 @@ std::ofstream open_output(const fs::path& path) {
   return out;
 }
 
-void write_solution(const fs::path& path, const ocp::MultipleShooting& nlp, const VectorXd& w) {
+void write_solution(const fs::path& path, const transcription::MultipleShooting& nlp, const VectorXd& w) {
   std::ofstream out = open_output(path);
   const int nx = nlp.dims().nx, nu = nlp.dims().nu;
   out << "stage,t";
@@ -120,7 +120,7 @@ solvers::IpoptOptions ipopt_options(const SolveCommand& c) {
 // One solver behind a common face: an open-loop solve, or the closed loop's MPC controller.
 class Runner {
  public:
-  Runner(const SolveCommand& c, ocp::MultipleShooting& nlp, const solvers::IpoptOptions& ipopt) : c_(c), nlp_(nlp) {
+  Runner(const SolveCommand& c, transcription::MultipleShooting& nlp, const solvers::IpoptOptions& ipopt) : c_(c), nlp_(nlp) {
     const ocp::HessianKind hessian = c.hessian == "exact" ? ocp::HessianKind::Exact : ocp::HessianKind::GaussNewton;
     solvers::SqpOptions sqp;
     sqp.step.hessian = hessian;
@@ -228,7 +228,7 @@ class Runner {
   }
 
   const SolveCommand& c_;
-  ocp::MultipleShooting& nlp_;
+  transcription::MultipleShooting& nlp_;
   std::unique_ptr<solvers::IpoptSolver> ipopt_;
   std::unique_ptr<solvers::SqpSolver> sqp_;
   std::unique_ptr<solvers::RealTimeIteration> rti_;
@@ -288,7 +288,7 @@ int run_solve(const SolveCommand& c) {
 
   const platform::Stopwatch setup;  // the problem's functions: traced, JIT-compiled or loaded
   models::StandardProblem p = models::make_standard_problem(c.problem, po);
-  ocp::MultipleShooting& nlp = *p.nlp;
+  transcription::MultipleShooting& nlp = *p.nlp;
   Runner runner(c, nlp, ipopt);
   json summary = {{"problem", p.name}, {"description", p.description}, {"solver", c.solver},
                   {"integrator", c.integrator}, {"hessian", c.hessian},

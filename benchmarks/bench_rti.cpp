@@ -36,7 +36,7 @@ double median(std::vector<double> v) {
 
 // One closed loop: the OCP, its RTI, the plant and the restart state.
 struct Loop {
-  std::unique_ptr<ocp::MultipleShooting> nlp;
+  std::unique_ptr<transcription::MultipleShooting> nlp;
   std::unique_ptr<integrators::Integrator> plant;
   std::unique_ptr<solvers::RealTimeIteration> rti;
   VectorXd x_start, x, next, parameters, w_start;
@@ -111,7 +111,7 @@ void point_mass(benchmark::State& state) {
     problem.set_initial_state(loop->x_start);
     integrators::ErkOptions erk;
     erk.substeps = 2;
-    loop->nlp = ocp::make_multiple_shooting(problem, std::shared_ptr<integrators::Integrator>(integrators::make_erk(model, erk)));
+    loop->nlp = transcription::make_multiple_shooting(problem, std::shared_ptr<integrators::Integrator>(integrators::make_erk(model, erk)));
     erk.substeps = 10;
     loop->plant = integrators::make_erk(model, erk);
     loop->nlp->set_initial_guess(loop->nlp->constant_guess(loop->x_start, VectorXd::Constant(4, weight_per_corner)));

@@ -39,7 +39,7 @@ StandardProblem cart_pole(const StandardProblemOptions& o) {
   p.name = "cart_pole";
   p.sample_time = 0.05;
   std::shared_ptr<integrators::Integrator> integrator = integrators::make_integrator(o.integrator, model, integrator_options(o, 1));
-  p.nlp = ocp::make_multiple_shooting(problem, integrator, o.backend);
+  p.nlp = transcription::make_multiple_shooting(problem, integrator, o.backend);
   p.plant = integrators::make_integrator("erk", model, integrator_options(o, 10));
   return p;
 }
@@ -62,7 +62,7 @@ StandardProblem chain(const StandardProblemOptions& o) {
   p.sample_time = 0.25;
   p.x_ref = data.x_ref;
   std::shared_ptr<integrators::Integrator> integrator = integrators::make_integrator(o.integrator, model, integrator_options(o, 2));
-  p.nlp = ocp::make_multiple_shooting(problem, integrator, o.backend);
+  p.nlp = transcription::make_multiple_shooting(problem, integrator, o.backend);
   p.nlp->set_initial_guess(p.nlp->constant_guess(data.x_ref, Eigen::VectorXd::Zero(3)));
   p.plant = integrators::make_integrator("erk", model, integrator_options(o, 10));
   return p;

@@ -17,7 +17,7 @@
 
 #include <stride/codegen/evaluator.hpp>
 #include <stride/integrators/integrator.hpp>
-#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/transcription/multiple_shooting.hpp>
 
 namespace stride::models {
 
@@ -29,7 +29,7 @@ struct StandardProblemOptions {
 
 struct StandardProblem {
   std::string name, description;
-  std::unique_ptr<ocp::MultipleShooting> nlp;
+  std::unique_ptr<transcription::MultipleShooting> nlp;
   double sample_time = 0.0;
   Eigen::VectorXd x_ref;  // the chain's rest position (empty for the cart-pole)
   /// The closed-loop plant: the same ODE, integrated more finely (RK4 with 10 steps per

@@ -3,6 +3,3 @@ add_library(stride_ocp STATIC problem.cpp ocp_functions.cpp)
 target_include_directories(stride_ocp PUBLIC $<BUILD_INTERFACE:${STRIDE_INCLUDE_DIR}>)
 target_link_libraries(stride_ocp PUBLIC stride_codegen Eigen3::Eigen)
 
-# stride_transcription: the multiple-shooting NLP; it needs the integrators, which need stride_ocp.
-add_library(stride_transcription STATIC multiple_shooting.cpp)
-target_link_libraries(stride_transcription PUBLIC stride_ocp stride_integrators)

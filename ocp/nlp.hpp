@@ -5,7 +5,7 @@
 //
 // with the Jacobian of g and the Hessian of the Lagrangian σ f + λᵀg in fixed sparse patterns
 // (triplets, 0-based; the Hessian's lower triangle only). The multiple-shooting transcription
-// of an OCP (ocp/multiple_shooting.hpp) is one; tests write small ones by hand.
+// of an OCP (transcription/multiple_shooting.hpp) is one; tests write small ones by hand.
 //
 // Evaluations may throw (an integrator failing at a trial point): solvers treat that as an
 // evaluation error at that point, not as the end of the solve. They are non-const because
@@ -14,6 +14,12 @@
 #include <vector>
 
 namespace stride::ocp {
+
+/// Which Hessian an NLP provides (transcription/multiple_shooting.hpp, SQP, Ipopt).
+enum class HessianKind {
+  GaussNewton,  // Σ JᵀWJ of the least-squares residuals; no constraint curvature
+  Exact,        // ∇² of the Lagrangian (needs the integrator's second derivatives)
+};
 
 /// Positions of the nonzeros of a sparse matrix; values are passed in the same order.
 struct Triplets {

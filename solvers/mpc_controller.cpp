@@ -34,7 +34,7 @@ std::optional<MpcSolver> parse_mpc_solver(std::string_view name) {
   return std::nullopt;
 }
 
-MpcController::MpcController(ocp::MultipleShooting& nlp, MpcControllerOptions options)
+MpcController::MpcController(transcription::MultipleShooting& nlp, MpcControllerOptions options)
     : nlp_(nlp), options_(std::move(options)) {
   if (options_.iterations < 0)
     throw std::invalid_argument("MPC controller: iterations = " + std::to_string(options_.iterations) +

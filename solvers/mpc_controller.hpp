@@ -1,6 +1,6 @@
 #pragma once
 // One NMPC controller over the three NLP solvers, for closed loops that do not care which runs:
-// per sample, the caller sets the stage parameters of the new horizon (ocp::MultipleShooting::
+// per sample, the caller sets the stage parameters of the new horizon (transcription::MultipleShooting::
 // set_parameters), then sample(x̄0) returns u_0.
 //   - Ipopt: the previous solution and its multipliers, shifted by one sample, warm-start a full
 //     solve;
@@ -19,7 +19,7 @@
 
 #include <Eigen/Core>
 
-#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/transcription/multiple_shooting.hpp>
 #include <stride/solvers/ipopt/ipopt_solver.hpp>
 #include <stride/solvers/sqp/real_time_iteration.hpp>
 #include <stride/solvers/sqp/sqp_solver.hpp>
@@ -55,7 +55,7 @@ struct MpcSample {
 class MpcController {
  public:
   /// Throws std::invalid_argument for a negative iteration count.
-  MpcController(ocp::MultipleShooting& nlp, MpcControllerOptions options);
+  MpcController(transcription::MultipleShooting& nlp, MpcControllerOptions options);
 
   /// The trajectory the first sample starts from (default: the NLP's initial guess).
   void initialize(const Eigen::VectorXd& w);
@@ -78,7 +78,7 @@ class MpcController {
   void solve_nlp();
   void fail_sample();
 
-  ocp::MultipleShooting& nlp_;
+  transcription::MultipleShooting& nlp_;
   MpcControllerOptions options_;
   std::optional<IpoptSolver> ipopt_;
   std::optional<SqpSolver> sqp_;

@@ -410,3 +410,5 @@ set_tests_properties(package.relocated_prefix_finds_its_resources PROPERTIES RES
 if(NOT STRIDE_SANITIZE)
   set_tests_properties(package.consumer_builds_against_the_install PROPERTIES RESOURCE_LOCK stride_install)
 endif()
+# Every folder imports only the layers below it; model headers only the model concept (issue 15).
+add_test(NAME layout.imports_point_down COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${PROJECT_SOURCE_DIR})

@@ -23,7 +23,7 @@
 #include <stride/models/point_mass_3d.hpp>
 #include <stride/models/point_mass_acceleration_3d.hpp>
 #include <stride/integrators/erk.hpp>
-#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/transcription/multiple_shooting.hpp>
 #include <stride/solvers/sqp/sqp_solver.hpp>
 #include "model_samples.hpp"
 
@@ -644,7 +644,7 @@ TEST(ContactForceEdges, DoubleSupportAcrossAStairIsSolved) {
       }
     integrators::ErkOptions erk;
     erk.backend = codegen::Backend::Interpreter;
-    auto nlp = ocp::make_multiple_shooting(problem, std::shared_ptr<integrators::Integrator>(integrators::make_erk(model, erk)),
+    auto nlp = transcription::make_multiple_shooting(problem, std::shared_ptr<integrators::Integrator>(integrators::make_erk(model, erk)),
                                            codegen::Backend::Interpreter);
     nlp->set_initial_guess(nlp->constant_guess(x0, p.tail<ContactForceEdges2::nu>()));
     solvers::SqpSolver sqp(*nlp);

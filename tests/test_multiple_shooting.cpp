@@ -1,4 +1,4 @@
-// The multiple-shooting transcription (ocp/multiple_shooting.hpp): its sparse Jacobian,
+// The multiple-shooting transcription (transcription/multiple_shooting.hpp): its sparse Jacobian,
 // gradient and Lagrangian Hessian against central finite differences of its own constraint
 // and objective values, the structured linearisation against the same derivatives, the
 // patterns, shifting, and bad input.
@@ -11,10 +11,10 @@
 
 #include <stride/integrators/erk.hpp>
 #include "model_samples.hpp"
-#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/transcription/multiple_shooting.hpp>
 #include "test_support.hpp"
 
-namespace stride::ocp {
+namespace stride::transcription {
 namespace {
 
 using Eigen::MatrixXd;
@@ -280,4 +280,4 @@ TEST(MultipleShooting, ShiftMovesStagesAndSimulatesTheLastOne) {
 }
 
 }  // namespace
-}  // namespace stride::ocp
+}  // namespace stride::transcription

@@ -27,7 +27,7 @@ models::StandardProblem problem(std::string_view name) {
   return models::make_standard_problem(name, o);
 }
 
-VectorXd controls(const ocp::MultipleShooting& nlp, const VectorXd& w) {
+VectorXd controls(const transcription::MultipleShooting& nlp, const VectorXd& w) {
   VectorXd u(nlp.horizon() * nlp.dims().nu);
   for (int k = 0; k < nlp.horizon(); ++k) u.segment(k * nlp.dims().nu, nlp.dims().nu) = w.segment(nlp.u_offset(k), nlp.dims().nu);
   return u;
@@ -162,7 +162,7 @@ TEST(Sqp, InfeasibleProblemGetsAClearStatus) {
   data.u_lower.setConstant(-1.0);
   data.u_upper.setConstant(1.0);
   data.x_lower(1, data.horizon) = data.x_upper(1, data.horizon) = 0.0;
-  ocp::MultipleShooting nlp(data, std::make_shared<ocp::OcpFunctions>(ocp::OcpFunctions::of(models::CartPole{}, codegen::Backend::Interpreter)),
+  transcription::MultipleShooting nlp(data, std::make_shared<ocp::OcpFunctions>(ocp::OcpFunctions::of(models::CartPole{}, codegen::Backend::Interpreter)),
                             std::shared_ptr<integrators::Integrator>(integrators::make_erk(models::CartPole{}, {integrators::ButcherTable::rk4(), 1, codegen::Backend::Interpreter})));
   SqpSolver sqp(nlp);
   const NlpResult r = sqp.solve();
@@ -178,7 +178,7 @@ TEST(Sqp, LinearQuadraticProblemIsSolvedInOneIterationWithReusedMatrices) {
   ocp::Problem<models::JerkPointMass> problem(model, 16, 0.1);
   problem.fill_parameters((VectorXd(4) << 0.3, 0.0, 0.0, 0.0).finished());  // v_ref, foot at the origin
   problem.set_initial_state((VectorXd(6) << 0.0, 0.1, 0.0, 0.01, 0.0, 0.0).finished());
-  auto nlp = ocp::make_multiple_shooting(problem, std::shared_ptr<integrators::Integrator>(integrators::make_exact_lti(model)),
+  auto nlp = transcription::make_multiple_shooting(problem, std::shared_ptr<integrators::Integrator>(integrators::make_exact_lti(model)),
                                          codegen::Backend::Interpreter);
   std::mt19937 rng(4);
   VectorXd guess(nlp->n_variables());

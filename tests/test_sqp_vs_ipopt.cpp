@@ -12,7 +12,7 @@ namespace {
 
 using Eigen::VectorXd;
 
-VectorXd controls(const ocp::MultipleShooting& nlp, const VectorXd& w) {
+VectorXd controls(const transcription::MultipleShooting& nlp, const VectorXd& w) {
   VectorXd u(nlp.horizon() * nlp.dims().nu);
   for (int k = 0; k < nlp.horizon(); ++k) u.segment(k * nlp.dims().nu, nlp.dims().nu) = w.segment(nlp.u_offset(k), nlp.dims().nu);
   return u;

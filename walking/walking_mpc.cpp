@@ -75,7 +75,7 @@ WalkingMpc::WalkingMpc(const Scenario& scenario)
   ocp::Problem<models::LipmWalking> problem(model_, N_, scenario.horizon.sample_time);
   // Interpreted stage functions: the model's constants (polygon, h, T) differ per scenario,
   // and the linear functions are cheap to interpret.
-  transcription_ = ocp::make_multiple_shooting(
+  transcription_ = transcription::make_multiple_shooting(
       problem, std::shared_ptr<integrators::Integrator>(integrators::make_exact_lti(model_)),
       codegen::Backend::Interpreter);
   preview_.resize(static_cast<std::size_t>(N_));

@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 
 #include <stride/models/lipm_walking.hpp>
-#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/transcription/multiple_shooting.hpp>
 #include <stride/ocp/ocp_qp.hpp>
 #include <stride/solvers/condensing/condenser.hpp>
 #include <stride/solvers/qp/dense_qp.hpp>
@@ -93,7 +93,7 @@ class WalkingMpc {
   Scenario scenario_;
   models::LipmWalking model_;
   int N_;
-  std::unique_ptr<ocp::MultipleShooting> transcription_;
+  std::unique_ptr<transcription::MultipleShooting> transcription_;
   ocp::OcpQp qp_;
   solvers::Condenser condenser_;
   std::vector<SizedSolver> solvers_;

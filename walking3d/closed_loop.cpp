@@ -9,7 +9,7 @@
 #include <stride/models/contact_force_edges.hpp>
 #include <stride/models/point_mass_3d.hpp>
 #include <stride/models/point_mass_acceleration_3d.hpp>
-#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/transcription/multiple_shooting.hpp>
 #include <stride/solvers/mpc_controller.hpp>
 
 namespace stride::walking3d {
@@ -96,7 +96,7 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
   io.erk.substeps = s.solver.erk_substeps;
   io.erk.backend = options.backend;
   io.cvodes_backend = options.backend;
-  auto nlp = ocp::make_multiple_shooting(
+  auto nlp = transcription::make_multiple_shooting(
       problem, std::shared_ptr<integrators::Integrator>(integrators::make_integrator(s.solver.integrator, model, io)),
       options.backend);
   // Ipopt with an integrator without second derivatives (CVODES): the Gauss-Newton Hessian

@@ -7,7 +7,7 @@
 
 namespace stride::solvers {
 
-RealTimeIteration::RealTimeIteration(ocp::MultipleShooting& nlp, RtiOptions options)
+RealTimeIteration::RealTimeIteration(transcription::MultipleShooting& nlp, RtiOptions options)
     : nlp_(nlp), options_(options), step_(nlp, options.step) {
   if (options_.iterations_per_sample < 1)
     throw std::invalid_argument("RTI options: iterations_per_sample = " + std::to_string(options_.iterations_per_sample) +

@@ -32,7 +32,7 @@ struct RtiSample {
 
 class RealTimeIteration {
  public:
-  RealTimeIteration(ocp::MultipleShooting& nlp, RtiOptions options = {});
+  RealTimeIteration(transcription::MultipleShooting& nlp, RtiOptions options = {});
 
   /// The trajectory to start from (default: the NLP's initial guess), multipliers zero.
   void initialize(const Eigen::VectorXd& w);
@@ -58,7 +58,7 @@ class RealTimeIteration {
  private:
   void apply_step();
 
-  ocp::MultipleShooting& nlp_;
+  transcription::MultipleShooting& nlp_;
   RtiOptions options_;
   SqpStep step_;
   Eigen::VectorXd w_, lambda_, nu_, u0_, du0_;

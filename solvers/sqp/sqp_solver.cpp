@@ -28,7 +28,7 @@ SolveStatus qp_failure_status(qp::QpStatus status) {
 }
 }  // namespace
 
-SqpSolver::SqpSolver(ocp::MultipleShooting& nlp, SqpOptions options)
+SqpSolver::SqpSolver(transcription::MultipleShooting& nlp, SqpOptions options)
     : nlp_(nlp), options_((check_options(options), options)), step_(nlp, options.step) {}
 
 NlpResult SqpSolver::solve(const NlpWarmStart* warm) {

@@ -27,7 +27,7 @@ struct SqpOptions {
 class SqpSolver {
  public:
   /// Throws std::invalid_argument for invalid options (naming the field).
-  SqpSolver(ocp::MultipleShooting& nlp, SqpOptions options = {});
+  SqpSolver(transcription::MultipleShooting& nlp, SqpOptions options = {});
 
   /// From the NLP's initial guess (multipliers zero), or from `warm`. Failures of the QP, of
   /// the line search or of an evaluation are reported in the status and message, not thrown.
@@ -38,7 +38,7 @@ class SqpSolver {
   SqpStep& step() { return step_; }
 
  private:
-  ocp::MultipleShooting& nlp_;
+  transcription::MultipleShooting& nlp_;
   SqpOptions options_;
   SqpStep step_;
 };

@@ -23,7 +23,7 @@ double complementarity(double nu, double lo, double up) {
 }
 }  // namespace
 
-SqpStep::SqpStep(ocp::MultipleShooting& nlp, SqpStepOptions options)
+SqpStep::SqpStep(transcription::MultipleShooting& nlp, SqpStepOptions options)
     : nlp_(nlp),
       options_(options),
       qp_(nlp.horizon(), nlp.dims().nx, nlp.dims().nu, nlp.dims().nh),

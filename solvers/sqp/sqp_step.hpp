@@ -2,7 +2,7 @@
 // One SQP iteration on the multiple-shooting NLP, shared by the SQP solver (sqp_solver.hpp)
 // and the real-time iteration (real_time_iteration.hpp):
 //
-//   linearise  — the structured QP at (w, λ) (ocp::MultipleShooting::linearize), condensed
+//   linearise  — the structured QP at (w, λ) (transcription::MultipleShooting::linearize), condensed
 //                (everything that does not depend on x̄0);
 //   solve      — embed Δx_0 = x̄0 − x_0, solve the dense QP (warm-started), expand the step Δw
 //                and the QP multipliers λ⁺, ν⁺ to the whole trajectory;
@@ -15,7 +15,7 @@
 
 #include <Eigen/Core>
 
-#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/transcription/multiple_shooting.hpp>
 #include <stride/solvers/condensing/condenser.hpp>
 #include <stride/solvers/qp/dense_qp.hpp>
 #include <stride/solvers/qp/soft_constraints.hpp>
@@ -53,9 +53,9 @@ struct KktMeasures {
 
 class SqpStep {
  public:
-  SqpStep(ocp::MultipleShooting& nlp, SqpStepOptions options);
+  SqpStep(transcription::MultipleShooting& nlp, SqpStepOptions options);
 
-  ocp::MultipleShooting& nlp() { return nlp_; }
+  transcription::MultipleShooting& nlp() { return nlp_; }
   const SqpStepOptions& options() const { return options_; }
   int n_variables() const { return nlp_.n_variables(); }
   int n_constraints() const { return nlp_.n_constraints(); }
@@ -96,7 +96,7 @@ class SqpStep {
   void ensure_qp_solver();
   void apply_levenberg();
 
-  ocp::MultipleShooting& nlp_;
+  transcription::MultipleShooting& nlp_;
   SqpStepOptions options_;
   ocp::OcpQp qp_;
   Condenser condenser_;

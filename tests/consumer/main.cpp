@@ -8,7 +8,7 @@
 #include <stride/integrators/erk.hpp>
 #include <stride/models/lipm_walking.hpp>  // stride's, beside the user's file of the same name
 #include <stride/ocp/model_check.hpp>
-#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/transcription/multiple_shooting.hpp>
 #include <stride/solvers/qp/dense_qp.hpp>
 #include <stride/solvers/sqp/sqp_solver.hpp>
 
@@ -24,7 +24,7 @@ int main() {
   problem.set_initial_state(Eigen::Vector2d(0.0, 0.0));
   stride::integrators::ErkOptions erk;
   erk.backend = stride::codegen::Backend::Interpreter;
-  auto nlp = stride::ocp::make_multiple_shooting(
+  auto nlp = stride::transcription::make_multiple_shooting(
       problem, std::shared_ptr<stride::integrators::Integrator>(stride::integrators::make_erk(cart, erk)),
       stride::codegen::Backend::Interpreter);
   const stride::solvers::NlpResult r = stride::solvers::SqpSolver(*nlp).solve();

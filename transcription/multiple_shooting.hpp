@@ -1,5 +1,6 @@
 #pragma once
-// Multiple-shooting transcription of an OCP into a sparse NLP (ocp/nlp.hpp):
+// Multiple-shooting transcription of an OCP (ocp/) into a sparse NLP (ocp/nlp.hpp), over an
+// integrator (integrators/): the layer above both.
 //
 //   w = [x_0, u_0, x_1, u_1, …, u_{N−1}, x_N]
 //   min  Σ_k ½ Σ w_k r_k(x_k, u_k, p_k)² + ½ Σ w_N r_N(x_N, p_N)²
@@ -24,12 +25,21 @@
 #include <stride/ocp/ocp_qp.hpp>
 #include <stride/ocp/problem.hpp>
 
-namespace stride::ocp {
+namespace stride::transcription {
 
-enum class HessianKind {
-  GaussNewton,  // Σ JᵀWJ of the least-squares residuals; no constraint curvature
-  Exact,        // ∇² of the Lagrangian (needs the integrator's second derivatives)
-};
+// The OCP layer below, by name.
+using ocp::Bounds;
+using ocp::HessianKind;
+using ocp::Model;
+using ocp::Nlp;
+using ocp::OcpDimensions;
+using ocp::OcpFunctions;
+using ocp::OcpQp;
+using ocp::OcpQpStage;
+using ocp::Problem;
+using ocp::ProblemData;
+using ocp::Triplets;
+
 
 class MultipleShooting : public Nlp {
  public:
@@ -153,4 +163,4 @@ std::unique_ptr<MultipleShooting> make_multiple_shooting(
       std::move(integrator));
 }
 
-}  // namespace stride::ocp
+}  // namespace stride::transcription

@@ -1,11 +1,11 @@
-#include <stride/ocp/multiple_shooting.hpp>
+#include <stride/transcription/multiple_shooting.hpp>
 
 #include <algorithm>
 #include <cstring>
 #include <cmath>
 #include <stdexcept>
 
-namespace stride::ocp {
+namespace stride::transcription {
 
 namespace {
 // The layout of linearize's memo key: x, u, p, the weights (the longer of stage and terminal),
@@ -104,14 +104,14 @@ std::string MultipleShooting::name() const {
 }
 
 void MultipleShooting::set_initial_state(const Eigen::Ref<const VectorXd>& x0) {
-  detail::ProblemChecks checks(problem_.model_name);
+  ocp::detail::ProblemChecks checks(problem_.model_name);
   checks.size("x0", -1, x0.size(), "the model needs nx", dims().nx);
   checks.finite("x0", -1, x0);
   problem_.x0 = x0;
 }
 
 void MultipleShooting::set_parameters(int stage, const Eigen::Ref<const VectorXd>& p) {
-  detail::ProblemChecks checks(problem_.model_name);
+  ocp::detail::ProblemChecks checks(problem_.model_name);
   checks.stage_index("parameters", stage, horizon());
   checks.size("parameters", stage, p.size(), "the model needs np", dims().np);
   checks.finite("parameters", stage, p);
@@ -129,7 +129,7 @@ void set_stage_bounds(const ProblemData& problem, const BoundNames& names, int l
                       int expected, Eigen::MatrixXd& lower_target, Eigen::MatrixXd& upper_target,
                       int stage, const Eigen::Ref<const VectorXd>& lower,
                       const Eigen::Ref<const VectorXd>& upper) {
-  detail::ProblemChecks checks(problem.model_name);
+  ocp::detail::ProblemChecks checks(problem.model_name);
   checks.stage_index(names.what, stage, last_stage);
   checks.size(names.lower, stage, lower.size(), names.needs, expected);
   checks.size(names.upper, stage, upper.size(), names.needs, expected);
@@ -154,7 +154,7 @@ void MultipleShooting::set_constraint_bounds(int stage, const Eigen::Ref<const V
 }
 
 void MultipleShooting::set_initial_guess(const Eigen::Ref<const VectorXd>& w) {
-  detail::ProblemChecks checks(problem_.model_name);
+  ocp::detail::ProblemChecks checks(problem_.model_name);
   checks.size("initial guess", -1, w.size(), "the transcription needs n_variables", n_variables_);
   checks.finite("initial guess", -1, w);
   initial_guess_ = w;
@@ -193,8 +193,8 @@ void MultipleShooting::shift_bound_multipliers(Eigen::Ref<VectorXd> nu) const {
 void MultipleShooting::variable_bounds(double* lower, double* upper) const {
   const int N = horizon(), nx = dims().nx, nu = dims().nu;
   Map<VectorXd> lo(lower, n_variables_), up(upper, n_variables_);
-  lo.segment(0, nx).setConstant(-kInfinity);  // x_0 is fixed by its constraint
-  up.segment(0, nx).setConstant(kInfinity);
+  lo.segment(0, nx).setConstant(-ocp::kInfinity);  // x_0 is fixed by its constraint
+  up.segment(0, nx).setConstant(ocp::kInfinity);
   for (int k = 1; k <= N; ++k) {
     lo.segment(x_offset(k), nx) = problem_.x_lower.col(k);
     up.segment(x_offset(k), nx) = problem_.x_upper.col(k);
@@ -367,8 +367,8 @@ void MultipleShooting::linearize(const VectorXd& w, HessianKind hessian, const V
     const Map<const VectorXd> xk(x, nx);
     const bool hit = memo_hit(k, wp, hessian, lambda);
     if (k == 0) {
-      s.lbx.setConstant(-kInfinity);
-      s.ubx.setConstant(kInfinity);
+      s.lbx.setConstant(-ocp::kInfinity);
+      s.ubx.setConstant(ocp::kInfinity);
     } else {
       s.lbx = problem_.x_lower.col(k) - xk;
       s.ubx = problem_.x_upper.col(k) - xk;
@@ -425,4 +425,4 @@ void MultipleShooting::linearize(const VectorXd& w, HessianKind hessian, const V
   }
 }
 
-}  // namespace stride::ocp
+}  // namespace stride::transcription

@@ -8,6 +8,7 @@
 // checks the values.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include <stride/codegen/compiled_function.hpp>
 #include <stride/codegen/tape.hpp>
 #include <stride/ocp/model_functions.hpp>
+#include <stride/ocp/ocp_functions.hpp>
 
 namespace stride::ocp {
 
@@ -33,18 +35,22 @@ template <class M>
 void check_traced_matches_double(const M& model, const ModelCheckOptions& options = {}) {
   constexpr int nx = M::nx, nu = M::nu, np = M::np, nr = M::nr, nrn = M::nr_terminal, nh = M::nh;
   const std::vector<codegen::Function> functions = model_functions(model);
-  const auto traced = [&](const std::string& name, const std::vector<std::vector<double>>& args) {
-    const auto f = std::find_if(functions.begin(), functions.end(), [&](const codegen::Function& g) { return g.name() == name; });
-    const codegen::Tape tape(*f);
+  const auto tape_of = [&](const std::string& name) {
+    return codegen::Tape(*std::find_if(functions.begin(), functions.end(),
+                                       [&](const codegen::Function& f) { return f.name() == name; }));
+  };
+  const codegen::Tape dynamics = tape_of("dynamics"), stage = tape_of("stage_residual"),
+                      terminal = tape_of("terminal_residual");
+  const std::optional<codegen::Tape> path =
+      nh > 0 ? std::optional<codegen::Tape>(tape_of("path_constraints")) : std::nullopt;
+  // The first output of `tape` at `args`, dense.
+  const auto traced = [](const codegen::Tape& tape, const std::vector<std::vector<double>>& args) {
     const std::vector<std::vector<double>> nonzeros = codegen::evaluate_dense(
-        name, tape.input_sizes(), tape.output_sparsity(), tape.work_size(),
+        "model check", tape.input_sizes(), tape.output_sparsity(), tape.work_size(),
         [&](const double* const* a, double* const* r, double* w) { tape.eval(a, r, w); }, args);
     const codegen::Sparsity& s = tape.output_sparsity()[0];
-    std::vector<double> dense(static_cast<std::size_t>(s.rows) * static_cast<std::size_t>(s.cols), 0.0);
-    for (int c = 0; c < s.cols; ++c)
-      for (int k = s.colptr[static_cast<std::size_t>(c)]; k < s.colptr[static_cast<std::size_t>(c) + 1]; ++k)
-        dense[static_cast<std::size_t>(c * s.rows + s.rowind[static_cast<std::size_t>(k)])] =
-            nonzeros[0][static_cast<std::size_t>(k)];
+    std::vector<double> dense(static_cast<std::size_t>(s.rows) * static_cast<std::size_t>(s.cols));
+    scatter_dense(s, nonzeros[0].data(), dense.data());
     return dense;
   };
   std::mt19937 rng(options.seed);
@@ -76,15 +82,15 @@ void check_traced_matches_double(const M& model, const ModelCheckOptions& option
     };
     std::vector<double> out(static_cast<std::size_t>(std::max({nx, nr, nrn, nh, 1})));
     model.dynamics(x.data(), u.data(), p.data(), out.data());
-    compare("dynamics", {out.begin(), out.begin() + nx}, traced("dynamics", {x, u, p}));
+    compare("dynamics", {out.begin(), out.begin() + nx}, traced(dynamics, {x, u, p}));
     model.stage_residual(x.data(), u.data(), p.data(), out.data());
-    compare("stage_residual", {out.begin(), out.begin() + nr}, traced("stage_residual", {x, u, p}));
+    compare("stage_residual", {out.begin(), out.begin() + nr}, traced(stage, {x, u, p}));
     if constexpr (nh > 0) {
       model.path_constraints(x.data(), u.data(), p.data(), out.data());
-      compare("path_constraints", {out.begin(), out.begin() + nh}, traced("path_constraints", {x, u, p}));
+      compare("path_constraints", {out.begin(), out.begin() + nh}, traced(*path, {x, u, p}));
     }
     model.terminal_residual(x.data(), p.data(), out.data());
-    compare("terminal_residual", {out.begin(), out.begin() + nrn}, traced("terminal_residual", {x, p}));
+    compare("terminal_residual", {out.begin(), out.begin() + nrn}, traced(terminal, {x, p}));
   }
 }
 

@@ -33,7 +33,7 @@ find_package(CLI11 REQUIRED)
 # folder holds a link stride/FOLDER to each source folder, and no target puts the source root on
 # an include path, so nothing of stride can shadow a consumer's own models/ or solvers/.
 set(STRIDE_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
-set(STRIDE_HEADER_FOLDERS platform codegen ocp integrators transcription solvers models walking walking3d apps)
+set(STRIDE_HEADER_FOLDERS platform codegen ocp integrators transcription solvers models catalogue walking walking3d apps)
 file(MAKE_DIRECTORY ${STRIDE_INCLUDE_DIR}/stride)
 foreach(folder IN LISTS STRIDE_HEADER_FOLDERS)
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${STRIDE_INCLUDE_DIR}/stride/${folder} SYMBOLIC)
@@ -49,6 +49,7 @@ add_subdirectory(integrators)
 add_subdirectory(transcription)
 add_subdirectory(solvers)
 add_subdirectory(models)
+add_subdirectory(catalogue)
 add_subdirectory(walking)
 add_subdirectory(walking3d)
 add_subdirectory(apps)
@@ -60,8 +61,8 @@ add_subdirectory(apps)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(STRIDE_LIBRARIES stride_platform stride_codegen stride_ocp stride_integrators stride_transcription
-    stride_solvers stride_sqp stride_models stride_generated stride_standard_problems stride_walking
-    stride_walking3d)
+    stride_solvers stride_sqp stride_models stride_catalogue stride_generated stride_standard_problems stride_walking
+    stride_walking3d stride_tool)
 add_library(stride_all INTERFACE)
 target_link_libraries(stride_all INTERFACE ${STRIDE_LIBRARIES})
 set_target_properties(stride_all PROPERTIES EXPORT_NAME stride)
@@ -75,10 +76,8 @@ install(TARGETS ${STRIDE_LIBRARIES} stride_all EXPORT strideTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 foreach(folder IN LISTS STRIDE_HEADER_FOLDERS)
-  if(NOT folder STREQUAL "apps")
-    install(DIRECTORY ${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stride/${folder}
-            FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" PATTERN "*.inl")
-  endif()
+  install(DIRECTORY ${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stride/${folder}
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" PATTERN "*.inl")
 endforeach()
 install(TARGETS stride RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/stride)
@@ -94,7 +93,8 @@ configure_package_config_file(cmake/strideConfig.cmake.in ${PROJECT_BINARY_DIR}/
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/strideConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/strideConfig.cmake ${PROJECT_BINARY_DIR}/strideConfigVersion.cmake
-        DESTINATION ${package_dir})
+        cmake/strideCodegen.cmake DESTINATION ${package_dir})
+include(cmake/strideCodegen.cmake)
 
 if(STRIDE_BUILD_TESTS)
   enable_testing()

@@ -16,7 +16,7 @@
 
 #include <stride/apps/progress.hpp>
 #include <stride/platform/stopwatch.hpp>
-#include <stride/models/standard_problems.hpp>
+#include <stride/catalogue/standard_problems.hpp>
 #include <stride/platform/build_record.hpp>
 #include <stride/platform/output_folder.hpp>
 #include <stride/solvers/ipopt/ipopt_options_file.hpp>
@@ -253,7 +253,7 @@ json result_json(const solvers::NlpResult& r) {
 
 int run_solve(const SolveCommand& c) {
   if (c.list) {
-    for (const models::StandardProblemInfo& p : models::standard_problems())
+    for (const catalogue::StandardProblemInfo& p : catalogue::standard_problems())
       std::cout << std::left << std::setw(18) << p.name << "  " << p.description << '\n';
     return 0;
   }
@@ -275,19 +275,19 @@ int run_solve(const SolveCommand& c) {
   if (!c.dump_qps.empty() && c.solver == "ipopt")
     throw std::invalid_argument("--dump-qps: ipopt solves no QPs; use --solver sqp or rti");
 
-  models::StandardProblemOptions po;
+  catalogue::StandardProblemOptions po;
   po.integrator = c.integrator;
   po.backend = c.backend == "jit" ? codegen::Backend::Jit : codegen::Backend::Interpreter;
   // Usage errors before anything is created or compiled.
-  const std::vector<models::StandardProblemInfo>& known = models::standard_problems();
+  const std::vector<catalogue::StandardProblemInfo>& known = catalogue::standard_problems();
   if (std::none_of(known.begin(), known.end(), [&](const auto& info) { return info.name == c.problem; }))
-    (void)models::make_standard_problem(c.problem, po);  // throws, naming the known problems
+    (void)catalogue::make_standard_problem(c.problem, po);  // throws, naming the known problems
   const solvers::IpoptOptions ipopt = ipopt_options(c);
   const fs::path out = c.out.empty() ? fs::path("results") / ("solve_" + c.problem) : fs::path(c.out);
   platform::prepare_output_folder(out);
 
   const platform::Stopwatch setup;  // the problem's functions: traced, JIT-compiled or loaded
-  models::StandardProblem p = models::make_standard_problem(c.problem, po);
+  catalogue::StandardProblem p = catalogue::make_standard_problem(c.problem, po);
   transcription::MultipleShooting& nlp = *p.nlp;
   Runner runner(c, nlp, ipopt);
   json summary = {{"problem", p.name}, {"description", p.description}, {"solver", c.solver},

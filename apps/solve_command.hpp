@@ -1,5 +1,5 @@
 #pragma once
-// `stride solve`: the standard problems (models/standard_problems.hpp) by any solver.
+// `stride solve`: the standard problems (catalogue/standard_problems.hpp) by any solver.
 //
 //   stride solve --list
 //   stride solve PROBLEM [--solver ipopt|sqp|rti] [--integrator erk|cvodes] [--hessian gauss-newton|exact]

@@ -3,7 +3,7 @@ find_package(benchmark REQUIRED)
 # bench_codegen: dynamics + Jacobian through generated C, the interpreter, dual numbers and
 # finite differences. Run: build/benchmarks/bench_codegen (medians and ratios at the end).
 add_executable(bench_codegen bench_codegen.cpp)
-target_link_libraries(bench_codegen PRIVATE stride_models stride_generated benchmark::benchmark)
+target_link_libraries(bench_codegen PRIVATE stride_catalogue stride_generated benchmark::benchmark)
 set_target_properties(bench_codegen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
 
 # A smoke run in the test suite: the binary works (no timing is asserted in tests).

@@ -17,8 +17,8 @@
 
 #include <stride/codegen/dual.hpp>
 #include <stride/codegen/evaluator.hpp>
-#include <stride/models/generated.hpp>
-#include <stride/models/registry.hpp>
+#include <stride/catalogue/generated.hpp>
+#include <stride/catalogue/registry.hpp>
 #include <stride/ocp/model_functions.hpp>
 
 namespace {
@@ -38,7 +38,7 @@ template <class M>
 void Evaluated(benchmark::State& state, bool generated) {
   const bench::SamplePoint<M> pt;
   const codegen::Evaluator f = generated
-                                   ? codegen::Evaluator(models::generated_function(M::name, "dynamics_jacobian"))
+                                   ? codegen::Evaluator(catalogue::generated_function(M::name, "dynamics_jacobian"))
                                    : codegen::Evaluator(codegen::Tape(dynamics_jacobian<M>()));
   std::vector<double> xdot(M::nx), jac(static_cast<std::size_t>(f.output_sparsity()[1].nnz()));
   std::vector<double> work(static_cast<std::size_t>(f.work_size()));

@@ -20,7 +20,7 @@
 #include <stride/integrators/erk.hpp>
 #include "median_reporter.hpp"
 #include <stride/models/point_mass_3d.hpp>
-#include <stride/models/standard_problems.hpp>
+#include <stride/catalogue/standard_problems.hpp>
 #include <stride/solvers/sqp/real_time_iteration.hpp>
 
 namespace {
@@ -81,11 +81,11 @@ void chain(benchmark::State& state) {
   const int masses = static_cast<int>(state.range(0));
   std::unique_ptr<Loop>& loop = loops[masses];
   if (!loop) {
-    models::StandardProblemOptions options;
+    catalogue::StandardProblemOptions options;
     const char* backend = std::getenv("STRIDE_BENCH_BACKEND");
     if (backend && std::string(backend) == "interpreter") options.backend = codegen::Backend::Interpreter;
-    models::StandardProblem p =
-        models::make_standard_problem("hanging_chain_" + std::to_string(masses), options);
+    catalogue::StandardProblem p =
+        catalogue::make_standard_problem("hanging_chain_" + std::to_string(masses), options);
     loop = std::make_unique<Loop>();
     loop->nlp = std::move(p.nlp);
     loop->plant = std::move(p.plant);

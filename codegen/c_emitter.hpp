@@ -14,10 +14,20 @@ struct CSource {
   std::string header;  // declarations, C and C++ (extern "C")
 };
 
+struct CEmitOptions {
+  /// If set, the files also define `const stride_function_symbols TABLE[]` and
+  /// `const int TABLE_count` (c_abi.h) listing every function, for compiled_functions(); the
+  /// source then includes <stride/codegen/c_abi.h>, else only <math.h>.
+  std::string table_symbol;
+  /// Prepended to each function's name in the table (e.g. "cart_pole/").
+  std::string table_prefix;
+};
+
 /// `symbol_prefix` is prepended to each function's name (e.g. "stride_cart_pole_").
-/// `file_stem` names the header guard and the comment at the top.
+/// `file_stem` names the header guard and the comment at the top. The header documents each
+/// function's arguments and outputs by name and size.
 CSource emit_c(const std::vector<Function>& functions, const std::string& symbol_prefix,
-               const std::string& file_stem);
+               const std::string& file_stem, const CEmitOptions& options = {});
 
 /// A C literal that reads back to exactly `value` (INFINITY/NAN from math.h where needed).
 std::string c_literal(double value);

@@ -24,4 +24,12 @@ std::vector<std::vector<double>> CompiledFunction::operator()(
   return evaluate_dense(name_, input_sizes_, output_sparsity_, work_size_, eval_, args);
 }
 
+std::vector<CompiledFunction> compiled_functions(const stride_function_symbols* table, int count) {
+  if (count < 0 || (count > 0 && !table)) throw std::invalid_argument("compiled_functions: no table of " + std::to_string(count) + " functions");
+  std::vector<CompiledFunction> functions;
+  functions.reserve(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) functions.emplace_back(table[i]);
+  return functions;
+}
+
 }  // namespace stride::codegen

@@ -39,6 +39,10 @@ class CompiledFunction {
   std::shared_ptr<void> library_;
 };
 
+/// Every function of a generated table (CEmitOptions::table_symbol, e.g. the
+/// stride_<model>_functions[] that stride_add_model_codegen compiles into a target).
+std::vector<CompiledFunction> compiled_functions(const stride_function_symbols* table, int count);
+
 /// Shared by every evaluator's convenience call: checks the arguments, allocates outputs and
 /// work, and calls `eval(arg, res, w)`.
 template <class Eval>

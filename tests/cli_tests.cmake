@@ -3,7 +3,7 @@ set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
 
 add_test(NAME cli.codegen_list COMMAND ${expect} 0 "cart_pole.*" $<TARGET_FILE:stride> codegen --list)
 add_test(NAME cli.unknown_model
-  COMMAND ${expect} 2 "unknown model 'no_such_model'.*shipped models: jerk_point_mass"
+  COMMAND ${expect} 2 "unknown model 'no_such_model'.*known models: jerk_point_mass"
           $<TARGET_FILE:stride> codegen --model no_such_model --out ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 add_test(NAME cli.unwritable_out
   COMMAND ${expect} 1 "cannot create output folder /proc/stride"

@@ -1,12 +1,11 @@
 #!/bin/sh
 # layers.sh SOURCE_DIR: passes iff every folder imports only the folders below it (issue 15):
-#   platform < codegen < ocp < integrators < transcription < solvers < models < walking
-#   < walking3d < apps
+#   platform < codegen < ocp < integrators < transcription < solvers < models < catalogue
+#   < walking < walking3d < apps
 # and the model headers of models/ include only the model concept (ocp/model.hpp,
-# ocp/scalar_math.hpp) and each other. models/' catalogue (registry, generated, standard
-# problems, the generator) still lives there and is exempt until it moves (issue 15).
+# ocp/scalar_math.hpp) and each other.
 cd "$1" || exit 1
-order="platform codegen ocp integrators transcription solvers models walking walking3d apps"
+order="platform codegen ocp integrators transcription solvers models catalogue walking walking3d apps"
 rank() { i=0; for f in $order; do [ "$f" = "$1" ] && { echo $i; return; }; i=$((i + 1)); done; echo 99; }
 status=0
 for folder in $order; do
@@ -19,10 +18,8 @@ for folder in $order; do
     done
   done
 done
-catalogue="models/registry.hpp models/registry.cpp models/generated.hpp models/generated.cpp
-  models/standard_problems.hpp models/standard_problems.cpp models/generate_main.cpp"
-for file in models/*.hpp; do
-  case " $(echo $catalogue) " in *" $file "*) continue ;; esac
+for file in models/*; do
+  case "$file" in *.hpp|*.h|*.inl|*.cpp) ;; *) continue ;; esac
   bad=$(sed -n 's@^[[:space:]]*#[[:space:]]*include[[:space:]]*<stride/\([^>]*\)>.*@\1@p' "$file" |
         grep -v '^ocp/model\.hpp$\|^ocp/scalar_math\.hpp$\|^models/')
   if [ -n "$bad" ]; then echo "$file (a model) includes more than the model concept: $bad"; status=1; fi

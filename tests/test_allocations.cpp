@@ -15,7 +15,7 @@
 
 #include <stride/integrators/factory.hpp>
 #include "model_samples.hpp"
-#include <stride/models/standard_problems.hpp>
+#include <stride/catalogue/standard_problems.hpp>
 #include "random_qp.hpp"
 #include <stride/solvers/qp/dense_qp.hpp>
 #include <stride/solvers/qp/soft_constraints.hpp>
@@ -82,9 +82,9 @@ TEST(Allocations, NonePerStageAfterTheFirst) {
 // A closed-loop RTI sample (prepare + feedback + plant) allocates nothing once the loop runs:
 // the chain with its wall constraints becoming active and inactive along the way.
 TEST(Allocations, NonePerRealTimeIterationSample) {
-  models::StandardProblemOptions o;
+  catalogue::StandardProblemOptions o;
   o.backend = codegen::Backend::Interpreter;
-  models::StandardProblem p = models::make_standard_problem("hanging_chain_2", o);
+  catalogue::StandardProblem p = catalogue::make_standard_problem("hanging_chain_2", o);
   solvers::RealTimeIteration rti(*p.nlp);
   Eigen::VectorXd x = p.nlp->initial_state(), next = x;
   const Eigen::VectorXd parameters = p.nlp->problem().parameters.col(0);

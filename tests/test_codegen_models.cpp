@@ -16,11 +16,14 @@
 #include <stride/codegen/dual.hpp>
 #include <stride/codegen/jit.hpp>
 #include "model_samples.hpp"
-#include <stride/models/generated.hpp>
-#include <stride/models/registry.hpp>
+#include <stride/catalogue/generated.hpp>
+#include <stride/catalogue/registry.hpp>
 #include <stride/ocp/model_functions.hpp>
 
 namespace stride::models {
+
+using catalogue::find_model;
+using catalogue::generated_function;
 namespace {
 
 using codegen::Dual;
@@ -80,7 +83,7 @@ struct Arguments {
 // Model functions, traced once per model type, and their JIT build.
 template <class M>
 struct Traced {
-  std::vector<Function> functions = find_shipped_model(M::name).functions();
+  std::vector<Function> functions = find_model(M::name).functions();
   codegen::JitResult jit = codegen::jit_compile(functions);
   const Function& get(const std::string& name) const {
     for (const Function& f : functions)

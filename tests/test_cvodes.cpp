@@ -22,7 +22,7 @@
 
 #include <stride/integrators/cvodes.hpp>
 #include "model_samples.hpp"
-#include <stride/models/registry.hpp>
+#include <stride/catalogue/registry.hpp>
 #include <stride/ocp/model.hpp>
 
 namespace stride::integrators {

@@ -11,7 +11,7 @@
 #include "integrator_test_models.hpp"
 #include <stride/integrators/erk.hpp>
 #include "model_samples.hpp"
-#include <stride/models/registry.hpp>
+#include <stride/catalogue/registry.hpp>
 
 namespace stride::integrators {
 namespace {

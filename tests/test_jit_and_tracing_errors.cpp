@@ -15,7 +15,7 @@
 #include <stride/codegen/jit.hpp>
 #include <stride/platform/stopwatch.hpp>
 #include <stride/models/cart_pole.hpp>
-#include <stride/models/standard_problems.hpp>
+#include <stride/catalogue/standard_problems.hpp>
 #include <stride/ocp/model_functions.hpp>
 #include <stride/solvers/ipopt/ipopt_solver.hpp>
 
@@ -123,7 +123,7 @@ TEST(Jit, CompileTimeInsideASolveIsReportedApart) {
   const CapturedJitMessages messages;
   const std::filesystem::path cache = fresh_cache("solve");
   const ScopedEnvironment jit_cache("STRIDE_JIT_CACHE", cache.string());
-  models::StandardProblem p = models::make_standard_problem("cart_pole", {});
+  catalogue::StandardProblem p = catalogue::make_standard_problem("cart_pole", {});
   solvers::IpoptSolver ipopt;
   const std::size_t setup_messages = messages.lines.size();  // the problem's first-order functions
   const solvers::NlpResult first = ipopt.solve(*p.nlp);

@@ -10,7 +10,7 @@
 #include <stride/integrators/exact_lti.hpp>
 #include <stride/models/cart_pole.hpp>
 #include <stride/models/jerk_point_mass.hpp>
-#include <stride/models/standard_problems.hpp>
+#include <stride/catalogue/standard_problems.hpp>
 #include <stride/solvers/sqp/real_time_iteration.hpp>
 #include <stride/solvers/sqp/sqp_solver.hpp>
 #include "test_support.hpp"
@@ -21,10 +21,10 @@ namespace {
 using Eigen::VectorXd;
 using stride::testing::message_of;
 
-models::StandardProblem problem(std::string_view name) {
-  models::StandardProblemOptions o;
+catalogue::StandardProblem problem(std::string_view name) {
+  catalogue::StandardProblemOptions o;
   o.backend = codegen::Backend::Interpreter;
-  return models::make_standard_problem(name, o);
+  return catalogue::make_standard_problem(name, o);
 }
 
 VectorXd controls(const transcription::MultipleShooting& nlp, const VectorXd& w) {
@@ -34,7 +34,7 @@ VectorXd controls(const transcription::MultipleShooting& nlp, const VectorXd& w)
 }
 
 TEST(Sqp, CartPoleConvergesWithinTheForceBounds) {
-  models::StandardProblem p = problem("cart_pole");
+  catalogue::StandardProblem p = problem("cart_pole");
   SqpSolver gn(*p.nlp);
   const NlpResult a = gn.solve();
   ASSERT_EQ(a.status, SolveStatus::Solved) << a.message;
@@ -50,7 +50,7 @@ TEST(Sqp, CartPoleConvergesWithinTheForceBounds) {
 // Exact-Hessian SQP converges quadratically where the condensed Hessian is positive definite
 // at the solution (the chain), and reaches the Gauss-Newton optimum.
 TEST(Sqp, ChainGaussNewtonAndExactHessianAgreeAndKeepTheWall) {
-  models::StandardProblem p = problem("hanging_chain_3");
+  catalogue::StandardProblem p = problem("hanging_chain_3");
   SqpSolver sqp(*p.nlp);
   const NlpResult r = sqp.solve();
   ASSERT_EQ(r.status, SolveStatus::Solved) << r.message;
@@ -70,7 +70,7 @@ TEST(Sqp, ChainGaussNewtonAndExactHessianAgreeAndKeepTheWall) {
 // Closed loop: RTI on the chain from x_init, the plant integrating the same ODE more finely,
 // approaches x_ref and never pushes a point through the wall.
 TEST(RealTimeIteration, ChainClosedLoopApproachesTheReferenceBehindTheWall) {
-  models::StandardProblem p = problem("hanging_chain_3");
+  catalogue::StandardProblem p = problem("hanging_chain_3");
   RealTimeIteration rti(*p.nlp);
   VectorXd x = p.nlp->initial_state(), next(x.size());
   const VectorXd parameters = p.nlp->problem().parameters.col(0);
@@ -97,8 +97,8 @@ TEST(RealTimeIteration, ChainClosedLoopApproachesTheReferenceBehindTheWall) {
 // (trajectory() lacks the last QP step until the next prepare()), and taking it early changes
 // nothing of the following samples.
 TEST(RealTimeIteration, PlanHoldsTheAppliedControl) {
-  models::StandardProblem p = problem("hanging_chain_1");
-  models::StandardProblem q = problem("hanging_chain_1");
+  catalogue::StandardProblem p = problem("hanging_chain_1");
+  catalogue::StandardProblem q = problem("hanging_chain_1");
   RealTimeIteration with_plan(*p.nlp), without(*q.nlp);
   VectorXd x = p.nlp->initial_state(), next(x.size());
   const VectorXd parameters = p.nlp->problem().parameters.col(0);
@@ -119,7 +119,7 @@ TEST(RealTimeIteration, PlanHoldsTheAppliedControl) {
 }
 
 TEST(RealTimeIteration, NanInitialStateIsRejectedBeforeAnySolve) {
-  models::StandardProblem p = problem("hanging_chain_1");
+  catalogue::StandardProblem p = problem("hanging_chain_1");
   RealTimeIteration rti(*p.nlp);
   rti.prepare();
   VectorXd x = p.nlp->initial_state();
@@ -133,7 +133,7 @@ TEST(RealTimeIteration, NanInitialStateIsRejectedBeforeAnySolve) {
 // sample's QP is infeasible and says so; soft constraints: a control anyway, pushing back as
 // hard as allowed, with the violation reported.
 TEST(RealTimeIteration, SoftConstraintsKeepAnInfeasibleSampleAlive) {
-  models::StandardProblem p = problem("hanging_chain_1");
+  catalogue::StandardProblem p = problem("hanging_chain_1");
   VectorXd x = p.nlp->initial_state();
   x(1) = -0.3;
   x(4) = -2.0;
@@ -155,7 +155,7 @@ TEST(RealTimeIteration, SoftConstraintsKeepAnInfeasibleSampleAlive) {
 }
 
 TEST(Sqp, InfeasibleProblemGetsAClearStatus) {
-  models::StandardProblem p = problem("cart_pole");
+  catalogue::StandardProblem p = problem("cart_pole");
   // The cart must stay within 1 cm but the pole must be upright at the end with |F| <= 1 N:
   // contradictory with x_N's angle fixed by bounds.
   ocp::ProblemData data = p.nlp->problem();

@@ -3,7 +3,7 @@
 // relative, controls to 1e-5 — on the cart-pole swing-up and the hanging chain.
 #include <gtest/gtest.h>
 
-#include <stride/models/standard_problems.hpp>
+#include <stride/catalogue/standard_problems.hpp>
 #include <stride/solvers/ipopt/ipopt_solver.hpp>
 #include <stride/solvers/sqp/sqp_solver.hpp>
 
@@ -21,9 +21,9 @@ VectorXd controls(const transcription::MultipleShooting& nlp, const VectorXd& w)
 class SqpVsIpopt : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SqpVsIpopt, SameOptimum) {
-  models::StandardProblemOptions o;
+  catalogue::StandardProblemOptions o;
   o.backend = codegen::Backend::Interpreter;
-  models::StandardProblem p = models::make_standard_problem(GetParam(), o);
+  catalogue::StandardProblem p = catalogue::make_standard_problem(GetParam(), o);
   IpoptOptions io;
   io.set("tol", 1e-11);
   IpoptSolver ipopt(io);

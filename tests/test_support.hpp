@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include <stride/models/registry.hpp>
+#include <stride/catalogue/registry.hpp>
 
 namespace stride::testing {
 
@@ -46,7 +46,7 @@ struct AsGtestTypes<std::tuple<Ts...>> {
 };
 
 /// Every shipped model, for TYPED_TEST_SUITE(Suite, ShippedModels, ModelName).
-using ShippedModels = AsGtestTypes<models::ShippedModelTypes>::type;
+using ShippedModels = AsGtestTypes<catalogue::ShippedModelTypes>::type;
 
 /// Names typed tests after the model: Suite/cart_pole.Test.
 struct ModelName {

@@ -6,20 +6,20 @@
 #include <iostream>
 #include <set>
 
-#include <stride/models/registry.hpp>
+#include <stride/catalogue/registry.hpp>
 
 int main(int argc, char** argv) {
-  using namespace stride::models;
+  using namespace stride::catalogue;
   if (argc < 2) {
     std::cerr << "usage: stride-modelgen OUT_DIR MODEL...\n";
     return 2;
   }
   const std::string out = argv[1];
   std::set<std::string> expected(argv + 2, argv + argc), shipped;
-  for (const ShippedModel& m : shipped_models()) shipped.insert(m.name);
+  for (const ModelEntry& m : shipped_models()) shipped.insert(m.name);
   if (expected != shipped) {
-    std::cerr << "stride-modelgen: models/CMakeLists.txt's STRIDE_SHIPPED_MODELS does not match "
-                 "the registry (models/registry.cpp); shipped:";
+    std::cerr << "stride-modelgen: catalogue/CMakeLists.txt's STRIDE_SHIPPED_MODELS does not match "
+                 "the registry (catalogue/registry.cpp); shipped:";
     for (const auto& s : shipped) std::cerr << ' ' << s;
     std::cerr << '\n';
     return 1;
@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   try {
     std::string includes, table;
     int count = 0;
-    for (const ShippedModel& m : shipped_models()) {
+    for (const ModelEntry& m : shipped_models()) {
       write_generated_code(m, out);
       includes += "#include \"" + m.name + ".h\"\n";
       for (const auto& f : m.functions()) {

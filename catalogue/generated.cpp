@@ -1,4 +1,4 @@
-#include <stride/models/generated.hpp>
+#include <stride/catalogue/generated.hpp>
 
 #include <stdexcept>
 
@@ -7,7 +7,7 @@ extern const stride_function_symbols stride_generated_functions[];
 extern const int stride_generated_function_count;
 }
 
-namespace stride::models {
+namespace stride::catalogue {
 
 codegen::CompiledFunction generated_function(std::string_view model, std::string_view function) {
   const std::string key = std::string(model) + "/" + std::string(function);
@@ -22,4 +22,4 @@ std::vector<std::string> generated_function_names() {
   return names;
 }
 
-}  // namespace stride::models
+}  // namespace stride::catalogue

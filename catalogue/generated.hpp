@@ -6,7 +6,7 @@
 
 #include <stride/codegen/compiled_function.hpp>
 
-namespace stride::models {
+namespace stride::catalogue {
 
 /// The generated function `function` of shipped model `model`; throws std::invalid_argument
 /// naming both if there is none.
@@ -15,4 +15,4 @@ codegen::CompiledFunction generated_function(std::string_view model, std::string
 /// "model/function" for every generated function.
 std::vector<std::string> generated_function_names();
 
-}  // namespace stride::models
+}  // namespace stride::catalogue

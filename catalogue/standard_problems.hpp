@@ -8,6 +8,7 @@
 //                      N = 15, Ts = 0.25 s, RK4 with 2 steps per interval, |u_j| ≤ 10, the wall
 //                      y ≥ −0.01 at stages 1..N−1, x0 = x_init, x_ref and the initial guess
 //                      (u = 0, x_k = x_ref) from data/chain_acados.json.
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -19,7 +20,7 @@
 #include <stride/integrators/integrator.hpp>
 #include <stride/transcription/multiple_shooting.hpp>
 
-namespace stride::models {
+namespace stride::catalogue {
 
 struct StandardProblemOptions {
   std::string integrator = "erk";  // "erk" (the problem's RK4) or "cvodes"
@@ -40,7 +41,14 @@ struct StandardProblem {
 struct StandardProblemInfo {
   std::string name, description;
 };
-const std::vector<StandardProblemInfo>& standard_problems();
+/// The shipped problems followed by the registered ones.
+std::vector<StandardProblemInfo> standard_problems();
+
+/// Builds a problem; `name` and `description` of the result are filled in from its info.
+using ProblemFactory = std::function<StandardProblem(const StandardProblemOptions&)>;
+/// Adds a program's own problem, so that `stride solve` (apps/tool.hpp) and the benchmarks know
+/// it. Throws std::invalid_argument if the name is empty or already taken, or `make` is empty.
+void register_problem(StandardProblemInfo info, ProblemFactory make);
 
 /// Throws std::invalid_argument naming the known problems for an unknown name, and
 /// std::runtime_error naming the file for a missing or malformed data file.
@@ -52,4 +60,4 @@ struct ChainData {
 };
 ChainData chain_data(int masses, const std::string& data_dir = {});
 
-}  // namespace stride::models
+}  // namespace stride::catalogue

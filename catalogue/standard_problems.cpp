@@ -1,5 +1,6 @@
-#include <stride/models/standard_problems.hpp>
+#include <stride/catalogue/standard_problems.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
@@ -12,7 +13,7 @@
 #include <stride/models/hanging_chain.hpp>
 #include <stride/platform/resources.hpp>
 
-namespace stride::models {
+namespace stride::catalogue {
 
 namespace {
 
@@ -32,8 +33,8 @@ integrators::IntegratorOptions integrator_options(const StandardProblemOptions& 
 }
 
 StandardProblem cart_pole(const StandardProblemOptions& o) {
-  const CartPole model;
-  ocp::Problem<CartPole> problem(model, 20, 1.0 / 20);
+  const models::CartPole model;
+  ocp::Problem<models::CartPole> problem(model, 20, 1.0 / 20);
   problem.set_initial_state((Eigen::VectorXd(4) << 0.0, std::numbers::pi, 0.0, 0.0).finished());
   StandardProblem p;
   p.name = "cart_pole";
@@ -46,7 +47,7 @@ StandardProblem cart_pole(const StandardProblemOptions& o) {
 
 template <int NMF>
 StandardProblem chain(const StandardProblemOptions& o) {
-  using Chain = HangingChain<NMF>;
+  using Chain = models::HangingChain<NMF>;
   const Chain model;
   const ChainData data = chain_data(NMF, o.data_dir);
   constexpr int N = 15;
@@ -75,9 +76,17 @@ StandardProblem chain_by_masses(int masses, const StandardProblemOptions& o, std
   return p;
 }
 
-}  // namespace
+struct RegisteredProblem {
+  StandardProblemInfo info;
+  ProblemFactory make;
+};
 
-const std::vector<StandardProblemInfo>& standard_problems() {
+std::vector<RegisteredProblem>& registered_problems() {
+  static std::vector<RegisteredProblem> list;
+  return list;
+}
+
+const std::vector<StandardProblemInfo>& shipped_problems() {
   static const std::vector<StandardProblemInfo> list = [] {
     std::vector<StandardProblemInfo> l = {
         {"cart_pole", "cart-pole swing-up, N = 20 over 1 s, |F| <= 80 N, x0 = (0, pi, 0, 0)"}};
@@ -88,6 +97,22 @@ const std::vector<StandardProblemInfo>& standard_problems() {
     return l;
   }();
   return list;
+}
+
+}  // namespace
+
+std::vector<StandardProblemInfo> standard_problems() {
+  std::vector<StandardProblemInfo> all = shipped_problems();
+  for (const RegisteredProblem& r : registered_problems()) all.push_back(r.info);
+  return all;
+}
+
+void register_problem(StandardProblemInfo info, ProblemFactory make) {
+  if (info.name.empty()) throw std::invalid_argument("register_problem: a problem needs a name");
+  if (!make) throw std::invalid_argument("register_problem: problem '" + info.name + "' has no factory");
+  for (const StandardProblemInfo& known : standard_problems())
+    if (known.name == info.name) throw std::invalid_argument("register_problem: a problem named '" + info.name + "' is already known");
+  registered_problems().push_back({std::move(info), std::move(make)});
 }
 
 ChainData chain_data(int masses, const std::string& data_dir) {
@@ -122,13 +147,20 @@ StandardProblem make_standard_problem(std::string_view name, const StandardProbl
   } else if (name.starts_with("hanging_chain_") && name.size() == 15 && name[14] >= '1' && name[14] <= '8') {
     p = chain_by_masses(name[14] - '0', options, std::make_integer_sequence<int, 8>{});
   } else {
-    std::string known;
-    for (const StandardProblemInfo& info : standard_problems()) known += (known.empty() ? "" : ", ") + info.name;
-    throw std::invalid_argument("unknown problem '" + std::string(name) + "'; known: " + known);
+    const auto registered = std::find_if(registered_problems().begin(), registered_problems().end(),
+                                         [&](const RegisteredProblem& r) { return r.info.name == name; });
+    if (registered == registered_problems().end()) {
+      std::string known;
+      for (const StandardProblemInfo& info : standard_problems()) known += (known.empty() ? "" : ", ") + info.name;
+      throw std::invalid_argument("unknown problem '" + std::string(name) + "'; known: " + known);
+    }
+    p = registered->make(options);
+    if (!p.nlp) throw std::runtime_error("problem '" + std::string(name) + "': its factory returned no NLP");
+    p.name = registered->info.name;
   }
   for (const StandardProblemInfo& info : standard_problems())
     if (info.name == p.name) p.description = info.description;
   return p;
 }
 
-}  // namespace stride::models
+}  // namespace stride::catalogue

@@ -1,0 +1,146 @@
+// The stride command-line tool, as a library (apps/tool.hpp); stride.cpp is its main.
+//   stride codegen --list
+//   stride codegen --model NAME [--model NAME...] --out DIR
+//   stride codegen --all --out DIR
+//   stride qp solve FILE... [--warm-sequence] [--out DIR]
+//   stride solve --list | PROBLEM [--solver ipopt|sqp|rti] [--integrator erk|cvodes] [...]
+//   stride run SCENARIO.yaml [--out DIR] [--no-plots] [--push-envelope]
+//   stride run 3D_SCENARIO.yaml [--solver ipopt|sqp|rti] [--sqp-iterations K] [--integrator erk|cvodes]
+#include <stride/apps/tool.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <iomanip>
+#include <iostream>
+
+#include <stride/apps/qp_command.hpp>
+#include <stride/apps/run_command.hpp>
+#include <stride/apps/solve_command.hpp>
+#include <stride/catalogue/registry.hpp>
+#include <stride/platform/build_info.hpp>
+#include <stride/platform/resources.hpp>
+
+namespace {
+
+int run_codegen(bool list, bool all, const std::vector<std::string>& names, const std::string& out) {
+  using namespace stride::catalogue;
+  if (list) {
+    for (const ModelEntry* m : all_models())
+      std::cout << std::left << std::setw(18) << m->name << " nx=" << m->nx << " nu=" << m->nu
+                << " np=" << m->np << " nr=" << m->nr << " nh=" << m->nh << "  " << m->description << '\n';
+    return 0;
+  }
+  std::vector<const ModelEntry*> selected;
+  if (all) selected = all_models();
+  for (const std::string& name : names) selected.push_back(&find_model(name));
+  if (selected.empty()) throw CLI::ValidationError("codegen", "give --list, --all or --model NAME");
+  if (out.empty()) throw CLI::ValidationError("codegen", "--out DIR is required to write code");
+  for (const ModelEntry* m : selected) {
+    write_generated_code(*m, out);
+    std::cout << "wrote " << out << "/" << m->name << ".c and .h\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+namespace stride::apps {
+
+int run_tool(int argc, char** argv) {
+  CLI::App app{"stride: nonlinear MPC for legged locomotion"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version",
+                       stride::platform::version_line() + "\nresources: " + stride::platform::resource_root().string(),
+                       "print the version, commit and where the plot scripts and data are, then exit");
+  app.footer(
+      "Exit status: 0 done; 1 the run or solve failed (solver failure, fall, unwritable output, plot failure); "
+      "2 a usage error (unknown option or name, bad value, malformed scenario or options file).");
+
+  auto* codegen = app.add_subcommand("codegen", "emit the C code of models' functions and derivatives (shipped and registered)");
+  bool list = false, all = false;
+  std::vector<std::string> models;
+  std::string out;
+  codegen->add_flag("--list", list, "list the models");
+  codegen->add_flag("--all", all, "generate every model");
+  codegen->add_option("--model", models, "model to generate (repeatable)");
+  codegen->add_option("--out", out, "output folder (created if missing)");
+
+  auto* qp = app.add_subcommand("qp", "dense QPs in stride's exchange format (solvers/qp/qp_file.hpp)");
+  qp->require_subcommand(1);
+  auto* qp_solve = qp->add_subcommand("solve", "solve QP files, one CSV row per QP");
+  std::vector<std::string> qp_files;
+  bool warm_sequence = false;
+  std::string qp_out;
+  qp_solve->add_option("files", qp_files, "QP files (JSON)")->required()->check(CLI::ExistingFile);
+  qp_solve->add_flag("--warm-sequence", warm_sequence,
+                     "warm-start each QP from the previous one's working set (same sizes)");
+  qp_solve->add_option("--out", qp_out, "write DIR/qp_results.csv instead of standard output");
+
+  auto* solve = app.add_subcommand("solve", "solve a standard or registered problem (cart-pole, hanging chain, ...) by Ipopt, SQP or RTI");
+  stride::apps::SolveCommand sc;
+  solve->add_flag("--list", sc.list, "list the standard problems");
+  solve->add_option("problem", sc.problem, "problem name (see --list)");
+  solve->add_option("--solver", sc.solver, "ipopt, sqp or rti")->capture_default_str();
+  solve->add_option("--integrator", sc.integrator, "erk (the problem's RK4) or cvodes")->capture_default_str();
+  auto* hessian = solve->add_option("--hessian", sc.hessian, "sqp/rti: gauss-newton or exact")->capture_default_str();
+  solve->add_option("--backend", sc.backend, "jit (compiled C) or interpreter")->capture_default_str();
+  solve->add_option("--max-iterations", sc.max_iterations, "iteration limit (default: the solver's)")
+      ->check(CLI::NonNegativeNumber);
+  solve->add_option("--closed-loop", sc.closed_loop, "run SAMPLES closed-loop samples on the plant instead of one solve")
+      ->check(CLI::Range(0, stride::apps::kMaxClosedLoopSamples));
+  auto* rti_iterations = solve->add_option("--rti-iterations", sc.rti_iterations, "rti: SQP iterations per closed-loop sample")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  solve->add_option("--dump-qps", sc.dump_qps, "write every condensed QP to DIR (stride-dense-qp JSON)");
+  solve->add_option("--ipopt-file", sc.ipopt_file, "Ipopt options from a YAML file of NAME: VALUE lines (before --ipopt)");
+  solve->add_option("--ipopt", sc.ipopt_options, "an Ipopt option NAME=VALUE (repeatable), e.g. mu_strategy=adaptive")
+      ->allow_extra_args(false);
+  solve->add_option("--out", sc.out, "output folder (default results/solve_PROBLEM)");
+  solve->add_flag("--verbose", sc.verbose, "print the solver's iterations");
+
+  auto* run = app.add_subcommand("run", "run a closed-loop walking scenario (scenarios/*.yaml)");
+  stride::apps::RunCommand rc;
+  run->add_option("scenario", rc.scenario, "scenario file (YAML, see scenarios/README.md)")->required();
+  run->add_option("--out", rc.out, "output folder (default results/<scenario name>)");
+  bool no_plots = false;
+  run->add_flag("--no-plots", no_plots, "skip the plots");
+  run->add_flag("--push-envelope", rc.push_envelope,
+                "find the largest first push survived (bisection), then run with it");
+  run->add_option("--solver", rc.solver, "3D scenarios: ipopt, sqp or rti (default: the scenario's)");
+  run->add_option("--sqp-iterations", rc.sqp_iterations,
+                  "3D scenarios: SQP iterations per sample (sqp: 0 = to convergence; rti: >= 1)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--integrator", rc.integrator, "3D scenarios: erk or cvodes (default: the scenario's)");
+
+  // CLI11's own exit codes (104–106, …) become the documented 2; --help and --version exit 0.
+  const auto usage_error = [&](const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : 2; };
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return usage_error(e);
+  }
+  try {
+    if (*codegen) return run_codegen(list, all, models, out);
+    if (*qp_solve) return stride::apps::run_qp_solve(qp_files, warm_sequence, qp_out);
+    if (*solve) {
+      sc.hessian_given = hessian->count() > 0;
+      sc.rti_iterations_given = rti_iterations->count() > 0;
+      return stride::apps::run_solve(sc);
+    }
+    if (*run) {
+      rc.plots = !no_plots;
+      return stride::apps::run_walk(rc);
+    }
+  } catch (const CLI::ParseError& e) {
+    return usage_error(e);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "stride: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "stride: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace stride::apps

@@ -16,6 +16,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(STRIDE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STRIDE_BUILD_TESTS "Build and register the tests" ${PROJECT_IS_TOP_LEVEL})
 option(STRIDE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT_IS_TOP_LEVEL})
+# The examples are projects of their own, built against the installed package by the tests
+# (tests/examples.sh); this builds them inside the tree as well.
+option(STRIDE_BUILD_EXAMPLES "Build examples/ inside the tree" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(STRIDE_SANITIZE)
@@ -102,4 +105,8 @@ if(STRIDE_BUILD_TESTS)
 endif()
 if(STRIDE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(STRIDE_BUILD_EXAMPLES)
+  add_subdirectory(examples/quadrotor)
+  add_subdirectory(examples/custom_scenario)
 endif()

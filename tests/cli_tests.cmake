@@ -409,6 +409,12 @@ add_test(NAME package.relocated_prefix_finds_its_resources
 set_tests_properties(package.relocated_prefix_finds_its_resources PROPERTIES RESOURCE_LOCK stride_install)
 if(NOT STRIDE_SANITIZE)
   set_tests_properties(package.consumer_builds_against_the_install PROPERTIES RESOURCE_LOCK stride_install)
+  # examples/ as users build them (tests/examples.sh): against the installed package, then run;
+  # the quadrotor's tool covers the tool library with a registered problem and model.
+  add_test(NAME package.examples_build_against_the_install
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/examples)
+  set_tests_properties(package.examples_build_against_the_install PROPERTIES RESOURCE_LOCK stride_install)
 endif()
 # Every folder imports only the layers below it; model headers only the model concept (issue 15).
 add_test(NAME layout.imports_point_down COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,5 @@
 # stride_solvers: the dense QP solver (qp/); the NLP solvers of issue 4 follow.
-add_library(stride_solvers STATIC qp/dense_qp.cpp qp/kkt.cpp qp/soft_constraints.cpp)
+add_library(stride_solvers STATIC qp/dense_qp.cpp qp/dense_qp_factorization.cpp qp/dense_qp_checks.cpp qp/kkt.cpp qp/soft_constraints.cpp)
 target_include_directories(stride_solvers PUBLIC $<BUILD_INTERFACE:${STRIDE_INCLUDE_DIR}>)
 target_link_libraries(stride_solvers PUBLIC Eigen3::Eigen stride_platform)
 

@@ -30,7 +30,7 @@ NUMERIC_COLUMNS = [
     "ref_vx", "ref_vy", "ref_wz", "qp_iterations", "solve_us",
 ]
 # Optional: the position of the foot in the air, drawn dashed grey as in figure 2.2.
-OPTIONAL_COLUMNS = ["swing_x", "swing_y"]
+OPTIONAL_COLUMNS = ["swing_x", "swing_y", "realisable"]
 SUPPORTS = {"DS", "L", "R"}
 # Two landing positions closer than this are the same footprint [m, rad].
 SAME_FOOTPRINT = 1e-6
@@ -150,13 +150,18 @@ def plot_top_view(data, support, sole_length, sole_width, cop_margin, out_path):
                 ax.add_patch(Polygon(sole_corners(x, y, yaw, inner_length, inner_width),
                                      closed=True, fill=False, edgecolor=colour, linewidth=0.5,
                                      linestyle=":"))
-    if all(name in data for name in OPTIONAL_COLUMNS):
+    if "swing_x" in data and "swing_y" in data:
         in_air = support != "DS"
         ax.plot(np.where(in_air, data["swing_x"], np.nan),
                 np.where(in_air, data["swing_y"], np.nan), color="grey", linestyle="--",
                 linewidth=0.8, label="foot in the air")
     ax.plot(data["cop_x"], data["cop_y"], color="black", linewidth=1.0, label="CoP")
     ax.plot(data["com_x"], data["com_y"], color="red", linewidth=1.5, label="CoM")
+    if "realisable" in data and np.any(data["realisable"] == 0):
+        # Samples whose waist and feet the biped's legs cannot take (summary.json: realisability).
+        bad = data["realisable"] == 0
+        ax.plot(data["com_x"][bad], data["com_y"][bad], linestyle="none", marker="x", color="magenta",
+                markersize=5, label=f"CoM of samples not realisable on the biped ({int(bad.sum())})")
     ax.set_aspect("equal", adjustable="datalim")
     ax.autoscale_view()
     ax.set_xlabel("x [m]")

@@ -6,6 +6,7 @@
 
 #include <stride/walking/orientation.hpp>
 #include <stride/walking/percentile.hpp>
+#include <stride/walking/realisability.hpp>
 #include <stride/walking/walking_mpc.hpp>
 
 namespace stride::walking {
@@ -90,6 +91,7 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
   const Robot& robot = scenario.robot;
 
   WalkingMpc mpc(scenario);
+  const RealisabilityCheck realisability(robot::Biped(), robot);
   GaitSchedule gait(P, scenario.gait.first_step_right ? Support::Left : Support::Right, delay,
                     scenario.gait.steps_before_stop);
   MpcMeasurement in;
@@ -215,6 +217,7 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
         swing.replan(t, target, target_yaw, touchdown);
       (air == Support::Left ? s.left : s.right) = swing.at(t);
     }
+    record_realisability(realisability, s, result.metrics);
     result.samples.push_back(s);
     if (on_sample) on_sample(s);
 

@@ -34,6 +34,10 @@ struct WalkSample {
   double qp_us = 0.0;     // the QP solve alone
   bool infeasible = false;
   bool inaccurate = false;  // its QP solution passed only approximately (MpcSolution::inaccurate)
+  // The biped's legs can take this sample's waist and feet (realisability.hpp); if not, the
+  // largest excess of a joint over its range [rad] (0 if a leg is merely too short).
+  bool realisable = true;
+  double limit_violation = 0.0;
 };
 
 struct SegmentMetrics {
@@ -55,6 +59,13 @@ struct WalkMetrics {
   double qp_iterations_mean = 0.0;
   int qp_iterations_max = 0;
   int infeasible_samples = 0;
+  // Realisability on the biped (realisability.hpp): samples whose legs cannot take the waist and
+  // feet, of which those a leg cannot reach at all; the largest joint-range excess [rad]; when
+  // and why the first one was not.
+  int unrealisable_samples = 0, unreachable_samples = 0;
+  double worst_limit_violation = 0.0;
+  double first_unrealisable_time = std::nan("");
+  std::string first_unrealisable_reason;
   int inaccurate_samples = 0;
   int steps = 0;  // touchdowns
   // The CoM got farther than its height from the support centre: the robot fell (the LIPM

@@ -16,6 +16,9 @@
 //   p0, p1  velocity reference ċ_ref in the world frame (2.26)
 //   p2, p3  cos, sin of the yaw of the support foot at k+1: the CoP constraint's frame (2.57)
 //   p4, p5  cos, sin of the yaw of the support foot at k: the frame of the step Δf_k (2.62)
+//   p6, p7  the CoM height c^z and its acceleration c̈^z at k+1, read only with varying_height:
+//           the cart-table relation (3.1), z = c − c^z/(c̈^z + g) c̈, linear time-varying
+//           in (x, u) for a predefined c^z(t) (§3.1; (3.1) printed with g < 0)
 // The foot-placement rows come twice, for a right foot placed relative to a left support and
 // mirrored (y → −y) for a left foot; the controller's bounds enable one set at a step. So the
 // constraint matrices do not alternate with the feet, and for straight walking every matrix
@@ -34,7 +37,7 @@ namespace stride::models {
 
 struct LipmWalking {
   static constexpr std::string_view name = "lipm_walking";
-  static constexpr int nx = 8, nu = 4, np = 6;
+  static constexpr int nx = 8, nu = 4, np = 8;
   // r = (ċ_{k+1} − ċ_ref [2], jerk_k [2], z_{k+1} − f_{k+1} [2]): (2.26), (2.27), (2.28).
   static constexpr int nr = 6, nr_terminal = 0;
   static constexpr int max_polygon_edges = 8;
@@ -53,8 +56,11 @@ struct LipmWalking {
   }
   static constexpr bool linear_time_invariant = true;
 
-  double com_height = 0.814;  // h [m]
+  double com_height = 0.814;  // h [m], the constant height of chapter 2
   double gravity = 9.81;      // g [m/s²]
+  // Chapter 3 (§3.1): the height varies with time, given per stage by p6, p7 (LTV); otherwise
+  // the constant com_height, chapter 2's LTI model (p6, p7 ignored).
+  bool varying_height = false;
   double sample_time = 0.1;   // T [s]: ḟ = Δf / T makes the exact discretisation f + Δf
   // Weights of ½ Σ w r², objective (2.47).
   double velocity_weight = 1.0;  // (2.26)
@@ -104,7 +110,7 @@ struct LipmWalking {
   template <class T>
   void stage_residual(const T* x, const T* u, const T* p, T* r) const {
     for (int axis = 0; axis < 2; ++axis) {
-      const Next<T> next = next_axis(x + 3 * axis, u[axis]);
+      const Next<T> next = next_axis(x + 3 * axis, u[axis], p);
       r[axis] = next.velocity - p[axis];                     // (2.26)
       r[2 + axis] = u[axis];                                 // (2.27)
       r[4 + axis] = next.cop - (x[6 + axis] + u[2 + axis]);  // (2.28)
@@ -116,7 +122,7 @@ struct LipmWalking {
 
   template <class T>
   void path_constraints(const T* x, const T* u, const T* p, T* h) const {
-    const Next<T> next_x = next_axis(x, u[0]), next_y = next_axis(x + 3, u[1]);
+    const Next<T> next_x = next_axis(x, u[0], p), next_y = next_axis(x + 3, u[1], p);
     const T foot_x = x[6] + u[2], foot_y = x[7] + u[3];  // f_{k+1}
     // CoP of x_{k+1} relative to f_{k+1}, in the frame of that support foot (2.57).
     const T dx = next_x.cop - foot_x, dy = next_y.cop - foot_y;
@@ -124,7 +130,7 @@ struct LipmWalking {
     h[1] = p[2] * dy - p[3] * dx;
     // Its capture point, in the same frame: with the CoP held at ξ the LIPM comes to rest
     // above it (ξ̇ = ω (ξ − z), the unstable mode of (2.39)).
-    const double inverse_omega = std::sqrt(com_height / gravity);
+    const T inverse_omega = sqrt(height_over_gravity(p));  // 1/ω, ω = √((g + c̈^z)/c^z)
     const T xi_x = next_x.position + inverse_omega * next_x.velocity - foot_x;
     const T xi_y = next_y.position + inverse_omega * next_y.velocity - foot_y;
     h[capture_row] = p[2] * xi_x + p[3] * xi_y;
@@ -148,19 +154,26 @@ struct LipmWalking {
   }
   std::array<double, nr_terminal> terminal_weights() const { return {}; }
 
-  // One axis of x_{k+1} = Ā x_k + B̄ jerk_k (2.36), (2.38), and its CoP z = c − (h/g) c̈.
+  /// c^z/(c̈^z + g) at k+1, (3.1): the stage's parameters, or chapter 2's constant h/g.
+  template <class T>
+  T height_over_gravity(const T* p) const {
+    return varying_height ? T(p[6] / (gravity + p[7])) : T(com_height / gravity);
+  }
+
+  // One axis of x_{k+1} = Ā x_k + B̄ jerk_k (2.36), (2.38), and its CoP z = c − c^z/(c̈^z + g) c̈
+  // (3.1; chapter 2: c − (h/g) c̈).
   template <class T>
   struct Next {
     T position, velocity, acceleration, cop;
   };
   template <class T>
-  Next<T> next_axis(const T* axis, const T& jerk) const {
+  Next<T> next_axis(const T* axis, const T& jerk, const T* p) const {
     const double t = sample_time;
     Next<T> n;
     n.position = axis[0] + t * axis[1] + (t * t / 2) * axis[2] + (t * t * t / 6) * jerk;
     n.velocity = axis[1] + t * axis[2] + (t * t / 2) * jerk;
     n.acceleration = axis[2] + t * jerk;
-    n.cop = n.position - (com_height / gravity) * n.acceleration;
+    n.cop = n.position - height_over_gravity(p) * n.acceleration;
     return n;
   }
 };

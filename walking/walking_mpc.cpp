@@ -17,7 +17,7 @@ double microseconds(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double, std::micro>(to - from).count();
 }
 
-models::LipmWalking model_of(const Scenario& s) {
+models::LipmWalking model_of(const Scenario& s, bool varying_height) {
   models::LipmWalking m;
   m.com_height = s.robot.com_height;
   m.gravity = s.robot.gravity;
@@ -27,6 +27,7 @@ models::LipmWalking model_of(const Scenario& s) {
   m.cop_weight = s.controller.cop_mode == CopMode::FootCentres ? s.controller.baseline_cop_weight
                                                                : s.weights.cop_centring;
   m.set_polygon(s.robot.foot_polygon);
+  m.varying_height = varying_height;
   return m;
 }
 
@@ -37,9 +38,9 @@ Eigen::Vector2d rotate(double yaw, const Eigen::Vector2d& v) {
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
 }
 
-WalkingMpc::WalkingMpc(const Scenario& scenario)
+WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
     : scenario_(scenario),
-      model_(model_of(scenario)),
+      model_(model_of(scenario, varying_height)),
       N_(scenario.horizon.samples),
       qp_(scenario.horizon.samples, models::LipmWalking::nx, models::LipmWalking::nu,
           models::LipmWalking::nh),
@@ -141,8 +142,10 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
     stage_reference_.col(k) = in.trunk_yaw.size() == N_
                                   ? rotate(in.trunk_yaw(k), in.velocity_reference)
                                   : in.velocity_reference;
+    const bool height_given = in.com_height.size() == N_ && in.com_height_acceleration.size() == N_;
     parameters_ << stage_reference_.col(k), std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw),
-        std::sin(yaw);
+        std::sin(yaw), height_given ? in.com_height(k) : scenario_.robot.com_height,
+        height_given ? in.com_height_acceleration(k) : 0.0;
     transcription_->set_parameters(k, parameters_);
 
     u_lower_.head<2>().setConstant(-kInf);  // jerks

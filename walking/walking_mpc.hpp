@@ -44,6 +44,10 @@ struct MpcMeasurement {
   // CoM positions (x, y) of the past samples −s..−1 (column q: sample q − s), s the samples of
   // two steps, for windows of the two-step mean velocity (2.29) that start before now.
   Eigen::Matrix2Xd com_history;
+  // A predefined CoM height c^z(t) (§3.1) over the preview, per stage k = 0..N−1: c^z and c̈^z
+  // at sample k + 1. Read only by a controller built with varying_height; empty there means the
+  // robot's constant com_height.
+  Eigen::VectorXd com_height, com_height_acceleration;
 };
 
 struct MpcSolution {
@@ -62,7 +66,9 @@ struct MpcSolution {
 
 class WalkingMpc {
  public:
-  explicit WalkingMpc(const Scenario& scenario);
+  /// `varying_height`: the CoP constraints and cost take c^z, c̈^z per stage from the
+  /// measurement (§3.1, LTV); otherwise chapter 2's constant height (LTI).
+  explicit WalkingMpc(const Scenario& scenario, bool varying_height = false);
 
   /// One sample: the QP for the gait's preview and the measurement, solved.
   const MpcSolution& step(const GaitSchedule& gait, const MpcMeasurement& measurement);

@@ -7,7 +7,12 @@
 #include <cstring>
 #include <random>
 
+#include <fstream>
+
+#include <stride/walking/closed_loop.hpp>
 #include <stride/walking/gait_schedule.hpp>
+#include <stride/walking/scenario_error.hpp>
+#include <stride/walking/vertical_motion.hpp>
 #include <stride/walking/walking_mpc.hpp>
 
 namespace stride::walking {
@@ -112,6 +117,99 @@ TEST(VaryingHeight, TheLtvPredictionIsWhatItsPlanDoesStepByStep) {
       differs = std::max(differs, (Eigen::Vector2d(c(0) - constant * c(2), c(3) - constant * c(5)) - cop).norm());
     }
     EXPECT_GT(differs, 1e-4) << "the heights must matter for this test to mean anything";
+  }
+}
+
+Scenario herdt2010() { return load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/herdt2010.yaml"); }
+
+// (3.22) on the sample grid: each support's quintic starts and ends at H with ±V and no
+// acceleration (at rest into the first step and out of the last), symmetric in between.
+TEST(VaryingHeight, TheHeightFollowsTheRedirectionQuintics) {
+  VerticalMotion vertical{true, 0.05};
+  const double H = 0.814, T = 0.1, V = vertical.redirection_speed;
+  constexpr int P = 8;
+  GaitSchedule gait(P, Support::Left, 1);
+  EXPECT_EQ(com_height_at(gait, vertical, H, T).velocity, 0.0) << "standing";
+  gait.advance(false);
+  ASSERT_TRUE(gait.first_support());
+  for (int support = 0; support < 4; ++support) {
+    const bool first = support == 0, last = support == 3;
+    std::vector<HeightState> z;
+    for (int s = 0; s < P; ++s) {
+      ASSERT_EQ(gait.sample_in_support(), s);
+      ASSERT_EQ(gait.last_support(), last) << "support " << support;
+      z.push_back(com_height_at(gait, vertical, H, T));
+      gait.advance(support >= 2);  // stop from the third support on: the fourth is the last
+    }
+    EXPECT_NEAR(z.front().position, H, 1e-12);
+    EXPECT_NEAR(z.back().position, H, 1e-12);
+    EXPECT_NEAR(z.front().velocity, first ? 0.0 : V, 1e-12) << "support " << support;
+    EXPECT_NEAR(z.back().velocity, last ? 0.0 : -V, 1e-12) << "support " << support;
+    EXPECT_NEAR(z.front().acceleration, 0.0, 1e-10);
+    EXPECT_NEAR(z.back().acceleration, 0.0, 1e-10);
+    if (!first && !last) {
+      for (int s = 0; s < P; ++s) EXPECT_NEAR(z[s].position, z[P - 1 - s].position, 1e-12) << "symmetric";
+      EXPECT_GT(z[P / 2].position, H + 0.25 * V * (P - 1) * T) << "the CoM rises over the single support";
+    }
+  }
+  EXPECT_TRUE(gait.standing());
+  EXPECT_EQ(com_height_at(gait, vertical, H, T).position, H);
+}
+
+TEST(VaryingHeight, AConstantHeightClosedLoopIsChapter2BitForBit) {
+  const Scenario lti = herdt2010();
+  Scenario ltv = lti;
+  ltv.vertical = {true, 0.0};  // the LTV path with c^z ≡ h
+  const WalkResult a = simulate_walk(lti), b = simulate_walk(ltv);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    ASSERT_TRUE(bitwise_equal(a.samples[i].com, b.samples[i].com)) << "t = " << a.samples[i].t;
+    ASSERT_TRUE(bitwise_equal(a.samples[i].cop, b.samples[i].cop)) << "t = " << a.samples[i].t;
+  }
+  ASSERT_EQ(a.footprints.size(), b.footprints.size());
+  for (std::size_t i = 0; i < a.footprints.size(); ++i)
+    EXPECT_TRUE(bitwise_equal(a.footprints[i].position, b.footprints[i].position));
+}
+
+// herdt2010 with a vertical oscillation: the LTV MPC keeps the CoP of (3.1) — with the
+// oscillating height — inside the soles' margin in closed loop, and tracks the references.
+TEST(VaryingHeight, Herdt2010WithAVerticalOscillationKeepsItsCoPMargin) {
+  Scenario s = herdt2010();
+  s.vertical = {true, 0.05};
+  const WalkResult r = simulate_walk(s);
+  EXPECT_TRUE(r.metrics.survived());
+  EXPECT_GE(r.metrics.min_cop_margin, s.robot.cop_margin - 1e-9);
+  double highest = 0.0, cop_shift = 0.0;
+  for (const WalkSample& w : r.samples) {
+    highest = std::max(highest, w.com_height);
+    const double constant = s.robot.com_height / s.robot.gravity;
+    cop_shift = std::max(cop_shift, (Eigen::Vector2d(w.com(0) - constant * w.com(2), w.com(3) - constant * w.com(5)) - w.cop).norm());
+  }
+  EXPECT_GT(highest, s.robot.com_height + 0.005);
+  EXPECT_GT(cop_shift, 1e-3) << "the height must move the CoP for this test to mean anything";
+  for (const SegmentMetrics& seg : r.metrics.segments)
+    if (seg.samples > 0 && seg.reference.x() > 0) {
+      EXPECT_LT(seg.error, 0.02) << "from " << seg.start << " s";
+    }
+  std::cout << "[ info     ] herdt2010 with |dc^z(t_r)| = 0.05 m/s: CoM up to " << highest << " m, CoP moved up to "
+            << cop_shift << " m by the height, " << r.metrics.unrealisable_samples << " samples not realisable\n";
+}
+
+TEST(VaryingHeight, ABadVerticalSectionIsNamed) {
+  const std::string path = testing::TempDir() + "vertical_bad.yaml";
+  std::ofstream(path) << "vertical:\n  redirection_speed: -0.1\n";
+  try {
+    (void)load_scenario(path);
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("vertical.redirection_speed"), std::string::npos) << e.what();
+  }
+  std::ofstream(path) << "vertical:\n  redirection_height: 0.9\n";
+  try {
+    (void)load_scenario(path);
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("redirection_height"), std::string::npos) << e.what();
   }
 }
 

@@ -7,6 +7,7 @@
 #include <stride/walking/orientation.hpp>
 #include <stride/walking/percentile.hpp>
 #include <stride/walking/realisability.hpp>
+#include <stride/walking/vertical_motion.hpp>
 #include <stride/walking/walking_mpc.hpp>
 
 namespace stride::walking {
@@ -184,9 +185,11 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
     s.t = t;
     s.support = support;
     s.com = in.com;
-    s.com_height = robot.com_height;
-    s.cop << in.com(0) - robot.com_height / robot.gravity * in.com(2),
-        in.com(3) - robot.com_height / robot.gravity * in.com(5);
+    // The CoP of the cart-table relation (3.1) with the height of this sample (§3.1).
+    const HeightState height = com_height_at(gait, scenario.vertical, robot.com_height, T);
+    const double ratio = height.position / (robot.gravity + height.acceleration);
+    s.com_height = height.position;
+    s.cop << in.com(0) - ratio * in.com(2), in.com(3) - ratio * in.com(5);
     s.left = on_ground(in.left);
     s.right = on_ground(in.right);
     s.reference << ref.vx, ref.vy, ref.wz;

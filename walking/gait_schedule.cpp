@@ -113,6 +113,7 @@ void GaitSchedule::advance(bool reference_is_zero) {
     if (--start_in_ == 0) {
       support_ = next_first_support_;
       sample_in_support_ = 0;
+      first_support_ = true;
       last_support_ = begins_last_support(reference_is_zero, free_steps_left_);
     }
     return;
@@ -124,12 +125,14 @@ void GaitSchedule::advance(bool reference_is_zero) {
   if (last_support_) {  // the aligned foot landed: stand, restart with the foot that did not stop
     next_first_support_ = support_;  // the support foot of the stop carries on; the other lifts
     support_ = Support::Double;
+    first_support_ = false;
     start_in_ = reference_is_zero ? 0 : start_delay_;
     last_support_ = false;
     return;
   }
   support_ = other(support_);
   sample_in_support_ = 0;
+  first_support_ = false;
   last_support_ = begins_last_support(reference_is_zero, free_steps_left_);
 }
 

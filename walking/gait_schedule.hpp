@@ -57,6 +57,8 @@ class GaitSchedule {
   int samples_per_support() const { return samples_per_support_; }
   /// Walking and the foot in the air lands aligned (this support is the last).
   bool last_support() const { return last_support_; }
+  /// Walking and this support began from standing (the first step of a walk).
+  bool first_support() const { return first_support_; }
   /// Samples until the foot in the air touches down (walking: P − 1 − sample_in_support()).
   int samples_to_touchdown() const { return samples_per_support_ - 1 - sample_in_support_; }
 
@@ -80,6 +82,7 @@ class GaitSchedule {
   int sample_in_support_ = 0;
   int start_in_ = 0;  // standing: samples until the first support (0: not scheduled)
   bool last_support_ = false;
+  bool first_support_ = false;
   Support next_first_support_;  // standing: the foot the next start puts the CoP on
 };
 

@@ -155,6 +155,7 @@ void check_values(const Scenario& s, const KeyLocations& at) {
              "(§2.5.1)");
   }
 
+  check_non_negative(at, "vertical.redirection_speed", s.vertical.redirection_speed);
   check_non_negative(at, "weights.velocity", s.weights.velocity);
   check_non_negative(at, "weights.jerk", s.weights.jerk);
   check_non_negative(at, "weights.cop_centring", s.weights.cop_centring);
@@ -394,6 +395,11 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
                    {"max_qp_iterations", r.into(c.max_qp_iterations)},
                    {"capture_margin", r.into(c.capture_margin)}});
           }},
+         {"vertical",
+          [&](const YAML::Node& v, const std::string& k) {
+            s.vertical.enabled = true;
+            r.map(v, k, {{"redirection_speed", r.into(s.vertical.redirection_speed)}});
+          }},
          {"references", [&](const YAML::Node& v,
                             const std::string& k) { read_references(r, v, k, s.references); }},
          {"pushes",
@@ -414,7 +420,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
   if (!root.IsNull() && !root.IsMap()) {
     reader.fail("",
                 "expected a map of sections (name, duration, robot, gait, horizon, weights, "
-                "controller, references, pushes), got " +
+                "controller, vertical, references, pushes), got " +
                     describe(root));
   }
   try {

@@ -99,6 +99,15 @@ struct ControllerOptions {
   double capture_margin = 0.01;
 };
 
+// A predefined CoM height (§3.1, (3.22)): quintics between the redirection instants around each
+// double support, c^z(t_r) = robot.com_height, ċ^z(t_r) = ∓redirection_speed (down into the
+// double support, up out of it), c̈^z(t_r) = 0; at rest while standing, into the first step and
+// out of the last (walking/vertical_motion.hpp). The MPC is then linear time-varying.
+struct VerticalMotion {
+  bool enabled = false;            // a `vertical:` section is given
+  double redirection_speed = 0.0;  // |ċ^z(t_r)| [m/s]
+};
+
 struct Scenario {
   std::string name;              // the file's stem unless `name:` is given
   std::filesystem::path source;  // the file it was read from (empty if built in code)
@@ -107,6 +116,7 @@ struct Scenario {
   Horizon horizon;
   Weights weights;
   ControllerOptions controller;
+  VerticalMotion vertical;
   std::vector<ReferenceSegment> references = {ReferenceSegment{}};  // sorted, first start 0
   std::vector<Push> pushes;                                         // sorted by time
   double duration = 20.0;                                           // [s]

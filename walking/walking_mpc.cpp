@@ -6,6 +6,7 @@
 #include <string>
 
 #include <stride/integrators/exact_lti.hpp>
+#include <stride/walking/vertical_motion.hpp>
 
 namespace stride::walking {
 
@@ -27,7 +28,7 @@ models::LipmWalking model_of(const Scenario& s, bool varying_height) {
   m.cop_weight = s.controller.cop_mode == CopMode::FootCentres ? s.controller.baseline_cop_weight
                                                                : s.weights.cop_centring;
   m.set_polygon(s.robot.foot_polygon);
-  m.varying_height = varying_height;
+  m.varying_height = varying_height || s.vertical.enabled;
   return m;
 }
 
@@ -84,6 +85,8 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
   plan_ = previous_plan_ = w_;
   x0_.setZero(nx);
   parameters_.setZero(np);
+  height_.setZero(N_);
+  height_acceleration_.setZero(N_);
   stage_reference_.setZero(2, N_);
   u_lower_.setZero(nu);
   u_upper_.setZero(nu);
@@ -115,6 +118,10 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
   const bool reference_is_zero =
       in.velocity_reference.squaredNorm() == 0.0 && in.yaw_rate_reference == 0.0;
   gait.preview(reference_is_zero, preview_);
+  const bool height_given = in.com_height.size() == N_ && in.com_height_acceleration.size() == N_;
+  if (!height_given)  // the scenario's predefined height (§3.1), or chapter 2's constant one
+    preview_com_height(gait, reference_is_zero, scenario_.vertical, robot.com_height, scenario_.horizon.sample_time,
+                       height_, height_acceleration_);
 
   const FootPose middle{0.5 * (in.left.position + in.right.position),
                         0.5 * (in.left.yaw + in.right.yaw)};
@@ -142,10 +149,9 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
     stage_reference_.col(k) = in.trunk_yaw.size() == N_
                                   ? rotate(in.trunk_yaw(k), in.velocity_reference)
                                   : in.velocity_reference;
-    const bool height_given = in.com_height.size() == N_ && in.com_height_acceleration.size() == N_;
     parameters_ << stage_reference_.col(k), std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw),
-        std::sin(yaw), height_given ? in.com_height(k) : scenario_.robot.com_height,
-        height_given ? in.com_height_acceleration(k) : 0.0;
+        std::sin(yaw), height_given ? in.com_height(k) : height_(k),
+        height_given ? in.com_height_acceleration(k) : height_acceleration_(k);
     transcription_->set_parameters(k, parameters_);
 
     u_lower_.head<2>().setConstant(-kInf);  // jerks

@@ -66,8 +66,9 @@ struct MpcSolution {
 
 class WalkingMpc {
  public:
-  /// `varying_height`: the CoP constraints and cost take c^z, c̈^z per stage from the
-  /// measurement (§3.1, LTV); otherwise chapter 2's constant height (LTI).
+  /// `varying_height` (or the scenario's `vertical` section): the CoP constraints and cost take
+  /// c^z, c̈^z per stage (§3.1, LTV) from the measurement, else from the scenario's predefined
+  /// height (vertical_motion.hpp); otherwise chapter 2's constant height (LTI).
   explicit WalkingMpc(const Scenario& scenario, bool varying_height = false);
 
   /// One sample: the QP for the gait's preview and the measurement, solved.
@@ -109,6 +110,7 @@ class WalkingMpc {
   solvers::qp::QpResult soft_view_;
   Eigen::VectorXd w_, x0_, plan_, previous_plan_;
   Eigen::VectorXd parameters_, u_lower_, u_upper_, h_lower_, h_upper_;
+  Eigen::VectorXd height_, height_acceleration_;  // c^z, c̈^z at samples k + 1 (vertical_motion.hpp)
   int previous_plan_age_ = 0;
   std::vector<solvers::Condenser::StateTerm> mean_velocity_terms_;  // (2.29), if γ > 0
   Eigen::VectorXd mean_velocity_target_;

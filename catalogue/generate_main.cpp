@@ -7,6 +7,7 @@
 #include <set>
 
 #include <stride/catalogue/registry.hpp>
+#include <stride/codegen/c_emitter.hpp>
 
 int main(int argc, char** argv) {
   using namespace stride::catalogue;
@@ -31,9 +32,7 @@ int main(int argc, char** argv) {
       write_generated_code(m, out);
       includes += "#include \"" + m.name + ".h\"\n";
       for (const auto& f : m.functions()) {
-        const std::string s = generated_symbol(m.name, f.name());
-        table += "  {\"" + m.name + "/" + f.name() + "\", " + s + ", " + s + "_work_size, " + s +
-                 "_n_in, " + s + "_n_out, " + s + "_sparsity_in, " + s + "_sparsity_out},\n";
+        table += "  " + stride::codegen::c_table_entry(m.name + "/" + f.name(), generated_symbol(m.name, f.name())) + ",\n";
         ++count;
       }
     }

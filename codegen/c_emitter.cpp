@@ -23,6 +23,11 @@ std::string c_literal(double value) {
   return std::signbit(value) ? "(" + s + ")" : s;
 }
 
+std::string c_table_entry(const std::string& name, const std::string& s) {
+  return "{\"" + name + "\", " + s + ", " + s + "_work_size, " + s + "_n_in, " + s + "_n_out, " + s + "_sparsity_in, " + s +
+         "_sparsity_out}";
+}
+
 namespace {
 
 class FunctionWriter {
@@ -139,12 +144,7 @@ class FunctionWriter {
     os << " *   w: " << symbol_ << "_work_size() doubles */\n";
   }
 
-  // {"PREFIXname", symbol, symbol_work_size, ...}: this function's row of a c_abi.h table.
-  std::string table_row(const std::string& prefix) const {
-    const std::string& s = symbol_;
-    return "{\"" + prefix + f_.name() + "\", " + s + ", " + s + "_work_size, " + s + "_n_in, " + s + "_n_out, " + s +
-           "_sparsity_in, " + s + "_sparsity_out}";
-  }
+  std::string table_row(const std::string& prefix) const { return c_table_entry(prefix + f_.name(), symbol_); }
 
   void write_declarations(std::ostream& os) const {
     write_signature(os);

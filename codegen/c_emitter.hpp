@@ -29,6 +29,9 @@ struct CEmitOptions {
 CSource emit_c(const std::vector<Function>& functions, const std::string& symbol_prefix,
                const std::string& file_stem, const CEmitOptions& options = {});
 
+/// One row of a c_abi.h function table: {"NAME", SYMBOL, SYMBOL_work_size, SYMBOL_n_in, …}.
+std::string c_table_entry(const std::string& name, const std::string& symbol);
+
 /// A C literal that reads back to exactly `value` (INFINITY/NAN from math.h where needed).
 std::string c_literal(double value);
 

@@ -74,17 +74,24 @@ Biped::~Biped() {
   if (model_) mj_deleteModel(model_);
 }
 
-Biped::Biped(Biped&& other) noexcept
-    : model_(std::exchange(other.model_, nullptr)), data_(std::exchange(other.data_, nullptr)), legs_(other.legs_),
-      qpos_(other.qpos_), toe_qpos_(other.toe_qpos_), ankle_site_(other.ankle_site_), sole_site_(other.sole_site_),
-      waist_body_(other.waist_body_), total_mass_(other.total_mass_), leg_mass_(other.leg_mass_) {}
+Biped::Biped(Biped&& other) noexcept { swap(other); }
 
 Biped& Biped::operator=(Biped&& other) noexcept {
-  if (this != &other) {
-    this->~Biped();
-    new (this) Biped(std::move(other));
-  }
+  swap(other);  // `other` frees what this held
   return *this;
+}
+
+void Biped::swap(Biped& other) noexcept {
+  std::swap(model_, other.model_);
+  std::swap(data_, other.data_);
+  std::swap(legs_, other.legs_);
+  std::swap(qpos_, other.qpos_);
+  std::swap(toe_qpos_, other.toe_qpos_);
+  std::swap(ankle_site_, other.ankle_site_);
+  std::swap(sole_site_, other.sole_site_);
+  std::swap(waist_body_, other.waist_body_);
+  std::swap(total_mass_, other.total_mass_);
+  std::swap(leg_mass_, other.leg_mass_);
 }
 
 // Finds the named joints, sites and bodies and checks, at q = 0 with the waist at the origin,
@@ -144,7 +151,7 @@ void Biped::check_structure(const std::string& file) {
     if ((anchor(5) - ankle).norm() > kStructureTolerance) fail("ankle's pitch and roll axes do not meet in one point");
     if ((knee - hip).head<2>().norm() > kStructureTolerance || (ankle - knee).head<2>().norm() > kStructureTolerance)
       fail("thigh and shank do not hang straight down at q = 0");
-    const Pose foot = ankle_pose_check(side);
+    const Pose foot = this->ankle(side);
     if ((foot.position - ankle).norm() > kStructureTolerance) fail("site " + prefix(side) + "ankle is not at the ankle point");
     LegGeometry& g = legs_[s];
     g.hip_offset = hip;  // the waist is at the origin, unrotated
@@ -169,8 +176,6 @@ void Biped::check_structure(const std::string& file) {
     leg_mass_[index(side)] = mass;
   }
 }
-
-Pose Biped::ankle_pose_check(Side side) const { return site_pose(ankle_site_[index(side)]); }
 
 void Biped::set_configuration(const BipedConfiguration& c) {
   const int root = model_->jnt_qposadr[model_->body_jntadr[waist_body_]];

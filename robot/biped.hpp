@@ -98,7 +98,7 @@ class Biped {
  private:
   static int index(Side side) { return side == Side::Left ? 0 : 1; }
   Pose site_pose(int site) const;
-  Pose ankle_pose_check(Side side) const;
+  void swap(Biped& other) noexcept;
   void check_structure(const std::string& file);
 
   mjModel_* model_ = nullptr;

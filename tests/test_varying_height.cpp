@@ -197,20 +197,19 @@ TEST(VaryingHeight, Herdt2010WithAVerticalOscillationKeepsItsCoPMargin) {
 
 TEST(VaryingHeight, ABadVerticalSectionIsNamed) {
   const std::string path = testing::TempDir() + "vertical_bad.yaml";
-  std::ofstream(path) << "vertical:\n  redirection_speed: -0.1\n";
-  try {
-    (void)load_scenario(path);
-    FAIL() << "no error";
-  } catch (const ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("vertical.redirection_speed"), std::string::npos) << e.what();
-  }
-  std::ofstream(path) << "vertical:\n  redirection_height: 0.9\n";
-  try {
-    (void)load_scenario(path);
-    FAIL() << "no error";
-  } catch (const ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("redirection_height"), std::string::npos) << e.what();
-  }
+  const auto error_of = [&](const char* text) {
+    std::ofstream(path) << text;
+    try {
+      (void)load_scenario(path);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::string negative = error_of("vertical:\n  redirection_speed: -0.1\n");
+  EXPECT_NE(negative.find("vertical.redirection_speed"), std::string::npos) << negative;
+  const std::string unknown = error_of("vertical:\n  redirection_height: 0.9\n");
+  EXPECT_NE(unknown.find("redirection_height"), std::string::npos) << unknown;
 }
 
 }  // namespace

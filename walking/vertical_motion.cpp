@@ -1,24 +1,19 @@
 #include <stride/walking/vertical_motion.hpp>
 
-#include <Eigen/LU>
-
 namespace stride::walking {
 
 HeightState com_height_at(const GaitSchedule& gait, const VerticalMotion& vertical, double H, double T) {
   if (gait.standing() || !vertical.enabled || vertical.redirection_speed == 0.0) return {H, 0.0, 0.0};
   const double V = vertical.redirection_speed;
   const double v0 = gait.first_support() ? 0.0 : V, v1 = gait.last_support() ? 0.0 : -V;
-  const double D = (gait.samples_per_support() - 1) * T, tau = gait.sample_in_support() * T;
-  // q(τ) = H + v₀τ + c₃τ³ + c₄τ⁴ + c₅τ⁵ (q̈(0) = 0) with q(D) = H, q̇(D) = v₁, q̈(D) = 0.
-  Eigen::Matrix3d M;
-  M << D * D * D, D * D * D * D, D * D * D * D * D,  //
-      3 * D * D, 4 * D * D * D, 5 * D * D * D * D,   //
-      6 * D, 12 * D * D, 20 * D * D * D;
-  const Eigen::Vector3d c = M.partialPivLu().solve(Eigen::Vector3d(-v0 * D, v1 - v0, 0.0));
-  const double t2 = tau * tau, t3 = t2 * tau;
-  return {H + v0 * tau + c(0) * t3 + c(1) * t3 * tau + c(2) * t3 * t2,
-          v0 + 3 * c(0) * t2 + 4 * c(1) * t3 + 5 * c(2) * t3 * tau,
-          6 * c(0) * tau + 12 * c(1) * t2 + 20 * c(2) * t3};
+  // q(τ) = H + D (v₀ σ + a σ³ + b σ⁴ + c σ⁵), σ = τ/D: q̈(0) = 0, and q(D) = H, q̇(D) = v₁,
+  // q̈(D) = 0 give a = −6v₀ − 4v₁, b = 8v₀ + 7v₁, c = −3v₀ − 3v₁.
+  const double D = (gait.samples_per_support() - 1) * T, sigma = gait.sample_in_support() * T / D;
+  const double a = -6 * v0 - 4 * v1, b = 8 * v0 + 7 * v1, c = -3 * v0 - 3 * v1;
+  const double s2 = sigma * sigma, s3 = s2 * sigma;
+  return {H + D * (v0 * sigma + a * s3 + b * s3 * sigma + c * s3 * s2),
+          v0 + 3 * a * s2 + 4 * b * s3 + 5 * c * s3 * sigma,
+          (6 * a * sigma + 12 * b * s2 + 20 * c * s3) / D};
 }
 
 void preview_com_height(const GaitSchedule& gait, bool reference_is_zero, const VerticalMotion& vertical, double H,

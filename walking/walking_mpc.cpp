@@ -85,7 +85,7 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
   plan_ = previous_plan_ = w_;
   x0_.setZero(nx);
   parameters_.setZero(np);
-  height_.setZero(N_);
+  height_.setConstant(N_, scenario.robot.com_height);  // chapter 2's constant height
   height_acceleration_.setZero(N_);
   stage_reference_.setZero(2, N_);
   u_lower_.setZero(nu);
@@ -119,7 +119,7 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
       in.velocity_reference.squaredNorm() == 0.0 && in.yaw_rate_reference == 0.0;
   gait.preview(reference_is_zero, preview_);
   const bool height_given = in.com_height.size() == N_ && in.com_height_acceleration.size() == N_;
-  if (!height_given)  // the scenario's predefined height (§3.1), or chapter 2's constant one
+  if (!height_given && scenario_.vertical.enabled)  // the scenario's predefined height (§3.1)
     preview_com_height(gait, reference_is_zero, scenario_.vertical, robot.com_height, scenario_.horizon.sample_time,
                        height_, height_acceleration_);
 

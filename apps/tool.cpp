@@ -6,6 +6,7 @@
 //   stride solve --list | PROBLEM [--solver ipopt|sqp|rti] [--integrator erk|cvodes] [...]
 //   stride run SCENARIO.yaml [--out DIR] [--no-plots] [--push-envelope]
 //   stride run 3D_SCENARIO.yaml [--solver ipopt|sqp|rti] [--sqp-iterations K] [--integrator erk|cvodes]
+//   stride biped reachable-set [--model MJCF] [--out FILE] [...]
 #include <stride/apps/tool.hpp>
 
 #include <CLI/CLI.hpp>
@@ -13,6 +14,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include <stride/apps/biped_command.hpp>
 #include <stride/apps/qp_command.hpp>
 #include <stride/apps/run_command.hpp>
 #include <stride/apps/solve_command.hpp>
@@ -112,6 +114,23 @@ int run_tool(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   run->add_option("--integrator", rc.integrator, "3D scenarios: erk or cvodes (default: the scenario's)");
 
+  auto* biped = app.add_subcommand("biped", "the multibody biped of chapter 3 (robot/biped.hpp)");
+  biped->require_subcommand(1);
+  auto* reachable = biped->add_subcommand(
+      "reachable-set", "compute the CoM polygons (3.4) per height band, flat and on the toe, and store them with the model");
+  stride::apps::ReachableSetCommand rs;
+  reachable->add_option("--model", rs.model, "MJCF file (default: the shipped data/biped/hrp2_like.xml)");
+  reachable->add_option("--out", rs.out, "output file (default: MODEL's folder, <stem>_reachable.txt)");
+  reachable->add_option("--stance-height", rs.stance_height, "CoM height of the stance fixing the CoM offset [m]")
+      ->capture_default_str();
+  reachable->add_option("--feet-distance", rs.feet_distance, "that stance's feet distance [m]")->capture_default_str();
+  reachable->add_option("--low", rs.low, "lowest CoM height [m]")->capture_default_str();
+  reachable->add_option("--high", rs.high, "highest CoM height [m] (bands the legs do not reach are left out)")
+      ->capture_default_str();
+  reachable->add_option("--band", rs.band, "band width [m]")->capture_default_str();
+  reachable->add_option("--toe-angle", rs.toe_angle_deg, "toe angle of the on-toe polygons [deg]")->capture_default_str();
+  reachable->add_option("--resolution", rs.resolution, "grid resolution [m]")->capture_default_str();
+
   // CLI11's own exit codes (104–106, …) become the documented 2; --help and --version exit 0.
   const auto usage_error = [&](const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : 2; };
   try {
@@ -121,6 +140,7 @@ int run_tool(int argc, char** argv) {
   }
   try {
     if (*codegen) return run_codegen(list, all, models, out);
+    if (*reachable) return stride::apps::run_reachable_set(rs);
     if (*qp_solve) return stride::apps::run_qp_solve(qp_files, warm_sequence, qp_out);
     if (*solve) {
       sc.hessian_given = hessian->count() > 0;

@@ -12,13 +12,32 @@
 // constrains the measured x_0. Sign convention as in jerk_point_mass.hpp: g > 0 and
 // z = c − (h/g) c̈.
 //
-// Stage parameters p (np = 6):
+// Stage parameters p (np = 20):
 //   p0, p1  velocity reference ċ_ref in the world frame (2.26)
 //   p2, p3  cos, sin of the yaw of the support foot at k+1: the CoP constraint's frame (2.57)
 //   p4, p5  cos, sin of the yaw of the support foot at k: the frame of the step Δf_k (2.62)
 //   p6, p7  the CoM height c^z and its acceleration c̈^z at k+1, read only with varying_height:
 //           the cart-table relation (3.1), z = c − c^z/(c̈^z + g) c̈, linear time-varying
 //           in (x, u) for a predefined c^z(t) (§3.1; (3.1) printed with g < 0)
+//   p8, p9  c^z and c̈^z at k (the CoP z_k of the toe rows), read only with varying_height
+//   p10..   per CoM face j: the secant's widening Δb_j / z⁺_max of (3.17) (toe rows)
+//
+// The CoM rows (§3.2, figure 3.1) are written for a stage whose step Δf_k lands a foot: sample k
+// is the touchdown (the double support begins, ⁻DS), sample k + 1 the lift-off of the rear foot
+// (it ends, DS⁺; the double support is one sample, §2.5.1). With the faces nⱼ of the reachable
+// polygons (robot/reachable_set.hpp), the controller bounding each row by its polygon's bⱼ:
+//   touchdown rows (3.9): nⱼ · R(θ_{k+1})ᵀ (c − f_{k+1}), the CoM against the landing foot;
+//   lift-off rows (3.8):  nⱼ · R(θ_k)ᵀ (c − f_k), the CoM against the foot lifting off;
+//   toe rows (3.17):      the lift-off row − (Δb_j / z⁺_max) · R(θ_k)ᵀ (z_k − f_k) along the
+//                         foot: the polygon grows linearly from the flat foot's to the one on the
+//                         toe as the rear foot's last CoP z_k passes its toe joint (3.12).
+// Each at two instants: the touchdown rows with c_k and c_{k−1}, the lift-off ones with c_{k+1}
+// and c_{k+2}. Not in the thesis, which takes the double support's ends as the extremes: the
+// swing foot's quintic (closed_loop.hpp) has covered 98 % of its step one sample before touchdown
+// and 2 % one sample after lift-off, while the CoM is a whole sample farther from that foot, so
+// those samples stretch the legs more (measured: a 0.6 m/s walk at 0.80 m had one unrealisable
+// sample at each). c_{k−1} and c_{k+2} come from x_k and x_{k+1} by the cubic of constant jerk
+// without its jerk term (T³/6 · jerk, under 2 mm here: the polygons' grid shrink is 2 mm).
 // The foot-placement rows come twice, for a right foot placed relative to a left support and
 // mirrored (y → −y) for a left foot; the controller's bounds enable one set at a step. So the
 // constraint matrices do not alternate with the feet, and for straight walking every matrix
@@ -37,14 +56,21 @@ namespace stride::models {
 
 struct LipmWalking {
   static constexpr std::string_view name = "lipm_walking";
-  static constexpr int nx = 8, nu = 4, np = 8;
+  static constexpr int max_com_faces = 10;  // faces of the CoM polygons (3.4)
+  static constexpr int nx = 8, nu = 4, np = 10 + max_com_faces;
   // r = (ċ_{k+1} − ċ_ref [2], jerk_k [2], z_{k+1} − f_{k+1} [2]): (2.26), (2.27), (2.28).
   static constexpr int nr = 6, nr_terminal = 0;
   static constexpr int max_polygon_edges = 8;
   // h = (CoP in the support frame [2] (2.57), capture point in the support frame [2], foot
   // placement rows of a right foot [max_polygon_edges] and of a left foot [max_polygon_edges]
-  // (2.62)).
-  static constexpr int nh = 4 + 2 * max_polygon_edges;
+  // (2.62), then the CoM rows: touchdown (3.9), lift-off (3.8) and toe (3.17) [max_com_faces each]).
+  static constexpr int nh = 4 + 2 * max_polygon_edges + 6 * max_com_faces;
+  /// The CoM rows' first rows; instant 0: c_k (touchdown) or c_{k+1} (lift-off), instant 1: c_{k−1}
+  /// or c_{k+2}.
+  static constexpr int touchdown_row(int instant) { return 4 + 2 * max_polygon_edges + instant * max_com_faces; }
+  static constexpr int liftoff_row(int instant) { return touchdown_row(2) + instant * max_com_faces; }
+  static constexpr int toe_row(int instant) { return liftoff_row(2) + instant * max_com_faces; }
+  static constexpr int toe_parameter = 10;
   /// The first of the two capture-point rows: ξ = c + ċ/ω, ω = √(g/h), of x_{k+1} relative to
   /// f_{k+1} in that support's frame. Not in the thesis: the controller bounds it at the last
   /// stage of a preview that ends standing, so that the robot comes to rest where its CoP can
@@ -71,6 +97,9 @@ struct LipmWalking {
   std::array<std::array<double, 2>, max_polygon_edges> polygon_normals{};
   std::array<double, max_polygon_edges> polygon_offsets{};
   int polygon_edges = 0;
+  // The faces of the CoM polygons (3.4), shared by every band, side and toe angle; unused faces
+  // are zero (their rows' bounds stay infinite).
+  std::array<std::array<double, 2>, max_com_faces> com_normals{};
 
   LipmWalking() {
     set_polygon(std::array<Eigen::Vector2d, 5>{
@@ -143,6 +172,28 @@ struct LipmWalking {
       h[placement_row(true) + j] = n[0] * sx + n[1] * sy;
       h[placement_row(false) + j] = n[0] * sx - n[1] * sy;
     }
+    // The CoM rows of §3.2–3.3 (see the head of this file).
+    const double t = sample_time, t2 = t * t / 2;
+    const T com_x[4] = {x[0], x[0] - t * x[1] + t2 * x[2],  // c_k, c_{k−1}, c_{k+1}, c_{k+2}
+                        next_x.position, next_x.position + t * next_x.velocity + t2 * next_x.acceleration};
+    const T com_y[4] = {x[3], x[3] - t * x[4] + t2 * x[5], next_y.position,
+                        next_y.position + t * next_y.velocity + t2 * next_y.acceleration};
+    const T hog = height_over_gravity_now(p);  // z_k − f_k, along the rear foot
+    const T cop_x = x[0] - hog * x[2] - x[6], cop_y = x[3] - hog * x[5] - x[7];
+    const T cop_along = p[4] * cop_x + p[5] * cop_y;
+    for (int instant = 0; instant < 2; ++instant) {
+      const T ex = com_x[instant] - foot_x, ey = com_y[instant] - foot_y;  // c − f_{k+1}
+      const T land_x = p[2] * ex + p[3] * ey, land_y = p[2] * ey - p[3] * ex;
+      const T lx = com_x[2 + instant] - x[6], ly = com_y[2 + instant] - x[7];  // c − f_k
+      const T rear_x = p[4] * lx + p[5] * ly, rear_y = p[4] * ly - p[5] * lx;
+      for (int j = 0; j < max_com_faces; ++j) {
+        const auto& n = com_normals[static_cast<std::size_t>(j)];
+        const T rear = n[0] * rear_x + n[1] * rear_y;
+        h[touchdown_row(instant) + j] = n[0] * land_x + n[1] * land_y;          // (3.9)
+        h[liftoff_row(instant) + j] = rear;                                     // (3.8)
+        h[toe_row(instant) + j] = rear - p[toe_parameter + j] * cop_along;      // (3.17)
+      }
+    }
   }
 
   ocp::Bounds<nx, nu, nh> bounds() const {
@@ -158,6 +209,12 @@ struct LipmWalking {
   template <class T>
   T height_over_gravity(const T* p) const {
     return varying_height ? T(p[6] / (gravity + p[7])) : T(com_height / gravity);
+  }
+
+  /// The same at k (p8, p9).
+  template <class T>
+  T height_over_gravity_now(const T* p) const {
+    return varying_height ? T(p[8] / (gravity + p[9])) : T(com_height / gravity);
   }
 
   // One axis of x_{k+1} = Ā x_k + B̄ jerk_k (2.36), (2.38), and its CoP z = c − c^z/(c̈^z + g) c̈

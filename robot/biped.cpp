@@ -49,6 +49,17 @@ std::string_view to_string(IkStatus status) {
   return "unknown";
 }
 
+Pose foot_ankle_pose(const LegGeometry& leg, const Vector3d& sole_centre, double yaw, double toe_angle) {
+  const Matrix3d turn = Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix();
+  // Heel up is a rotation about the foot's +y axis: its forward axis tilts down.
+  const Matrix3d foot = turn * rot_y(toe_angle);
+  const Vector3d toe_joint = sole_centre + turn * (leg.toe_offset - leg.sole_offset);
+  Pose ankle;
+  ankle.rotation = foot;
+  ankle.position = toe_joint - foot * leg.toe_offset;
+  return ankle;
+}
+
 std::filesystem::path Biped::default_model() { return platform::resource_folder("data") / "biped" / "hrp2_like.xml"; }
 
 Biped::Biped(const std::filesystem::path& mjcf) {

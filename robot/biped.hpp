@@ -51,6 +51,11 @@ struct LegGeometry {
   std::pair<double, double> toe_limits;
 };
 
+/// The ankle frame of a foot whose sole, were it flat, would have its centre at `sole_centre`
+/// turned by `yaw`; with `toe_angle` > 0 the foot is turned heel up about its toe joint, which
+/// stays where the flat foot has it (the toe segment flat on the ground, §3.3).
+Pose foot_ankle_pose(const LegGeometry& leg, const Eigen::Vector3d& sole_centre, double yaw, double toe_angle = 0.0);
+
 enum class IkStatus { Solved, Unreachable, OutsideJointLimits };
 std::string_view to_string(IkStatus status);
 

@@ -67,10 +67,10 @@ TEST(Biped, StandingStraightPutsTheSolesOnTheGroundAndTheComAboveThem) {
     EXPECT_NEAR(biped.sole(side).position.z(), 0.0, 1e-12);
     EXPECT_TRUE(biped.sole(side).rotation.isIdentity(1e-12));
   }
-  // The CoM from the MJCF's own numbers: trunk 40.6 kg at 0.705 + 0.30; per leg the hip links
+  // The CoM from the MJCF's own numbers: trunk 40.6 kg at 0.705 + 0.356; per leg the hip links
   // (0.8 kg at 0.705), thigh 4.0 at 0.555, shank 2.4 at 0.255, ankle link 0.3 at 0.105, foot
   // 0.9 at 0.015 (x −0.035) and toe 0.3 at 0.01 (x 0.0386 + 0.035).
-  const double z = (40.6 * 1.005 + 2 * (0.8 * 0.705 + 4.0 * 0.555 + 2.4 * 0.255 + 0.3 * 0.105 + 0.9 * 0.015 + 0.3 * 0.01)) / 58.0;
+  const double z = (40.6 * 1.061 + 2 * (0.8 * 0.705 + 4.0 * 0.555 + 2.4 * 0.255 + 0.3 * 0.105 + 0.9 * 0.015 + 0.3 * 0.01)) / 58.0;
   const double x = 2 * (0.9 * -0.035 + 0.3 * (0.0386 + 0.035)) / 58.0;
   const Vector3d com = biped.com();
   EXPECT_NEAR(com.x(), x, 1e-12);

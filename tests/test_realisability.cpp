@@ -77,26 +77,26 @@ TEST(Realisability, FarFeetAreUnreachableTurnedFeetBreakAJointRange) {
   EXPECT_FALSE(cannot_stand.check(standing(tall)).realisable);
 }
 
-// §3.2's point, on this biped: herdt2010's CoM height asks for longer legs than it has in double
-// support, where the CoM lies between feet a stride apart; 6 cm lower, every sample is realisable.
-TEST(Realisability, Herdt2010NeedsLongerLegsThanTheBipedHasALowerCoMDoesNot) {
+// §3.2's point, on this biped: herdt2010 at its 0.814 m is realisable (the biped's CoM sits
+// where HRP-2's does in its half-sitting posture), but 3.6 cm higher the legs are too short in
+// double support, where the CoM lies between feet a stride apart.
+TEST(Realisability, Herdt2010IsRealisableAHigherCoMAsksForLongerLegs) {
   Scenario high = herdt2010();
-  const WalkResult at_814 = simulate_walk(high);
-  const WalkMetrics& m = at_814.metrics;
+  high.robot.com_height = 0.85;
+  const WalkResult at_850 = simulate_walk(high);
+  const WalkMetrics& m = at_850.metrics;
   int counted = 0;
-  for (const WalkSample& s : at_814.samples) counted += s.realisable ? 0 : 1;
+  for (const WalkSample& s : at_850.samples) counted += s.realisable ? 0 : 1;
   EXPECT_EQ(counted, m.unrealisable_samples);
   EXPECT_GT(m.unrealisable_samples, 0);
   EXPECT_EQ(m.unreachable_samples, m.unrealisable_samples) << "legs too short, not a joint range";
   EXPECT_NE(m.first_unrealisable_reason.find("m from the hip"), std::string::npos) << m.first_unrealisable_reason;
-  std::cout << "[ info     ] herdt2010 at 0.814 m: " << m.unrealisable_samples << " of " << at_814.samples.size()
+  std::cout << "[ info     ] herdt2010 at 0.85 m: " << m.unrealisable_samples << " of " << at_850.samples.size()
             << " samples not realisable, the first at " << m.first_unrealisable_time << " s\n";
 
-  Scenario low = herdt2010();
-  low.robot.com_height = 0.75;
-  const WalkResult at_750 = simulate_walk(low);
-  EXPECT_TRUE(at_750.metrics.survived());
-  EXPECT_EQ(at_750.metrics.unrealisable_samples, 0) << at_750.metrics.first_unrealisable_reason;
+  const WalkResult at_814 = simulate_walk(herdt2010());
+  EXPECT_TRUE(at_814.metrics.survived());
+  EXPECT_EQ(at_814.metrics.unrealisable_samples, 0) << at_814.metrics.first_unrealisable_reason;
 }
 
 }  // namespace

@@ -92,7 +92,19 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
   const Robot& robot = scenario.robot;
 
   WalkingMpc mpc(scenario);
-  const RealisabilityCheck realisability(robot::Biped(), robot);
+  // Every scheme is judged with the CoM offset the CoM polygons assume (§3.2's fixed offset).
+  const robot::ReachableSet reachable =
+      mpc.reachable_set() ? *mpc.reachable_set()
+                          : robot::load_reachable_set(scenario.reachability.reachable_set.empty()
+                                                          ? robot::default_reachable_set()
+                                                          : scenario.reachability.reachable_set);
+  const bool toes = scenario.reachability.uses_toes();
+  const RealisabilityCheck realisability(robot::Biped(), robot, reachable.com_offset, toes);
+  // (3.12): φ_t = K z⁺ for the support foot, z⁺ its CoP beyond the toe joint; the rear foot
+  // keeps its last angle at lift-off.
+  const double toe_gain = toes ? reachable.toe_angle / mpc.max_cop_beyond_toe() : 0.0;
+  double support_toe = 0.0;  // the support foot's toe angle at the previous sample
+  double lifted_toe = 0.0;   // the foot in the air's angle at its lift-off
   GaitSchedule gait(P, scenario.gait.first_step_right ? Support::Left : Support::Right, delay,
                     scenario.gait.steps_before_stop);
   MpcMeasurement in;
@@ -192,6 +204,14 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
     s.cop << in.com(0) - ratio * in.com(2), in.com(3) - ratio * in.com(5);
     s.left = on_ground(in.left);
     s.right = on_ground(in.right);
+    const double rear_toe = support_toe;
+    support_toe = 0.0;
+    if (toes && walking) {
+      const FootPose& foot = support == Support::Left ? in.left : in.right;
+      const double beyond = rotate(-foot.yaw, s.cop - foot.position).x() - mpc.toe_joint();
+      support_toe = std::clamp(toe_gain * beyond, 0.0, reachable.toe_angle);
+      (support == Support::Left ? s.left : s.right).toe_angle = support_toe;
+    }
     s.reference << ref.vx, ref.vy, ref.wz;
     s.trunk_yaw = trunk_yaw;
     s.qp_iterations = sol.qp_iterations;
@@ -219,6 +239,10 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
       else
         swing.replan(t, target, target_yaw, touchdown);
       (air == Support::Left ? s.left : s.right) = swing.at(t);
+      // Lifting off (DS⁺) and one sample later the foot keeps the angle its CoP gave it (the
+      // MPC's lift-off rows hold at both samples).
+      if (j == 0) lifted_toe = rear_toe;
+      if (j <= 1) (air == Support::Left ? s.left : s.right).toe_angle = lifted_toe;
     }
     record_realisability(realisability, s, result.metrics);
     result.samples.push_back(s);

@@ -15,17 +15,15 @@ using Eigen::Vector3d;
 
 Matrix3d yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix(); }
 
-// The ankle frame of a flat foot whose sole centre is at `foot`.
 robot::Pose ankle_of(const FootState& foot, const robot::LegGeometry& leg) {
-  robot::Pose ankle;
-  ankle.rotation = yaw_rotation(foot.yaw);
-  ankle.position = foot.position - ankle.rotation * leg.sole_offset;
-  return ankle;
+  return robot::foot_ankle_pose(leg, foot.position, foot.yaw, foot.toe_angle);
 }
 
 }  // namespace
 
-RealisabilityCheck::RealisabilityCheck(robot::Biped biped, const Robot& robot) : biped_(std::move(biped)) {
+RealisabilityCheck::RealisabilityCheck(robot::Biped biped, const Robot& robot, std::optional<Vector3d> com_offset,
+                                       bool active_toes)
+    : biped_(std::move(biped)), active_toes_(active_toes) {
   // The standing stance: soles flat at (0, ±d/2, 0); the waist upright where it puts the CoM at
   // (0, 0, com_height), above the feet's middle (a fixed point: the legs are 30 % of the mass,
   // so each step shrinks the error about threefold).
@@ -52,10 +50,10 @@ RealisabilityCheck::RealisabilityCheck(robot::Biped biped, const Robot& robot) :
     if (error.norm() < 1e-12) break;
     stance.waist.position += error;
   }
-  com_offset_ = biped_.com() - stance.waist.position;  // the waist is unrotated
+  com_offset_ = com_offset ? *com_offset : Vector3d(biped_.com() - stance.waist.position);  // the waist is unrotated
 }
 
-SampleRealisability RealisabilityCheck::check(const WalkSample& s) const {
+SampleRealisability RealisabilityCheck::check(const WalkSample& s, double* toe_left, double* toe_right) const {
   robot::Pose waist;
   waist.rotation = yaw_rotation(s.trunk_yaw);
   waist.position = Vector3d(s.com(0), s.com(3), s.com_height) - waist.rotation * com_offset_;
@@ -68,8 +66,21 @@ SampleRealisability RealisabilityCheck::check(const WalkSample& s) const {
   }
   for (robot::Side side : {robot::Side::Left, robot::Side::Right}) {
     const FootState& foot = side == robot::Side::Left ? s.left : s.right;
-    const robot::LegIk ik = biped_.leg_ik(side, waist, ankle_of(foot, biped_.leg(side)));
+    double* toe_used = side == robot::Side::Left ? toe_left : toe_right;
+    if (toe_used) *toe_used = foot.toe_angle;
+    const robot::LegGeometry& leg = biped_.leg(side);
+    const robot::LegIk ik = biped_.leg_ik(side, waist, ankle_of(foot, leg));
     if (ik.status == robot::IkStatus::Solved) continue;
+    bool solved = false;  // active toes: another angle of the toe's range
+    for (double toe = leg.toe_limits.first; active_toes_ && !solved && toe <= leg.toe_limits.second + 1e-12;
+         toe += kToeSearchStep) {
+      FootState turned = foot;
+      turned.toe_angle = toe;
+      if (biped_.leg_ik(side, waist, ankle_of(turned, leg)).status != robot::IkStatus::Solved) continue;
+      solved = true;
+      if (toe_used) *toe_used = toe;
+    }
+    if (solved) continue;
     if (r.realisable) r.reason = ik.message;
     r.realisable = false;
     r.unreachable |= ik.status == robot::IkStatus::Unreachable;
@@ -79,7 +90,7 @@ SampleRealisability RealisabilityCheck::check(const WalkSample& s) const {
 }
 
 void record_realisability(const RealisabilityCheck& check, WalkSample& s, WalkMetrics& m) {
-  const SampleRealisability r = check.check(s);
+  const SampleRealisability r = check.check(s, &s.left.toe_angle, &s.right.toe_angle);
   s.realisable = r.realisable;
   s.limit_violation = r.limit_violation;
   if (r.realisable) return;

@@ -16,6 +16,15 @@ const ReferenceSegment& Scenario::reference_at(double t) const {
   return references[i];
 }
 
+const char* to_string(FeasibilityScheme scheme) {
+  switch (scheme) {
+    case FeasibilityScheme::FootPolygon: return "foot_polygon";
+    case FeasibilityScheme::ComPolyhedron: return "com_polyhedron";
+    case FeasibilityScheme::ComPolyhedronToes: return "com_polyhedron_toes";
+  }
+  return "?";
+}
+
 namespace {
 
 using yaml::check_finite;
@@ -400,6 +409,20 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
             s.vertical.enabled = true;
             r.map(v, k, {{"redirection_speed", r.into(s.vertical.redirection_speed)}});
           }},
+         {"reachability",
+          [&](const YAML::Node& v, const std::string& k) {
+            r.map(v, k,
+                  {{"constraints",
+                    [&](const YAML::Node& c, const std::string& ck) {
+                      s.reachability.constraints = static_cast<FeasibilityScheme>(
+                          r.choice(c, ck, {"foot_polygon", "com_polyhedron", "com_polyhedron_toes"}));
+                    }},
+                   {"reachable_set", [&](const YAML::Node& f, const std::string& fk) {
+                      s.reachability.reachable_set = r.text(f, fk);
+                      if (s.reachability.reachable_set.is_relative() && !s.source.empty())
+                        s.reachability.reachable_set = s.source.parent_path() / s.reachability.reachable_set;
+                    }}});
+          }},
          {"references", [&](const YAML::Node& v,
                             const std::string& k) { read_references(r, v, k, s.references); }},
          {"pushes",
@@ -420,7 +443,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
   if (!root.IsNull() && !root.IsMap()) {
     reader.fail("",
                 "expected a map of sections (name, duration, robot, gait, horizon, weights, "
-                "controller, vertical, references, pushes), got " +
+                "controller, vertical, reachability, references, pushes), got " +
                     describe(root));
   }
   try {

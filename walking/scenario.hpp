@@ -108,6 +108,25 @@ struct VerticalMotion {
   double redirection_speed = 0.0;  // |ċ^z(t_r)| [m/s]
 };
 
+/// How the MPC keeps the legs' geometry feasible (§3.2–3.3; the three schemes of §3.4).
+enum class FeasibilityScheme {
+  FootPolygon,        // chapter 2: the landing polygon (2.62) of robot.foot_polygon
+  ComPolyhedron,      // (3.8)–(3.9): the CoM within reach of both feet at the double supports'
+                      // ends (robot/reachable_set.hpp); of (2.62) only the edges facing the
+                      // support foot stay (self-collision)
+  ComPolyhedronToes,  // the same with (3.17) at the double supports' ends: the rear foot turns
+                      // about its toe as its CoP passes the toe joint (3.12)
+};
+const char* to_string(FeasibilityScheme scheme);  // "foot_polygon", "com_polyhedron", "com_polyhedron_toes"
+
+struct Reachability {
+  FeasibilityScheme constraints = FeasibilityScheme::FootPolygon;
+  // The CoM polygons (robot/reachable_set.hpp); empty: the shipped biped's. A relative path in a
+  // scenario file is relative to that file's folder.
+  std::filesystem::path reachable_set;
+  bool uses_toes() const { return constraints == FeasibilityScheme::ComPolyhedronToes; }
+};
+
 struct Scenario {
   std::string name;              // the file's stem unless `name:` is given
   std::filesystem::path source;  // the file it was read from (empty if built in code)
@@ -117,6 +136,7 @@ struct Scenario {
   Weights weights;
   ControllerOptions controller;
   VerticalMotion vertical;
+  Reachability reachability;
   std::vector<ReferenceSegment> references = {ReferenceSegment{}};  // sorted, first start 0
   std::vector<Push> pushes;                                         // sorted by time
   double duration = 20.0;                                           // [s]

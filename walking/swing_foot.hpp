@@ -26,6 +26,7 @@ struct FootState {
   double yaw = 0.0;               // [rad]
   double yaw_rate = 0.0;          // [rad/s]
   double yaw_acceleration = 0.0;  // [rad/s²]
+  double toe_angle = 0.0;         // [rad]: the heel lifted about the toe joint (§3.3)
 };
 
 /// Coefficients (a, b, c, d, e, f) of q(τ) = a τ⁵ + b τ⁴ + c τ³ + d τ² + e τ + f, as in (3.39).

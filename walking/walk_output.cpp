@@ -31,7 +31,7 @@ CsvFile open_trajectory(const std::filesystem::path& file) {
                  "t,support,com_x,com_y,com_z,com_vx,com_vy,com_ax,com_ay,cop_x,cop_y,"
                  "foot_l_x,foot_l_y,foot_l_z,foot_l_yaw,foot_r_x,foot_r_y,foot_r_z,foot_r_yaw,"
                  "ref_vx,ref_vy,ref_wz,trunk_yaw,landing_x,landing_y,qp_iterations,qp_variables,"
-                 "qp_constraints,qp_us,solve_us,infeasible,realisable,limit_violation",
+                 "qp_constraints,qp_us,solve_us,infeasible,realisable,limit_violation,toe_l,toe_r",
                  9);
 }
 
@@ -47,7 +47,8 @@ void write_row(CsvFile& trajectory, const WalkSample& s) {
   out << ',' << reference(0) << ',' << reference(1) << ',' << s.reference(2) << ',' << s.trunk_yaw
       << ',' << s.planned_landing(0) << ',' << s.planned_landing(1) << ',' << s.qp_iterations
       << ',' << s.qp_variables << ',' << s.qp_constraints << ',' << s.qp_us << ',' << s.solve_us
-      << ',' << (s.infeasible ? 1 : 0) << ',' << (s.realisable ? 1 : 0) << ',' << s.limit_violation;
+      << ',' << (s.infeasible ? 1 : 0) << ',' << (s.realisable ? 1 : 0) << ',' << s.limit_violation << ','
+      << s.left.toe_angle << ',' << s.right.toe_angle;
   trajectory.end_row();
 }
 
@@ -98,6 +99,7 @@ void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenar
       {"inaccurate_samples", m.inaccurate_samples},
       {"realisability",
        {{"model", "biped/hrp2_like.xml"},
+        {"constraints", to_string(scenario.reachability.constraints)},
         {"unrealisable_samples", m.unrealisable_samples},
         {"unreachable_samples", m.unreachable_samples},
         {"worst_limit_violation_rad", m.worst_limit_violation},

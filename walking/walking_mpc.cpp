@@ -1,6 +1,7 @@
 #include <stride/walking/walking_mpc.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -47,6 +48,31 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
           models::LipmWalking::nh),
       condenser_(scenario.horizon.samples, models::LipmWalking::nx, models::LipmWalking::nu,
                  models::LipmWalking::nh) {
+  if (scenario.reachability.constraints != FeasibilityScheme::FootPolygon) {
+    const std::filesystem::path file = scenario.reachability.reachable_set.empty()
+                                           ? robot::default_reachable_set()
+                                           : scenario.reachability.reachable_set;
+    reachable_ = robot::load_reachable_set(file);
+    if (reachable_->options.faces > models::LipmWalking::max_com_faces)
+      throw ScenarioError("reachability.reachable_set: " + file.string() + " has " +
+                          std::to_string(reachable_->options.faces) + " faces, the walking MPC at most " +
+                          std::to_string(models::LipmWalking::max_com_faces));
+    for (int j = 0; j < reachable_->options.faces; ++j) {
+      const Eigen::Vector2d n = robot::reachable_face_normal(j, reachable_->options.faces);
+      model_.com_normals[static_cast<std::size_t>(j)] = {n.x(), n.y()};
+    }
+    // Of (2.62) only the edges facing the support foot stay (their outward normal points to it):
+    // they keep the feet from crossing; (3.8)–(3.9) take over the reach.
+    for (std::size_t j = 0; j < inner_edge_.size(); ++j) inner_edge_[j] = model_.polygon_normals[j][1] > 0.0;
+    // (3.12): φ_t = K z⁺, the toe angle reaching the on-toe polygons' angle when the CoP reaches
+    // the sole's shrunk front edge.
+    toe_joint_ = reachable_->toe_joint;
+    max_cop_beyond_toe_ = 0.5 * scenario.robot.sole_length - scenario.robot.cop_margin - toe_joint_;
+    if (scenario.reachability.uses_toes() && max_cop_beyond_toe_ <= 0.0)
+      throw ScenarioError("reachability.constraints: com_polyhedron_toes needs room for the CoP beyond the toe joint (" +
+                          std::to_string(toe_joint_) + " m ahead of the sole centre), but robot.sole_length / 2 - "
+                          "robot.cop_margin leaves none");
+  }
   if (scenario.weights.mean_velocity > 0.0) {
     // (2.29), (2.48): (c_e − c_{e−s}) / (2 τ_step) − ċ_ref, s the samples of two steps, for
     // windows ending at every sample e = 1..N of the horizon; those starting before now take
@@ -86,6 +112,7 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
   x0_.setZero(nx);
   parameters_.setZero(np);
   height_.setConstant(N_, scenario.robot.com_height);  // chapter 2's constant height
+  sample_height_.setConstant(N_ + 2, scenario.robot.com_height);
   height_acceleration_.setZero(N_);
   stage_reference_.setZero(2, N_);
   u_lower_.setZero(nu);
@@ -139,6 +166,17 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
   const double T = scenario_.horizon.sample_time;
   constexpr int nh = models::LipmWalking::nh, capture_row = models::LipmWalking::capture_row;
 
+  // c^z, c̈^z at sample k (k = 0: now), for the toe rows' CoP z_k and the touchdown rows' band.
+  HeightState now{robot.com_height, 0.0, 0.0};
+  if (height_given && !std::isnan(in.com_height_now))
+    now = {in.com_height_now, 0.0, in.com_height_acceleration_now};
+  else if (scenario_.vertical.enabled)
+    now = com_height_at(gait, scenario_.vertical, robot.com_height, T);
+  double height_k = now.position, acceleration_k = now.acceleration;
+  sample_height_(0) = now.position;
+  for (int k = 0; k < N_; ++k) sample_height_(k + 1) = height_given ? in.com_height(k) : height_(k);
+  sample_height_(N_ + 1) = sample_height_(N_);
+
   Support support = current;  // the support of sample k
   for (int k = 0; k < N_; ++k) {
     const PreviewStage& s = preview_[static_cast<std::size_t>(k)];
@@ -149,10 +187,11 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
     stage_reference_.col(k) = in.trunk_yaw.size() == N_
                                   ? rotate(in.trunk_yaw(k), in.velocity_reference)
                                   : in.velocity_reference;
-    parameters_ << stage_reference_.col(k), std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw),
-        std::sin(yaw), height_given ? in.com_height(k) : height_(k),
-        height_given ? in.com_height_acceleration(k) : height_acceleration_(k);
-    transcription_->set_parameters(k, parameters_);
+    const double height_next = height_given ? in.com_height(k) : height_(k);
+    const double acceleration_next = height_given ? in.com_height_acceleration(k) : height_acceleration_(k);
+    parameters_.head<10>() << stage_reference_.col(k), std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw),
+        std::sin(yaw), height_next, acceleration_next, height_k, acceleration_k;
+    parameters_.tail<models::LipmWalking::max_com_faces>().setZero();
 
     u_lower_.head<2>().setConstant(-kInf);  // jerks
     u_upper_.head<2>().setConstant(kInf);
@@ -207,13 +246,72 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
     if (free_step) {  // the foot-placement polygon of the landing foot (2.62)
       const int first = models::LipmWalking::placement_row(s.next_support == Support::Right);
       for (int j = 0; j < model_.polygon_edges; ++j)
-        h_upper_(first + j) = model_.polygon_offsets[static_cast<std::size_t>(j)];
+        if (!reachable_ || inner_edge_[static_cast<std::size_t>(j)])
+          h_upper_(first + j) = model_.polygon_offsets[static_cast<std::size_t>(j)];
     }
+    // The CoM within reach of both feet at the double support's ends (3.8)–(3.9), (3.17); at a
+    // touchdown happening now the CoM and the landed foot are measured: (3.9) is not a constraint.
+    if (reachable_ && support != Support::Double &&
+        (s.transition == Transition::Landing || s.transition == Transition::Landed))
+      set_com_rows(k, support, s.next_support, s.transition == Transition::Landing);
+    transcription_->set_parameters(k, parameters_);
     transcription_->set_constraint_bounds(k, h_lower_, h_upper_);
     support = s.next_support;
+    height_k = height_next;
+    acceleration_k = acceleration_next;
   }
   transcription_->set_parameters(N_, parameters_);
   transcription_->set_initial_state(x0_);
+}
+
+void WalkingMpc::tightest_offsets(Support side, bool on_toe, double low, double high) {
+  const robot::ReachableSet& set = *reachable_;
+  if (low < set.lowest() || high > set.highest()) {
+    char text[240];
+    std::snprintf(text, sizeof text,
+                  "the CoM height %.4f m is outside the heights the biped's legs reach, %.3f to %.3f m "
+                  "(reachability.reachable_set, robot/reachable_set.hpp)",
+                  low < set.lowest() ? low : high, set.lowest(), set.highest());
+    throw std::runtime_error(text);
+  }
+  com_offsets_.fill(kInf);
+  const robot::Side leg = side == Support::Left ? robot::Side::Left : robot::Side::Right;
+  for (const robot::ReachableBand& band : set.bands) {
+    if (band.high < low || band.low > high) continue;
+    const robot::ReachablePolygon& polygon = band.polygon(leg, on_toe);
+    for (std::size_t j = 0; j < polygon.offsets.size(); ++j) com_offsets_[j] = std::min(com_offsets_[j], polygon.offsets[j]);
+  }
+}
+
+void WalkingMpc::set_com_rows(int k, Support rear, Support landing, bool touchdown_rows) {
+  using M = models::LipmWalking;
+  const int faces = reachable_->options.faces;
+  const auto h = [&](int sample) { return sample_height_(std::clamp(sample, 0, N_ + 1)); };
+  // (3.9): against the landing foot, flat, at samples k and k − 1 (if it is not past)
+  for (int instant = 0; touchdown_rows && instant < (k > 0 ? 2 : 1); ++instant) {
+    tightest_offsets(landing, false, std::min(h(k), h(k - instant)), std::max(h(k), h(k - instant)));
+    for (int j = 0; j < faces; ++j) h_upper_(M::touchdown_row(instant) + j) = com_offsets_[static_cast<std::size_t>(j)];
+  }
+  // Against the foot lifting off at samples k + 1 and k + 2, flat (3.8) or on its toe (3.17):
+  // bⱼ + s Δbⱼ, s = (z⁺ − toe joint) / z⁺_max the CoP's share of the way from the toe joint to the
+  // sole's shrunk front edge, Δbⱼ the on-toe polygon's offset minus the flat one's (the secant of
+  // figure 3.3 between the flat foot and the toe angle of the on-toe polygons). Behind the toe
+  // joint (s < 0) the secant extrapolates: faces it widens shrink, which is conservative, and
+  // faces it narrows keep the flat bound as well (3.8). The bands of both instants' heights.
+  const double low = std::min(h(k + 1), h(k + 2)), high = std::max(h(k + 1), h(k + 2));
+  tightest_offsets(rear, false, low, high);
+  flat_offsets_ = com_offsets_;
+  const bool toes = scenario_.reachability.uses_toes();
+  if (toes) tightest_offsets(rear, true, low, high);
+  for (int j = 0; j < faces; ++j) {
+    const double b = flat_offsets_[static_cast<std::size_t>(j)];
+    const double widening = toes ? com_offsets_[static_cast<std::size_t>(j)] - b : 0.0;
+    for (int instant = 0; instant < 2; ++instant) {
+      if (!toes || widening < 0.0) h_upper_(M::liftoff_row(instant) + j) = b;
+      if (toes) h_upper_(M::toe_row(instant) + j) = b - widening * toe_joint_ / max_cop_beyond_toe_;
+    }
+    if (toes) parameters_(M::toe_parameter + j) = widening / max_cop_beyond_toe_;
+  }
 }
 
 const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasurement& measurement) {

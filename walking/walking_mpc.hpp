@@ -6,12 +6,15 @@
 // is the QP (2.52)–(2.63) — and solved by stride's dense QP solver, warm-started from the
 // previous sample's working set shifted by one sample (§2.5.2).
 #include <chrono>
+#include <cmath>
+#include <optional>
 #include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include <stride/models/lipm_walking.hpp>
+#include <stride/robot/reachable_set.hpp>
 #include <stride/transcription/multiple_shooting.hpp>
 #include <stride/ocp/ocp_qp.hpp>
 #include <stride/solvers/condensing/condenser.hpp>
@@ -48,6 +51,8 @@ struct MpcMeasurement {
   // at sample k + 1. Read only by a controller built with varying_height; empty there means the
   // robot's constant com_height.
   Eigen::VectorXd com_height, com_height_acceleration;
+  // c^z and c̈^z now (sample 0), read with com_height above; NaN: the scenario's own height.
+  double com_height_now = std::nan(""), com_height_acceleration_now = 0.0;
 };
 
 struct MpcSolution {
@@ -80,6 +85,11 @@ class WalkingMpc {
   const solvers::Condenser& condenser() const { return condenser_; }
   const ocp::OcpQp& structured_qp() const { return qp_; }
   const std::vector<PreviewStage>& preview() const { return preview_; }
+  /// The CoM polygons the scheme reads (scenario.reachability), or null for chapter 2's scheme.
+  const robot::ReachableSet* reachable_set() const { return reachable_ ? &*reachable_ : nullptr; }
+  /// The toe joint's distance ahead of the sole centre and the CoP's largest z⁺ beyond it (3.12) [m].
+  double toe_joint() const { return toe_joint_; }
+  double max_cop_beyond_toe() const { return max_cop_beyond_toe_; }
   /// The planned trajectory of the last solve, multiple-shooting layout [N(nx+nu)+nx].
   const Eigen::VectorXd& plan() const { return plan_; }
 
@@ -96,6 +106,12 @@ class WalkingMpc {
   SizedSolver& solver_for(int layout, int n, int m);
   solvers::qp::SoftConstraintQpSolver* soft_solver(SizedSolver& s);
   void set_stage_data(const GaitSchedule& gait, const MpcMeasurement& measurement);
+  // The CoM rows (3.8), (3.9), (3.17) of stage k, which lands `landing` after `rear` supported
+  // (the touchdown rows only if `touchdown_rows`).
+  void set_com_rows(int k, Support rear, Support landing, bool touchdown_rows);
+  // Each face's tightest offset over the bands covering the CoM heights [low, high] (throws if the
+  // set does not cover them), into com_offsets_.
+  void tightest_offsets(Support side, bool on_toe, double low, double high);
 
   Scenario scenario_;
   models::LipmWalking model_;
@@ -110,6 +126,11 @@ class WalkingMpc {
   solvers::qp::QpResult soft_view_;
   Eigen::VectorXd w_, x0_, plan_, previous_plan_;
   Eigen::VectorXd parameters_, u_lower_, u_upper_, h_lower_, h_upper_;
+  std::optional<robot::ReachableSet> reachable_;  // the CoM polygons (§3.2), if the scheme uses them
+  std::array<bool, models::LipmWalking::max_polygon_edges> inner_edge_{};  // edges facing the support
+  double toe_joint_ = 0.0, max_cop_beyond_toe_ = 0.0;
+  Eigen::VectorXd sample_height_;  // c^z at samples 0..N+1 of the preview (N+1: as N)
+  std::array<double, models::LipmWalking::max_com_faces> com_offsets_{}, flat_offsets_{};
   Eigen::VectorXd height_, height_acceleration_;  // c^z, c̈^z at samples k + 1 (vertical_motion.hpp)
   int previous_plan_age_ = 0;
   std::vector<solvers::Condenser::StateTerm> mean_velocity_terms_;  // (2.29), if γ > 0

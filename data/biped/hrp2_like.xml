@@ -14,8 +14,12 @@
   The sole (heel part + toe) is centred under the ankle; the toe joint (pitch, y) lies 0.07 m
   behind the sole's front edge (assumption), so the toe segment is 0.07 m of the 0.2172 m.
 
-  Masses (total 58 kg): trunk 40.6 kg (waist, chest, head and arms as one rigid body, a uniform
-  box 0.25 x 0.35 x 0.60 m on the hip line, so its CoM is 0.30 m above it: assumption); each leg 8.7 kg (30 % of the total for both legs): hip yaw and roll links
+  Masses (total 58 kg): trunk 40.6 kg (waist, chest, head and arms as one rigid body, a box
+  0.25 x 0.35 x 0.60 m on the hip line whose CoM lies 0.356 m above it, higher than its middle
+  because head and arms sit on top: chosen so that in HRP-2's half-sitting posture, hip pitch
+  -26 deg, knee 50 deg, ankle pitch -24 deg, waist 0.6487 m above the ground, the whole robot's
+  CoM is at 0.814 m, herdt2010's CoM height, i.e. 0.165 m above the hips); each leg 8.7 kg (30 %
+  of the total for both legs): hip yaw and roll links
   0.4 kg each (actuator housings, assumption), thigh 4.0 kg, shank 2.4 kg, ankle pitch link
   0.3 kg, foot 0.9 kg, toe 0.3 kg.
   Inertias: solid boxes of the stated mass and the link's size, I = m (b² + c²) / 12 per axis
@@ -37,8 +41,8 @@
     <geom name="floor" type="plane" size="5 5 0.1" rgba="0.9 0.9 0.9 1"/>
     <body name="waist" pos="0 0 0.705">
       <freejoint name="root"/>
-      <!-- 40.6 kg; box 0.25 x 0.35 x 0.60 m: Ixx = m(0.35² + 0.60²)/12 = 1.6325, Iyy = m(0.25² + 0.60²)/12 = 1.4294, Izz = m(0.25² + 0.35²)/12 = 0.6259 -->
-      <inertial pos="0 0 0.30" mass="40.6" diaginertia="1.6325 1.4294 0.6259"/>
+      <!-- 40.6 kg, CoM 0.356 m above the hips; inertia of a uniform box 0.25 x 0.35 x 0.60 m: Ixx = m(0.35² + 0.60²)/12 = 1.6325, Iyy = m(0.25² + 0.60²)/12 = 1.4294, Izz = m(0.25² + 0.35²)/12 = 0.6259 -->
+      <inertial pos="0 0 0.356" mass="40.6" diaginertia="1.6325 1.4294 0.6259"/>
       <geom name="trunk" type="box" pos="0 0 0.30" size="0.125 0.175 0.30"/>
       <site name="waist" pos="0 0 0" size="0.01"/>
 

@@ -85,10 +85,11 @@ foreach(folder IN LISTS STRIDE_HEADER_FOLDERS)
 endforeach()
 install(TARGETS stride RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/stride)
-# The tool's resources (platform/resources.hpp): plot scripts, data, the shipped scenarios.
+# The tool's resources (platform/resources.hpp): plot scripts, data, the shipped scenarios and sweeps.
 install(DIRECTORY tools/ DESTINATION share/stride/tools FILES_MATCHING PATTERN "*.py")
 install(DIRECTORY data/ DESTINATION share/stride/data)
 install(DIRECTORY scenarios/ DESTINATION share/stride/scenarios)
+install(DIRECTORY sweeps/ DESTINATION share/stride/sweeps)
 set(package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/stride)
 install(EXPORT strideTargets NAMESPACE stride:: DESTINATION ${package_dir})
 configure_package_config_file(cmake/strideConfig.cmake.in ${PROJECT_BINARY_DIR}/strideConfig.cmake

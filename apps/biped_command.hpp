@@ -11,7 +11,7 @@ struct ReachableSetCommand {
   double stance_height = 0.814;    // the CoM height of the stance that fixes the CoM offset [m]
   double feet_distance = 0.2;      // its feet distance [m]
   double low = 0.70, high = 0.92;  // CoM heights covered [m]
-  double band = 0.01;              // band width [m]
+  double band = 0.005;             // band width [m]
   double toe_angle_deg = 45.0;     // the on-toe polygons' toe angle (§3.3)
   double resolution = 0.002;       // [m]
 };

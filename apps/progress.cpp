@@ -44,6 +44,13 @@ void Progress::finish() {
 
 void Progress::print(double done) {
   out_ << label_ << ' ' << number(done) << " / " << number(total_) << unit_;
+  // The time left at the pace so far.
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+  if (done > 0 && done < total_ && elapsed >= 1.0) {
+    char text[48];
+    std::snprintf(text, sizeof text, ", %.0f s elapsed, about %.0f s left", elapsed, elapsed * (total_ - done) / done);
+    out_ << text;
+  }
 }
 
 }  // namespace stride::apps

@@ -2,6 +2,7 @@
 // Progress of a long run on standard error. On a terminal, one line rewritten in place ('\r'),
 // at most twice a second and only once the run has taken a second. In a log (not a terminal),
 // a line of its own at each tenth of the run, so the log shows how far it got and never a '\r'.
+// Once a second has passed, each line also tells the time elapsed and an estimate of the time left.
 #include <chrono>
 #include <iostream>
 #include <string>

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <stride/apps/plot_script.hpp>
 #include <stride/apps/progress.hpp>
 #include <stride/platform/output_folder.hpp>
 #include <stride/platform/process.hpp>
@@ -23,44 +24,6 @@ namespace stride::apps {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Runs tools/SCRIPT DIR with /usr/bin/python3 (it sees Debian's matplotlib; the python3 on PATH
-// may not; STRIDE_PYTHON overrides), no shell in between. Removes the plots first, so that only
-// files the script wrote now are announced. False, with a message on stderr, if the script
-// failed or did not write one of them.
-bool plot(const std::string& script, const fs::path& dir, const std::vector<std::string>& plots) {
-  std::error_code ec;
-  for (const std::string& file : plots) fs::remove(dir / file, ec);
-  const char* python = std::getenv("STRIDE_PYTHON");
-  const std::vector<std::string> command = {python && *python ? python : "/usr/bin/python3",
-                                            (platform::resource_folder("tools") / script).string(), dir.string()};
-  const char* hint = "; needs python3-matplotlib at /usr/bin/python3, or STRIDE_PYTHON";
-  platform::ProcessResult result;
-  try {
-    result = platform::run_process(command);
-  } catch (const std::runtime_error& e) {
-    std::cerr << "stride run: plotting failed: " << e.what() << hint << '\n';
-    return false;
-  }
-  std::cerr << result.output;  // the script's own messages, if any
-  if (!result.succeeded()) {
-    std::cerr << "stride run: plotting failed: " << platform::command_line(command) << " "
-              << (result.signal ? "was killed by signal " + std::to_string(result.signal)
-                                : "exited with status " + std::to_string(result.exit_status))
-              << hint << '\n';
-    return false;
-  }
-  std::string written;
-  for (const std::string& file : plots) {
-    if (!fs::is_regular_file(dir / file, ec)) {
-      std::cerr << "stride run: plotting failed: tools/" << script << " did not write " << (dir / file).string() << '\n';
-      return false;
-    }
-    written += (written.empty() ? "" : ", ") + (dir / file).string();
-  }
-  std::cout << "  wrote " << written << '\n';
-  return true;
-}
 
 // The output folder, created and checked before the run (not after it).
 fs::path output_folder(const RunCommand& command, const std::string& scenario_name) {
@@ -131,7 +94,7 @@ int run_3d(const RunCommand& command) {
               << " s: " << result.message << '\n';
     status = 1;
   }
-  if (command.plots && !plot("plot_stairs.py", dir, {"com_height.png", "grf.png"})) return 1;
+  if (command.plots && !plot_with_script("stride run", "plot_stairs.py", dir, {"com_height.png", "grf.png"})) return 1;
   return status;
 }
 
@@ -202,7 +165,7 @@ int run_2d(const RunCommand& command) {
               << -1000.0 * m.final_capture_margin << " mm outside the support\n";
     status = 1;
   }
-  if (command.plots && !plot("plot_walk.py", dir, {"top_view.png", "velocity.png"})) return 1;
+  if (command.plots && !plot_with_script("stride run", "plot_walk.py", dir, {"top_view.png", "velocity.png"})) return 1;
   return status;
 }
 

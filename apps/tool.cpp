@@ -7,6 +7,7 @@
 //   stride run SCENARIO.yaml [--out DIR] [--no-plots] [--push-envelope]
 //   stride run 3D_SCENARIO.yaml [--solver ipopt|sqp|rti] [--sqp-iterations K] [--integrator erk|cvodes]
 //   stride biped reachable-set [--model MJCF] [--out FILE] [...]
+//   stride sweep SWEEP.yaml [--out DIR] [--jobs J] [--no-plots]   (also under mpirun -n K)
 #include <stride/apps/tool.hpp>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +19,7 @@
 #include <stride/apps/qp_command.hpp>
 #include <stride/apps/run_command.hpp>
 #include <stride/apps/solve_command.hpp>
+#include <stride/apps/sweep_command.hpp>
 #include <stride/catalogue/registry.hpp>
 #include <stride/platform/build_info.hpp>
 #include <stride/platform/resources.hpp>
@@ -114,6 +116,15 @@ int run_tool(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   run->add_option("--integrator", rc.integrator, "3D scenarios: erk or cvodes (default: the scenario's)");
 
+  auto* sweep = app.add_subcommand("sweep", "run a grid of walking scenarios (sweeps/*.yaml), on threads and MPI ranks");
+  stride::apps::SweepCommand wc;
+  sweep->add_option("sweep", wc.sweep, "sweep file (YAML, see sweeps/README.md)")->required()->check(CLI::ExistingFile);
+  sweep->add_option("--out", wc.out, "output folder (default results/<sweep name>)");
+  sweep->add_option("--jobs", wc.jobs, "threads per rank (default: the machine's cores; 1 per rank under mpirun)")
+      ->check(CLI::NonNegativeNumber);
+  bool sweep_no_plots = false;
+  sweep->add_flag("--no-plots", sweep_no_plots, "skip the figures");
+
   auto* biped = app.add_subcommand("biped", "the multibody biped of chapter 3 (robot/biped.hpp)");
   biped->require_subcommand(1);
   auto* reachable = biped->add_subcommand(
@@ -141,6 +152,10 @@ int run_tool(int argc, char** argv) {
   try {
     if (*codegen) return run_codegen(list, all, models, out);
     if (*reachable) return stride::apps::run_reachable_set(rs);
+    if (*sweep) {
+      wc.plots = !sweep_no_plots;
+      return stride::apps::run_sweep(wc);
+    }
     if (*qp_solve) return stride::apps::run_qp_solve(qp_files, warm_sequence, qp_out);
     if (*solve) {
       sc.hessian_given = hessian->count() > 0;

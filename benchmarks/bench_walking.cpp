@@ -1,6 +1,8 @@
 // The velocity-reference walking MPC of chapter 2 on the herdt2010 scenario (20 s, 200 samples):
 //   walking/herdt2010/warm   one iteration = the whole closed loop, warm-started QPs (§2.5.2)
 //   walking/herdt2010/cold   the same with cold QPs, the baseline of the warm-start ratio
+//   walking/toes             chapter 3's LTV MPC (issue 16): scenarios/walk_com_polyhedron_toes.yaml,
+//                            N = 16, varying CoM height, CoM polyhedra and toes, 10 s at 0.6 m/s
 // Counters: sample_us = median over the samples of one controller step (QP assembly + solve),
 // qp_us = median QP solve alone, qp_iterations = mean. At the end: the warm/cold ratios of the
 // QP time and of the whole step, from the same process.
@@ -27,11 +29,9 @@ double median_of(std::vector<double> v) {
 struct Medians {
   double sample_us = 0.0, qp_us = 0.0, iterations = 0.0;
 };
-Medians measured[2];  // [cold, warm] of the last run
+Medians measured[3];  // [cold, warm] of herdt2010, [2] chapter 3 with toes, of the last run
 
-void herdt2010(benchmark::State& state) {
-  Scenario s = load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/herdt2010.yaml");
-  s.controller.warm_start = state.range(0) != 0;
+Medians walk(benchmark::State& state, const Scenario& s) {
   std::vector<double> sample, qp;
   double iterations = 0.0;
   for (auto _ : state) {
@@ -43,13 +43,24 @@ void herdt2010(benchmark::State& state) {
       iterations += w.qp_iterations;
     }
   }
-  Medians& m = measured[state.range(0) != 0];
-  m = {median_of(sample), median_of(qp), iterations / static_cast<double>(qp.size())};
+  const Medians m{median_of(sample), median_of(qp), iterations / static_cast<double>(qp.size())};
   state.counters["sample_us"] = m.sample_us;
   state.counters["qp_us"] = m.qp_us;
   state.counters["qp_iterations"] = m.iterations;
+  return m;
+}
+
+void herdt2010(benchmark::State& state) {
+  Scenario s = load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/herdt2010.yaml");
+  s.controller.warm_start = state.range(0) != 0;
+  measured[state.range(0) != 0] = walk(state, s);
 }
 BENCHMARK(herdt2010)->Name("walking/herdt2010")->ArgName("warm")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+void toes(benchmark::State& state) {
+  measured[2] = walk(state, load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/walk_com_polyhedron_toes.yaml"));
+}
+BENCHMARK(toes)->Name("walking/toes")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
@@ -64,5 +75,11 @@ int main(int argc, char** argv) {
         measured[1].qp_us, measured[0].qp_us, measured[1].qp_us / measured[0].qp_us, measured[1].iterations,
         measured[0].iterations, measured[1].sample_us, measured[0].sample_us,
         measured[1].sample_us / measured[0].sample_us, scenario_warm);
+  if (measured[1].sample_us > 0 && measured[2].sample_us > 0)
+    std::printf(
+        "chapter 3 (LTV, CoM polyhedra, toes) vs herdt2010 (LTI), warm, medians per sample: controller step %.1f us vs "
+        "%.1f us (%.2fx), QP %.1f us vs %.1f us\n",
+        measured[2].sample_us, measured[1].sample_us, measured[2].sample_us / measured[1].sample_us, measured[2].qp_us,
+        measured[1].qp_us);
   return 0;
 }

@@ -418,3 +418,19 @@ if(NOT STRIDE_SANITIZE)
 endif()
 # Every folder imports only the layers below it; model headers only the model concept (issue 15).
 add_test(NAME layout.imports_point_down COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${PROJECT_SOURCE_DIR})
+
+# stride sweep (issue 16, §3.4): threads and MPI ranks give the same results (tests/sweep.sh);
+# bad sweep files are usage errors naming the file, line and key.
+add_test(NAME cli.sweep_threads_and_mpi_ranks_agree
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep.sh $<TARGET_FILE:stride> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep)
+add_test(NAME cli.sweep_bad_axis
+  COMMAND ${expect} 2 "bad_axis.yaml:5:3: grid: run 0 \\(references\\[1\\].vx=0.3, robot.com_heigth=0.8\\): .*robot.com_heigth: unknown key 'com_heigth'"
+          $<TARGET_FILE:stride> sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweeps/bad_axis.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-bad)
+add_test(NAME cli.sweep_bad_figure
+  COMMAND ${expect} 2 "bad_figure.yaml:6:.*figures.velocity.x: 'robot.com_height' is not a grid axis"
+          $<TARGET_FILE:stride> sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweeps/bad_figure.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-bad)
+add_test(NAME cli.sweep_bad_index
+  COMMAND ${expect} 2 "override references\\[5\\].vx=0.3: the file has no item \\[5\\] there \\(2 items\\)"
+          $<TARGET_FILE:stride> sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweeps/bad_index.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-bad)
+add_test(NAME cli.sweep_missing_file
+  COMMAND ${expect} 2 "no_such_sweep.yaml" $<TARGET_FILE:stride> sweep no_such_sweep.yaml)

@@ -1,6 +1,7 @@
 #include <stride/walking/scenario.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <string_view>
@@ -431,8 +432,63 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
 
 }  // namespace
 
-Scenario load_scenario(const std::filesystem::path& file) {
-  const YAML::Node root = yaml::load_document(file);
+namespace {
+
+// Puts `value` at `key` ("a.b[2].c") into the document.
+void apply_override(YAML::Node root, const std::filesystem::path& file, const ScenarioOverride& o) {
+  const auto fail_override = [&](const std::string& why) {
+    throw ScenarioError(file.string() + ": override " + o.key + "=" + o.value + ": " + why);
+  };
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    fail_override(std::string("the value is not YAML: ") + e.what());
+  }
+  if (o.key.empty()) fail_override("empty key");
+  YAML::Node node = root;
+  std::size_t at = 0;
+  while (at < o.key.size()) {
+    const bool index = o.key[at] == '[';
+    const std::size_t end = index ? o.key.find(']', at) : o.key.find_first_of(".[", at);
+    if (index && end == std::string::npos) fail_override("a '[' without ']'");
+    const std::string part = index ? o.key.substr(at + 1, end - at - 1) : o.key.substr(at, end - at);
+    at = end == std::string::npos ? o.key.size() : end + (index ? 1 : 0);
+    if (at < o.key.size() && o.key[at] == '.') ++at;
+    const bool last = at >= o.key.size();
+    if (index) {
+      std::size_t i = 0;
+      const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), i);
+      if (ec != std::errc() || ptr != part.data() + part.size()) fail_override("'[" + part + "]' is not a list index");
+      if (!node.IsSequence() || i >= node.size())
+        fail_override("the file has no item [" + part + "] there (" + std::to_string(node.IsSequence() ? node.size() : 0) + " items)");
+      if (last) {
+        node[i] = value;
+        return;
+      }
+      node.reset(node[i]);
+      continue;
+    }
+    if (part.empty()) fail_override("an empty key segment");
+    if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
+    if (!node.IsMap()) fail_override("'" + part + "' lies inside a value that is not a map");
+    if (last) {
+      node[part] = value;
+      return;
+    }
+    if (!node[part]) node[part] = YAML::Node(YAML::NodeType::Map);
+    node.reset(node[part]);
+  }
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& file) { return load_scenario(file, {}); }
+
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<ScenarioOverride>& overrides) {
+  YAML::Node root = yaml::load_document(file);
+  if (!overrides.empty() && root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  for (const ScenarioOverride& o : overrides) apply_override(root, file, o);
 
   Scenario scenario;
   scenario.source = file;

@@ -151,6 +151,16 @@ struct Scenario {
 /// Reads and checks a scenario file; throws ScenarioError naming the file, line and key.
 Scenario load_scenario(const std::filesystem::path& file);
 
+/// A value put into a scenario file's YAML before it is read: `key` a path as the errors spell
+/// it ("robot.com_height", "references[1].vx"), `value` YAML text ("0.85", "com_polyhedron").
+struct ScenarioOverride {
+  std::string key, value;
+};
+
+/// The same with the overrides applied in order (maps are created where keys are missing; a
+/// list index must exist); throws ScenarioError naming the override that cannot be applied.
+Scenario load_scenario(const std::filesystem::path& file, const std::vector<ScenarioOverride>& overrides);
+
 /// Checks a scenario's values (also those built in code); throws ScenarioError naming the key.
 void validate(const Scenario& scenario);
 

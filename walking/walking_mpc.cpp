@@ -176,6 +176,18 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
   sample_height_(0) = now.position;
   for (int k = 0; k < N_; ++k) sample_height_(k + 1) = height_given ? in.com_height(k) : height_(k);
   sample_height_(N_ + 1) = sample_height_(N_);
+  // The polygons hold for the heights they were computed for: a predefined height beyond them
+  // (over a single support, where no row constrains the CoM) is one no scheme can make realisable.
+  if (reachable_)
+    for (int k = 0; k <= N_; ++k)
+      if (sample_height_(k) < reachable_->lowest() || sample_height_(k) > reachable_->highest()) {
+        char text[320];
+        std::snprintf(text, sizeof text,
+                      "the CoM height is %.4f m %d samples ahead, outside the heights the biped's legs reach, %.3f to "
+                      "%.3f m (reachability.reachable_set): lower robot.com_height or vertical.redirection_speed",
+                      sample_height_(k), k, reachable_->lowest(), reachable_->highest());
+        throw std::runtime_error(text);
+      }
 
   Support support = current;  // the support of sample k
   for (int k = 0; k < N_; ++k) {

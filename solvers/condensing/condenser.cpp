@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -135,23 +136,29 @@ void Condenser::condense(const ocp::OcpQp& qp) {
   size(reduced_.ubA, m, 1);
   build_shift_maps();
 
-  // H and the state predictions depend only on A, B, Q, S, R, the rows also on C, D and on
-  // which rows there are; which controls are fixed matters only for the reduction below. When
-  // none of them changed (an LTI model with a quadratic cost: the linear special case; a gait
-  // schedule that only moves which step displacements are free), only vectors are recomputed.
-  const bool same_dynamics = matrices_valid_ && same_matrices(qp, false);
-  const bool same_constraints = same_dynamics && same_matrices(qp, true);
-  if (same_dynamics)
+  // The state predictions depend only on A, B; H also on Q, S, R; a row also on its C, D row
+  // and on which rows there are; which controls are fixed matters only for the reduction below.
+  // When none of them changed (an LTI model with a quadratic cost: the linear special case; a
+  // gait schedule that only moves which step displacements are free), only vectors are
+  // recomputed. A linear time-varying cost or constraint (chapter 3's predefined CoM height)
+  // keeps the predictions and the rows whose C, D rows did not change.
+  const bool same_forward = matrices_valid_ && same_matrices(qp, MatrixGroup::Dynamics);
+  const bool same_cost = same_forward && same_matrices(qp, MatrixGroup::Cost);
+  if (same_cost)
     condense_vectors(qp);
   else
-    condense_matrices(qp);
-  if (!same_constraints) std::fill(bank_valid_.begin(), bank_valid_.end(), 0);
+    condense_matrices(qp, !same_forward);
+  bool same_constraints = same_forward;
+  if (!same_forward)
+    std::fill(bank_valid_.begin(), bank_valid_.end(), 0);
+  else
+    same_constraints = !forget_changed_rows(qp);
   if (same_constraints && !rows_changed)
     condense_row_vectors(qp);
   else
     condense_rows(qp);
-  reused_ = same_constraints && !rows_changed;
-  if (!same_constraints) save_matrices(qp, !same_dynamics);
+  reused_ = same_cost && same_constraints && !rows_changed;
+  if (!same_cost || !same_constraints) save_matrices(qp, !same_cost);
 
   // Fixed-variable elimination: U = E z + u_fixed (column by column: the matrices are
   // column-major).
@@ -179,20 +186,25 @@ void Condenser::condense(const ocp::OcpQp& qp) {
   }
 }
 
-void Condenser::condense_matrices(const ocp::OcpQp& qp) {
+void Condenser::condense_matrices(const ocp::OcpQp& qp, bool forward) {
   // Forward: M_k = [Φ_k γ_k G_{k,0} … G_{k,k−1}], the sensitivity of Δx_k to (Δx_0, 1,
   // Δu_0..Δu_{k−1}):
   //   M_{k+1}[:, 0:c_k] = A_k M_k,   γ_{k+1} += b_k,   G_{k+1,k} = B_k   (c_k = nx + 1 + k·nu).
+  // With A, B unchanged only the column γ (see condense_vectors).
   const int p = nx_ + 1;  // the columns Φ, γ
   const auto width = [&](int k) { return p + k * nu_; };
-  M_.topRows(nx_).setZero();
-  M_.topLeftCorner(nx_, nx_).setIdentity();
-  for (int k = 0; k < N_; ++k) {
-    const ocp::OcpQpStage& s = qp[k];
-    const int r = k * nx_, rn = (k + 1) * nx_, c = width(k);
-    M_.block(rn, 0, nx_, c).noalias() = s.A * M_.block(r, 0, nx_, c);
-    M_.block(rn, nx_, nx_, 1) += s.b;
-    M_.block(rn, c, nx_, nu_) = s.B;
+  if (forward) {
+    M_.topRows(nx_).setZero();
+    M_.topLeftCorner(nx_, nx_).setIdentity();
+    for (int k = 0; k < N_; ++k) {
+      const ocp::OcpQpStage& s = qp[k];
+      const int r = k * nx_, rn = (k + 1) * nx_, c = width(k);
+      M_.block(rn, 0, nx_, c).noalias() = s.A * M_.block(r, 0, nx_, c);
+      M_.block(rn, nx_, nx_, 1) += s.b;
+      M_.block(rn, c, nx_, nu_) = s.B;
+    }
+  } else {
+    predict_offsets(qp);
   }
 
   // Backward: W_k = Q_k M_k + A_kᵀ W_{k+1} (on M_k's columns), v_k = q_k + A_kᵀ v_{k+1}.
@@ -259,14 +271,18 @@ void Condenser::condense_rows(const ocp::OcpQp& qp) {
   condense_row_vectors(qp);
 }
 
-void Condenser::condense_vectors(const ocp::OcpQp& qp) {
-  // The columns γ of M and W, v and the gradient; see condense_matrices.
+void Condenser::predict_offsets(const ocp::OcpQp& qp) {
   M_.block(0, nx_, nx_, 1).setZero();
   for (int k = 0; k < N_; ++k) {
     const int r = k * nx_, rn = (k + 1) * nx_;
     M_.block(rn, nx_, nx_, 1).noalias() = qp[k].A * M_.block(r, nx_, nx_, 1);
     M_.block(rn, nx_, nx_, 1) += qp[k].b;
   }
+}
+
+void Condenser::condense_vectors(const ocp::OcpQp& qp) {
+  // The columns γ of M and W, v and the gradient; see condense_matrices.
+  predict_offsets(qp);
   W_.block(N_ * nx_, nx_, nx_, 1).noalias() = qp[N_].Q * M_.block(N_ * nx_, nx_, nx_, 1);
   v_.segment(N_ * nx_, nx_) = qp[N_].q;
   for (int k = N_ - 1; k >= 1; --k) {
@@ -303,16 +319,31 @@ void Condenser::condense_row_vectors(const ocp::OcpQp& qp) {
   }
 }
 
-bool Condenser::same_matrices(const ocp::OcpQp& qp, bool constraints) const {
+bool Condenser::same_matrices(const ocp::OcpQp& qp, MatrixGroup group) const {
   for (int k = 0; k <= N_; ++k) {
     const ocp::OcpQpStage &a = qp[k], &b = saved_[k];
-    const bool same = constraints ? bitwise_equal(a.C, b.C) && bitwise_equal(a.D, b.D)
-                                  : bitwise_equal(a.A, b.A) && bitwise_equal(a.B, b.B) &&
-                                        bitwise_equal(a.Q, b.Q) && bitwise_equal(a.S, b.S) &&
-                                        bitwise_equal(a.R, b.R);
+    const bool same = group == MatrixGroup::Dynamics
+                          ? bitwise_equal(a.A, b.A) && bitwise_equal(a.B, b.B)
+                          : bitwise_equal(a.Q, b.Q) && bitwise_equal(a.S, b.S) && bitwise_equal(a.R, b.R);
     if (!same) return false;
   }
   return true;
+}
+
+bool Condenser::forget_changed_rows(const ocp::OcpQp& qp) {
+  bool changed = false;
+  for (int k = 0; k < N_; ++k) {
+    const ocp::OcpQpStage &a = qp[k], &b = saved_[k];
+    if (bitwise_equal(a.C, b.C) && bitwise_equal(a.D, b.D)) continue;
+    changed = true;
+    for (int i = 0; i < nh_; ++i) {
+      bool same = true;
+      for (int j = 0; j < nx_ && same; ++j) same = std::memcmp(&a.C(i, j), &b.C(i, j), sizeof(double)) == 0;
+      for (int j = 0; j < nu_ && same; ++j) same = std::memcmp(&a.D(i, j), &b.D(i, j), sizeof(double)) == 0;
+      if (!same) bank_valid_[row_key({k, i, true})] = 0;
+    }
+  }
+  return changed;
 }
 
 void Condenser::save_matrices(const ocp::OcpQp& qp, bool dynamics) {

@@ -133,12 +133,17 @@ class Condenser {
   }
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> bank_A_, bank_Ax0_;
   std::vector<char> bank_valid_;
-  void condense_matrices(const ocp::OcpQp& qp);     // M, W, H, ∂g/∂Δx_0, g: O(N² nx² nu)
+  // M (only its column γ unless `forward`), W, H, ∂g/∂Δx_0, g: O(N² nx² nu)
+  void condense_matrices(const ocp::OcpQp& qp, bool forward);
+  void predict_offsets(const ocp::OcpQp& qp);       // M's column γ: O(N nx²)
   void condense_vectors(const ocp::OcpQp& qp);      // only what b, q, r change: O(N nx²)
   void condense_rows(const ocp::OcpQp& qp);         // the rows from M (or the bank): O(m N nx nu)
   void condense_row_vectors(const ocp::OcpQp& qp);  // only the rows' bounds: O(m nx)
-  // A, B, Q, S, R (constraints false) or C, D (true) equal to those of the last full condense.
-  bool same_matrices(const ocp::OcpQp& qp, bool constraints) const;
+  // A, B (Dynamics) or Q, S, R (Cost) equal to those saved.
+  enum class MatrixGroup { Dynamics, Cost };
+  bool same_matrices(const ocp::OcpQp& qp, MatrixGroup group) const;
+  // Marks the bank rows whose C, D row changed since saved as stale; whether any did.
+  bool forget_changed_rows(const ocp::OcpQp& qp);
   void save_matrices(const ocp::OcpQp& qp, bool dynamics);  // C, D, and A…R if `dynamics`
   ocp::OcpQp saved_;  // the matrices of the last full condense
   bool matrices_valid_ = false, reused_ = false;

@@ -1,9 +1,10 @@
 // The velocity-reference walking MPC of chapter 2 on the herdt2010 scenario (20 s, 200 samples):
 //   walking/herdt2010/warm   one iteration = the whole closed loop, warm-started QPs (§2.5.2)
 //   walking/herdt2010/cold   the same with cold QPs, the baseline of the warm-start ratio
-//   walking/toes             chapter 3's LTV MPC (issue 16): scenarios/walk_com_polyhedron_toes.yaml,
-//                            N = 16, varying CoM height, CoM polyhedra and toes, 10 s at 0.6 m/s
-// Counters: sample_us = median over the samples of one controller step (QP assembly + solve),
+//   walking/toes             herdt2010's walk with chapter 3's LTV MPC (issue 16): N = 16, the CoM
+//                            height predefined (redirection speed 0.05 m/s), CoM polyhedra, toes
+// Counters: sample_us = median over the samples of one controller step (QP assembly + solve,
+// thread CPU time),
 // qp_us = median QP solve alone, qp_iterations = mean. At the end: the warm/cold ratios of the
 // QP time and of the whole step, from the same process.
 //   build/benchmarks/bench_walking [--benchmark_repetitions=N]
@@ -58,7 +59,11 @@ void herdt2010(benchmark::State& state) {
 BENCHMARK(herdt2010)->Name("walking/herdt2010")->ArgName("warm")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void toes(benchmark::State& state) {
-  measured[2] = walk(state, load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/walk_com_polyhedron_toes.yaml"));
+  Scenario s = load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/herdt2010.yaml");
+  s.vertical.enabled = true;
+  s.vertical.redirection_speed = 0.05;
+  s.reachability.constraints = FeasibilityScheme::ComPolyhedronToes;
+  measured[2] = walk(state, s);
 }
 BENCHMARK(toes)->Name("walking/toes")->Unit(benchmark::kMillisecond);
 

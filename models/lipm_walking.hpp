@@ -20,17 +20,17 @@
 //           the cart-table relation (3.1), z = c − c^z/(c̈^z + g) c̈, linear time-varying
 //           in (x, u) for a predefined c^z(t) (§3.1; (3.1) printed with g < 0)
 //   p8, p9  c^z and c̈^z at k (the CoP z_k of the toe rows), read only with varying_height
-//   p10..   per CoM face j: the secant's widening Δb_j / z⁺_max of (3.17) (toe rows)
+//   p10..   per CoM face j: the secant's widening Δb_j / z⁺_max of (3.17) (lift-off rows; 0 without toes)
 //
 // The CoM rows (§3.2, figure 3.1) are written for a stage whose step Δf_k lands a foot: sample k
 // is the touchdown (the double support begins, ⁻DS), sample k + 1 the lift-off of the rear foot
 // (it ends, DS⁺; the double support is one sample, §2.5.1). With the faces nⱼ of the reachable
 // polygons (robot/reachable_set.hpp), the controller bounding each row by its polygon's bⱼ:
 //   touchdown rows (3.9): nⱼ · R(θ_{k+1})ᵀ (c − f_{k+1}), the CoM against the landing foot;
-//   lift-off rows (3.8):  nⱼ · R(θ_k)ᵀ (c − f_k), the CoM against the foot lifting off;
-//   toe rows (3.17):      the lift-off row − (Δb_j / z⁺_max) · R(θ_k)ᵀ (z_k − f_k) along the
-//                         foot: the polygon grows linearly from the flat foot's to the one on the
-//                         toe as the rear foot's last CoP z_k passes its toe joint (3.12).
+//   lift-off rows (3.8):  nⱼ · R(θ_k)ᵀ (c − f_k), the CoM against the foot lifting off, with toes
+//                         (3.17) minus (Δb_j / z⁺_max) · R(θ_k)ᵀ (z_k − f_k) along the foot: the
+//                         polygon grows linearly from the flat foot's to the one on the toe as
+//                         the rear foot's last CoP z_k passes its toe joint (3.12).
 // Each at two instants: the touchdown rows with c_k and c_{k−1}, the lift-off ones with c_{k+1}
 // and c_{k+2}. Not in the thesis, which takes the double support's ends as the extremes: the
 // swing foot's quintic (closed_loop.hpp) has covered 98 % of its step one sample before touchdown
@@ -63,13 +63,13 @@ struct LipmWalking {
   static constexpr int max_polygon_edges = 8;
   // h = (CoP in the support frame [2] (2.57), capture point in the support frame [2], foot
   // placement rows of a right foot [max_polygon_edges] and of a left foot [max_polygon_edges]
-  // (2.62), then the CoM rows: touchdown (3.9), lift-off (3.8) and toe (3.17) [max_com_faces each]).
-  static constexpr int nh = 4 + 2 * max_polygon_edges + 6 * max_com_faces;
+  // (2.62), then the CoM rows: touchdown (3.9) and lift-off (3.8), (3.17) [max_com_faces each, at
+  // two instants]).
+  static constexpr int nh = 4 + 2 * max_polygon_edges + 4 * max_com_faces;
   /// The CoM rows' first rows; instant 0: c_k (touchdown) or c_{k+1} (lift-off), instant 1: c_{k−1}
   /// or c_{k+2}.
   static constexpr int touchdown_row(int instant) { return 4 + 2 * max_polygon_edges + instant * max_com_faces; }
   static constexpr int liftoff_row(int instant) { return touchdown_row(2) + instant * max_com_faces; }
-  static constexpr int toe_row(int instant) { return liftoff_row(2) + instant * max_com_faces; }
   static constexpr int toe_parameter = 10;
   /// The first of the two capture-point rows: ξ = c + ċ/ω, ω = √(g/h), of x_{k+1} relative to
   /// f_{k+1} in that support's frame. Not in the thesis: the controller bounds it at the last
@@ -188,10 +188,9 @@ struct LipmWalking {
       const T rear_x = p[4] * lx + p[5] * ly, rear_y = p[4] * ly - p[5] * lx;
       for (int j = 0; j < max_com_faces; ++j) {
         const auto& n = com_normals[static_cast<std::size_t>(j)];
-        const T rear = n[0] * rear_x + n[1] * rear_y;
-        h[touchdown_row(instant) + j] = n[0] * land_x + n[1] * land_y;          // (3.9)
-        h[liftoff_row(instant) + j] = rear;                                     // (3.8)
-        h[toe_row(instant) + j] = rear - p[toe_parameter + j] * cop_along;      // (3.17)
+        h[touchdown_row(instant) + j] = n[0] * land_x + n[1] * land_y;  // (3.9)
+        h[liftoff_row(instant) + j] =
+            n[0] * rear_x + n[1] * rear_y - p[toe_parameter + j] * cop_along;  // (3.8), (3.17)
       }
     }
   }

@@ -1,5 +1,7 @@
 #include <stride/platform/stopwatch.hpp>
 
+#include <time.h>
+
 namespace stride::platform {
 
 namespace {
@@ -8,6 +10,12 @@ thread_local int open_scopes = 0;
 }  // namespace
 
 double compile_ms() { return compile_ms_of_thread; }
+
+double thread_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
+}
 
 CompileScope::CompileScope() : start_(std::chrono::steady_clock::now()), outermost_(open_scopes++ == 0) {}
 

@@ -12,6 +12,10 @@ namespace stride::platform {
 /// CompileScopes.
 double compile_ms();
 
+/// The CPU time the calling thread has used so far [µs] (CLOCK_THREAD_CPUTIME_ID): what a
+/// sample's computation costs, whatever else the machine runs meanwhile.
+double thread_cpu_us();
+
 /// Marks compile work on this thread for its lifetime; nested scopes count once.
 class CompileScope {
  public:

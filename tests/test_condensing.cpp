@@ -230,6 +230,47 @@ TEST(Condensing, LayoutChangesGiveTheQpOfAFreshCondenser) {
   }
 }
 
+TEST(Condensing, APeriodicTimeVaryingProblemReusesEachLayoutsLastCondense) {
+  // Chapter 3's walking MPC: A, B fixed, the cost and some constraint rows varying with the
+  // predefined CoM height, and the whole QP repeating with the gait. Cycling through three
+  // layouts whose Q and C differ, each condense after the first cycle takes its layout's last
+  // H and rows (reused_matrices), and every QP is that of a fresh condenser (H, A bit for bit).
+  std::mt19937 rng(23);
+  const RandomOcpQp r = random_ocp_qp(rng, 6, 3, 2, 3, 0.0);
+  std::vector<ocp::OcpQp> phases(3, r.qp);
+  for (int p = 0; p < 3; ++p) {
+    phases[static_cast<std::size_t>(p)][p + 1].Q(0, 0) += 0.3 * (p + 1);  // a time-varying cost
+    phases[static_cast<std::size_t>(p)][p + 2].C(1, 2) -= 0.2 * (p + 1);  // and constraint row
+    phases[static_cast<std::size_t>(p)][p].lg(2) = -kInf;                 // each its own layout
+    phases[static_cast<std::size_t>(p)][p].ug(2) = kInf;
+  }
+  Condenser cycling(6, 3, 2, 3);
+  const auto same = [](const MatrixXd& x, const MatrixXd& y) { return x.rows() == y.rows() && x.cols() == y.cols() && x == y; };
+  for (int round = 0; round < 9; ++round) {
+    ocp::OcpQp& qp = phases[static_cast<std::size_t>(round % 3)];
+    qp[1].q(0) += 0.1;  // vectors change every round
+    cycling.condense(qp);
+    cycling.embed(r.dx0);
+    EXPECT_EQ(cycling.reused_matrices(), round >= 3) << round;
+    Condenser fresh(6, 3, 2, 3);
+    fresh.condense(qp);
+    fresh.embed(r.dx0);
+    const qp::QpProblem &x = cycling.qp(), &y = fresh.qp();
+    EXPECT_TRUE(same(x.H, y.H) && same(x.A, y.A)) << round;
+    EXPECT_LE((x.g - y.g).lpNorm<Eigen::Infinity>(), 1e-12 * (1.0 + y.g.lpNorm<Eigen::Infinity>())) << round;
+    EXPECT_LE((x.lbA - y.lbA).lpNorm<Eigen::Infinity>(), 1e-12 * (1.0 + y.lbA.lpNorm<Eigen::Infinity>())) << round;
+  }
+  // A change the layout did not see before: condensed anew, still the fresh condenser's QP.
+  phases[0][3].Q(1, 1) += 1.0;
+  cycling.condense(phases[0]);
+  cycling.embed(r.dx0);
+  EXPECT_FALSE(cycling.reused_matrices());
+  Condenser fresh(6, 3, 2, 3);
+  fresh.condense(phases[0]);
+  fresh.embed(r.dx0);
+  EXPECT_TRUE(same(cycling.qp().H, fresh.qp().H));
+}
+
 TEST(Condensing, FixedControlsAreEliminated) {
   std::mt19937 rng(1);
   const RandomOcpQp r = random_ocp_qp(rng, 5, 3, 2, 0, 0.0);

@@ -154,7 +154,9 @@ TEST(ReachableSet, OnTheToeTheCoMReachesFartherAheadAndTheSecantIsConservative) 
     }
     ASSERT_GE(inside, 300);
     EXPECT_EQ(at_secant_angle + active, inside) << "s = " << s << ": points no toe angle makes reachable";
-    if (s == 0.0 || s == 1.0) EXPECT_EQ(at_secant_angle, inside) << "the ends are the polygons themselves";
+    if (s == 0.0 || s == 1.0) {
+      EXPECT_EQ(at_secant_angle, inside) << "the ends are the polygons themselves";
+    }
     std::cout << "[ info     ] s = " << s << ": " << at_secant_angle << " of " << inside
               << " points reachable at the toe angle s * 45 deg, " << active << " at another; ankle roll "
               << roll_low * 180 / std::numbers::pi << " to " << roll_high * 180 / std::numbers::pi << " deg\n";

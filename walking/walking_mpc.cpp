@@ -7,17 +7,13 @@
 #include <string>
 
 #include <stride/integrators/exact_lti.hpp>
+#include <stride/platform/stopwatch.hpp>
 #include <stride/walking/vertical_motion.hpp>
 
 namespace stride::walking {
 
 namespace {
-using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double microseconds(Clock::time_point from, Clock::time_point to) {
-  return std::chrono::duration<double, std::micro>(to - from).count();
-}
 
 models::LipmWalking model_of(const Scenario& s, bool varying_height) {
   models::LipmWalking m;
@@ -308,8 +304,9 @@ void WalkingMpc::set_com_rows(int k, Support rear, Support landing, bool touchdo
   // bⱼ + s Δbⱼ, s = (z⁺ − toe joint) / z⁺_max the CoP's share of the way from the toe joint to the
   // sole's shrunk front edge, Δbⱼ the on-toe polygon's offset minus the flat one's (the secant of
   // figure 3.3 between the flat foot and the toe angle of the on-toe polygons). Behind the toe
-  // joint (s < 0) the secant extrapolates: faces it widens shrink, which is conservative, and
-  // faces it narrows keep the flat bound as well (3.8). The bands of both instants' heights.
+  // joint (s < 0) the secant extrapolates: faces it widens shrink, which is conservative; a face
+  // it narrows would widen, so such a face keeps the on-toe bound whatever the CoP (conservative:
+  // these face backwards, where the CoM never is at lift-off). The bands of both instants' heights.
   const double low = std::min(h(k + 1), h(k + 2)), high = std::max(h(k + 1), h(k + 2));
   tightest_offsets(rear, false, low, high);
   flat_offsets_ = com_offsets_;
@@ -318,17 +315,15 @@ void WalkingMpc::set_com_rows(int k, Support rear, Support landing, bool touchdo
   for (int j = 0; j < faces; ++j) {
     const double b = flat_offsets_[static_cast<std::size_t>(j)];
     const double widening = toes ? com_offsets_[static_cast<std::size_t>(j)] - b : 0.0;
-    for (int instant = 0; instant < 2; ++instant) {
-      if (!toes || widening < 0.0) h_upper_(M::liftoff_row(instant) + j) = b;
-      if (toes) h_upper_(M::toe_row(instant) + j) = b - widening * toe_joint_ / max_cop_beyond_toe_;
-    }
-    if (toes) parameters_(M::toe_parameter + j) = widening / max_cop_beyond_toe_;
+    const double bound = widening > 0.0 ? b - widening * toe_joint_ / max_cop_beyond_toe_ : b + widening;
+    for (int instant = 0; instant < 2; ++instant) h_upper_(M::liftoff_row(instant) + j) = bound;
+    parameters_(M::toe_parameter + j) = widening > 0.0 ? widening / max_cop_beyond_toe_ : 0.0;
   }
 }
 
 const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasurement& measurement) {
   namespace qp = solvers::qp;
-  const Clock::time_point start = Clock::now();
+  const double start = platform::thread_cpu_us();  // thread CPU time: the sample's own cost
   MpcSolution& out = solution_;
   out.infeasible = out.used_previous_plan = out.inaccurate = false;
 
@@ -354,7 +349,7 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
   SizedSolver& solver = solver_for(condenser_.layout_id(), n, m);
   out.qp_variables = n;
   out.qp_constraints = m;
-  const Clock::time_point built = Clock::now();
+  const double built = platform::thread_cpu_us();
 
   const qp::WorkingSet* warm = nullptr;
   if (have_working_set_ && scenario_.controller.warm_start) {
@@ -382,8 +377,8 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
     }
   }
   out.inaccurate = result && out.status == qp::QpStatus::Inaccurate;
-  out.solve_us = microseconds(built, Clock::now());
-  out.build_us = microseconds(start, built);
+  out.solve_us = platform::thread_cpu_us() - built;
+  out.build_us = built - start;
 
   constexpr int nx = models::LipmWalking::nx;
   if (result) {

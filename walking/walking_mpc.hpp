@@ -5,7 +5,6 @@
 // condensed with the step displacements that the gait schedule fixes eliminated — what remains
 // is the QP (2.52)–(2.63) — and solved by stride's dense QP solver, warm-started from the
 // previous sample's working set shifted by one sample (§2.5.2).
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <memory>
@@ -66,7 +65,7 @@ struct MpcSolution {
   solvers::qp::QpStatus status = solvers::qp::QpStatus::Solved;
   int qp_iterations = 0;
   int qp_variables = 0, qp_constraints = 0;
-  double build_us = 0.0, solve_us = 0.0;  // QP assembly (linearise + condense) and solve
+  double build_us = 0.0, solve_us = 0.0;  // QP assembly (linearise + condense) and solve, thread CPU time
 };
 
 class WalkingMpc {

@@ -142,23 +142,38 @@ void Condenser::condense(const ocp::OcpQp& qp) {
   // gait schedule that only moves which step displacements are free), only vectors are
   // recomputed. A linear time-varying cost or constraint (chapter 3's predefined CoM height)
   // keeps the predictions and the rows whose C, D rows did not change.
-  const bool same_forward = matrices_valid_ && same_matrices(qp, MatrixGroup::Dynamics);
-  const bool same_cost = same_forward && same_matrices(qp, MatrixGroup::Cost);
-  if (same_cost)
+  const bool same_forward = matrices_valid_ && same_matrices(qp, saved_, MatrixGroup::Dynamics);
+  const bool same_cost = same_forward && hessian_of_saved_ && same_matrices(qp, saved_, MatrixGroup::Cost);
+  const bool same_constraints = same_forward && !changed_rows(qp, saved_, false);
+  if (same_cost && same_constraints && !rows_changed) {
     condense_vectors(qp);
-  else
-    condense_matrices(qp, !same_forward);
-  bool same_constraints = same_forward;
-  if (!same_forward)
-    std::fill(bank_valid_.begin(), bank_valid_.end(), 0);
-  else
-    same_constraints = !forget_changed_rows(qp);
-  if (same_constraints && !rows_changed)
     condense_row_vectors(qp);
-  else
+    reused_ = true;
+  } else if (layout_id_ >= 0 && snapshot_matches(qp)) {
+    // This layout met these very matrices at its last condense (a periodic LTV problem: the gait
+    // repeats its stages, and a predefined CoM height with them): its H and rows as they were.
+    const Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
+    H_ = s.H;
+    Gx0_ = s.Gx0;
+    hessian_of_saved_ = false;  // H_ no longer belongs to saved_
+    condense_vectors(qp);
+    condense_row_vectors(qp);
+    reused_ = true;
+  } else {
+    if (same_cost)
+      condense_vectors(qp);
+    else
+      condense_matrices(qp, !same_forward);
+    if (!same_forward)
+      std::fill(bank_valid_.begin(), bank_valid_.end(), 0);
+    else if (!same_constraints)
+      changed_rows(qp, saved_, true);
     condense_rows(qp);
-  reused_ = same_cost && same_constraints && !rows_changed;
-  if (!same_cost || !same_constraints) save_matrices(qp, !same_cost);
+    reused_ = false;
+    if (!same_cost || !same_constraints) save_matrices(qp, !same_cost);
+    hessian_of_saved_ = true;
+    take_snapshot(qp);
+  }
 
   // Fixed-variable elimination: U = E z + u_fixed (column by column: the matrices are
   // column-major).
@@ -319,9 +334,9 @@ void Condenser::condense_row_vectors(const ocp::OcpQp& qp) {
   }
 }
 
-bool Condenser::same_matrices(const ocp::OcpQp& qp, MatrixGroup group) const {
+bool Condenser::same_matrices(const ocp::OcpQp& qp, const ocp::OcpQp& saved, MatrixGroup group) const {
   for (int k = 0; k <= N_; ++k) {
-    const ocp::OcpQpStage &a = qp[k], &b = saved_[k];
+    const ocp::OcpQpStage &a = qp[k], &b = saved[k];
     const bool same = group == MatrixGroup::Dynamics
                           ? bitwise_equal(a.A, b.A) && bitwise_equal(a.B, b.B)
                           : bitwise_equal(a.Q, b.Q) && bitwise_equal(a.S, b.S) && bitwise_equal(a.R, b.R);
@@ -330,12 +345,13 @@ bool Condenser::same_matrices(const ocp::OcpQp& qp, MatrixGroup group) const {
   return true;
 }
 
-bool Condenser::forget_changed_rows(const ocp::OcpQp& qp) {
+bool Condenser::changed_rows(const ocp::OcpQp& qp, const ocp::OcpQp& saved, bool forget) {
   bool changed = false;
   for (int k = 0; k < N_; ++k) {
-    const ocp::OcpQpStage &a = qp[k], &b = saved_[k];
+    const ocp::OcpQpStage &a = qp[k], &b = saved[k];
     if (bitwise_equal(a.C, b.C) && bitwise_equal(a.D, b.D)) continue;
     changed = true;
+    if (!forget) return true;
     for (int i = 0; i < nh_; ++i) {
       bool same = true;
       for (int j = 0; j < nx_ && same; ++j) same = std::memcmp(&a.C(i, j), &b.C(i, j), sizeof(double)) == 0;
@@ -344,6 +360,38 @@ bool Condenser::forget_changed_rows(const ocp::OcpQp& qp) {
     }
   }
   return changed;
+}
+
+bool Condenser::snapshot_matches(const ocp::OcpQp& qp) {
+  if (snapshots_.size() <= static_cast<std::size_t>(layout_id_)) return false;
+  const Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
+  if (!s.valid || !same_matrices(qp, s.matrices, MatrixGroup::Dynamics) || !same_matrices(qp, s.matrices, MatrixGroup::Cost))
+    return false;
+  // Of C, D only the rows of this layout count: the others do not reach the dense QP.
+  for (const Row& r : rows_) {
+    if (!r.path) continue;
+    const ocp::OcpQpStage &a = qp[r.stage], &b = s.matrices[r.stage];
+    for (int j = 0; j < nx_; ++j)
+      if (std::memcmp(&a.C(r.index, j), &b.C(r.index, j), sizeof(double)) != 0) return false;
+    for (int j = 0; j < nu_; ++j)
+      if (std::memcmp(&a.D(r.index, j), &b.D(r.index, j), sizeof(double)) != 0) return false;
+  }
+  return true;
+}
+
+void Condenser::take_snapshot(const ocp::OcpQp& qp) {
+  if (layout_id_ < 0) return;
+  if (snapshots_.size() <= static_cast<std::size_t>(layout_id_)) snapshots_.resize(static_cast<std::size_t>(layout_id_) + 1);
+  Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
+  if (s.matrices.horizon != N_) s.matrices = ocp::OcpQp(N_, nx_, nu_, nh_);  // once per layout
+  for (int k = 0; k <= N_; ++k) {
+    ocp::OcpQpStage& t = s.matrices[k];
+    const ocp::OcpQpStage& q = qp[k];
+    t.A = q.A, t.B = q.B, t.Q = q.Q, t.S = q.S, t.R = q.R, t.C = q.C, t.D = q.D;
+  }
+  s.H = H_;
+  s.Gx0 = Gx0_;
+  s.valid = true;
 }
 
 void Condenser::save_matrices(const ocp::OcpQp& qp, bool dynamics) {

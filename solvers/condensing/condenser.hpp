@@ -139,14 +139,27 @@ class Condenser {
   void condense_vectors(const ocp::OcpQp& qp);      // only what b, q, r change: O(N nx²)
   void condense_rows(const ocp::OcpQp& qp);         // the rows from M (or the bank): O(m N nx nu)
   void condense_row_vectors(const ocp::OcpQp& qp);  // only the rows' bounds: O(m nx)
-  // A, B (Dynamics) or Q, S, R (Cost) equal to those saved.
+  // A, B (Dynamics) or Q, S, R (Cost) equal to those of `saved`.
   enum class MatrixGroup { Dynamics, Cost };
-  bool same_matrices(const ocp::OcpQp& qp, MatrixGroup group) const;
-  // Marks the bank rows whose C, D row changed since saved as stale; whether any did.
-  bool forget_changed_rows(const ocp::OcpQp& qp);
+  bool same_matrices(const ocp::OcpQp& qp, const ocp::OcpQp& saved, MatrixGroup group) const;
+  // Whether a C or D differs from `saved`'s; with `forget`, marks the bank rows whose C, D row
+  // changed as stale.
+  bool changed_rows(const ocp::OcpQp& qp, const ocp::OcpQp& saved, bool forget);
   void save_matrices(const ocp::OcpQp& qp, bool dynamics);  // C, D, and A…R if `dynamics`
   ocp::OcpQp saved_;  // the matrices of the last full condense
   bool matrices_valid_ = false, reused_ = false;
+  bool hessian_of_saved_ = true;  // H_, Gx0_ are those of saved_ (not of a snapshot)
+  // Per layout, the matrices of its last full condense and the H, ∂g/∂Δx_0 they gave (its rows
+  // are parked with the layout): a layout that meets the same matrices again (a periodic LTV
+  // problem) takes them instead of condensing. Allocated once per layout.
+  struct Snapshot {
+    ocp::OcpQp matrices;
+    Eigen::MatrixXd H, Gx0;
+    bool valid = false;
+  };
+  std::vector<Snapshot> snapshots_;
+  bool snapshot_matches(const ocp::OcpQp& qp);
+  void take_snapshot(const ocp::OcpQp& qp);
   // Row block k: M_k = [Φ_k γ_k G_{k,0} … G_{k,N−1}] [(N+1)nx × (nx + 1 + N·nu)], and W_k
   // = Q_k M_k + A_kᵀ W_{k+1} on the same columns (only the first nx + 1 + k·nu are used).
   Eigen::MatrixXd M_, W_;

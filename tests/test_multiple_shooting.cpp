@@ -201,6 +201,38 @@ TYPED_TEST(MultipleShootingTest, LinearizationMemoFollowsEveryInput) {
   check(HessianKind::GaussNewton, "Gauss-Newton, zero multipliers");
 }
 
+TYPED_TEST(MultipleShootingTest, AShiftedHorizonReusesTheNextStagesEvaluation) {
+  // A receding horizon: every stage's inputs (state, control, parameters) move one stage
+  // forward. Stage k then takes the results stage k + 1 had (the same functions of the same
+  // inputs), and the QP is still that of a transcription that never linearised before.
+  const TypeParam model;
+  const int N = 4;
+  auto ms = transcription(model, N);
+  std::mt19937 rng(11);
+  VectorXd w = random_w(model, *ms, rng);
+  std::vector<VectorXd> parameters;
+  for (int k = 0; k <= N + 1; ++k) {
+    const auto point = models::random_point(model, rng);
+    parameters.emplace_back(Eigen::Map<const VectorXd>(point.p.data(), TypeParam::np));
+  }
+  OcpQp memo, fresh;
+  for (int shift = 0; shift < 2; ++shift) {
+    for (int k = 0; k <= N; ++k) ms->set_parameters(k, parameters[static_cast<std::size_t>(k + shift)]);
+    ms->linearize(w, HessianKind::GaussNewton, nullptr, memo);
+    auto other = transcription(model, N);
+    for (int k = 0; k <= N; ++k) other->set_parameters(k, parameters[static_cast<std::size_t>(k + shift)]);
+    other->linearize(w, HessianKind::GaussNewton, nullptr, fresh);
+    expect_same_qp(memo, fresh, shift ? "shifted" : "first");
+    // The next horizon: stage k gets stage k + 1's state and control.
+    VectorXd shifted = w;
+    for (int k = 0; k < N; ++k) {
+      shifted.segment(ms->x_offset(k), TypeParam::nx) = w.segment(ms->x_offset(k + 1), TypeParam::nx);
+      if (k + 1 < N) shifted.segment(ms->u_offset(k), TypeParam::nu) = w.segment(ms->u_offset(k + 1), TypeParam::nu);
+    }
+    w = shifted;
+  }
+}
+
 TYPED_TEST(MultipleShootingTest, PatternsHaveNoDuplicatesAndTheHessianIsLower) {
   auto ms = transcription(TypeParam{}, 4);
   for (const Triplets* t : {&ms->jacobian_pattern(), &ms->hessian_pattern()}) {

@@ -346,8 +346,18 @@ bool MultipleShooting::memo_hit(int k, const double* w, HessianKind hessian, con
   else
     std::fill_n(out, d.nx + d.nh, 0.0);
   StageMemo& m = memo_[static_cast<std::size_t>(k)];
-  if (m.valid && std::memcmp(m.inputs.data(), memo_key_.data(), sizeof(double) * static_cast<std::size_t>(key.size)) == 0)
+  const auto same_inputs = [&](const StageMemo& memo) {
+    return memo.valid &&
+           std::memcmp(memo.inputs.data(), memo_key_.data(), sizeof(double) * static_cast<std::size_t>(key.size)) == 0;
+  };
+  if (same_inputs(m)) return true;
+  // A receding horizon moves every stage one step forward: stage k + 1 of the last linearisation
+  // (not overwritten yet) may have had these inputs. Every stage k < N evaluates the same
+  // functions, so its results are this stage's (copied: same sizes, no allocation).
+  if (k + 1 < N && same_inputs(memo_[static_cast<std::size_t>(k) + 1])) {
+    m = memo_[static_cast<std::size_t>(k) + 1];
     return true;
+  }
   m.valid = false;  // until this evaluation completes
   m.inputs = memo_key_;
   return false;

@@ -2,7 +2,8 @@
 //   walking/herdt2010/warm   one iteration = the whole closed loop, warm-started QPs (§2.5.2)
 //   walking/herdt2010/cold   the same with cold QPs, the baseline of the warm-start ratio
 //   walking/toes             herdt2010's walk with chapter 3's LTV MPC (issue 16): N = 16, the CoM
-//                            height predefined (redirection speed 0.05 m/s), CoM polyhedra, toes
+//                            height predefined (redirection speed 0.05 m/s), CoM polyhedra, toes;
+//                            each iteration also walks it with chapter 2's MPC, for ratio_to_lti
 // Counters: sample_us = median over the samples of one controller step (QP assembly + solve,
 // thread CPU time),
 // qp_us = median QP solve alone, qp_iterations = mean. At the end: the warm/cold ratios of the
@@ -58,12 +59,33 @@ void herdt2010(benchmark::State& state) {
 }
 BENCHMARK(herdt2010)->Name("walking/herdt2010")->ArgName("warm")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
+// Each iteration walks herdt2010 with chapter 2's MPC and then with chapter 3's, so that the
+// ratio of their medians compares samples measured side by side (the machine's drift cancels).
+double ltv_ratio = 0.0;
 void toes(benchmark::State& state) {
-  Scenario s = load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/herdt2010.yaml");
-  s.vertical.enabled = true;
-  s.vertical.redirection_speed = 0.05;
-  s.reachability.constraints = FeasibilityScheme::ComPolyhedronToes;
-  measured[2] = walk(state, s);
+  const Scenario lti = load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/herdt2010.yaml");
+  Scenario ltv = lti;
+  ltv.vertical.enabled = true;
+  ltv.vertical.redirection_speed = 0.05;
+  ltv.reachability.constraints = FeasibilityScheme::ComPolyhedronToes;
+  std::vector<double> baseline, sample, qp;
+  double iterations = 0.0;
+  for (auto _ : state) {
+    for (const WalkSample& w : simulate_walk(lti).samples) baseline.push_back(w.solve_us);
+    const WalkResult r = simulate_walk(ltv);
+    benchmark::DoNotOptimize(r.samples.data());
+    for (const WalkSample& w : r.samples) {
+      sample.push_back(w.solve_us);
+      qp.push_back(w.qp_us);
+      iterations += w.qp_iterations;
+    }
+  }
+  measured[2] = {median_of(sample), median_of(qp), iterations / static_cast<double>(qp.size())};
+  ltv_ratio = measured[2].sample_us / median_of(baseline);
+  state.counters["sample_us"] = measured[2].sample_us;
+  state.counters["qp_us"] = measured[2].qp_us;
+  state.counters["qp_iterations"] = measured[2].iterations;
+  state.counters["ratio_to_lti"] = ltv_ratio;
 }
 BENCHMARK(toes)->Name("walking/toes")->Unit(benchmark::kMillisecond);
 
@@ -83,8 +105,7 @@ int main(int argc, char** argv) {
   if (measured[1].sample_us > 0 && measured[2].sample_us > 0)
     std::printf(
         "chapter 3 (LTV, CoM polyhedra, toes) vs herdt2010 (LTI), warm, medians per sample: controller step %.1f us vs "
-        "%.1f us (%.2fx), QP %.1f us vs %.1f us\n",
-        measured[2].sample_us, measured[1].sample_us, measured[2].sample_us / measured[1].sample_us, measured[2].qp_us,
-        measured[1].qp_us);
+        "%.1f us, QP %.1f us vs %.1f us; measured side by side: %.2fx\n",
+        measured[2].sample_us, measured[1].sample_us, measured[2].qp_us, measured[1].qp_us, ltv_ratio);
   return 0;
 }

@@ -353,9 +353,10 @@ bool MultipleShooting::memo_hit(int k, const double* w, HessianKind hessian, con
   if (same_inputs(m)) return true;
   // A receding horizon moves every stage one step forward: stage k + 1 of the last linearisation
   // (not overwritten yet) may have had these inputs. Every stage k < N evaluates the same
-  // functions, so its results are this stage's (copied: same sizes, no allocation).
+  // functions, so its results are this stage's: the two memos swap (O(1), no allocation), and
+  // stage k + 1 then looks at k + 2 in turn.
   if (k + 1 < N && same_inputs(memo_[static_cast<std::size_t>(k) + 1])) {
-    m = memo_[static_cast<std::size_t>(k) + 1];
+    std::swap(m, memo_[static_cast<std::size_t>(k) + 1]);
     return true;
   }
   m.valid = false;  // until this evaluation completes

@@ -271,6 +271,33 @@ TEST(Condensing, APeriodicTimeVaryingProblemReusesEachLayoutsLastCondense) {
   EXPECT_TRUE(same(cycling.qp().H, fresh.qp().H));
 }
 
+TEST(Condensing, APhaseWithOtherDynamicsIsCondensedAnewWithItsOwnPredictions) {
+  // The same cycle with A varying by phase: a layout's snapshot would hold the right H but the
+  // predictions (used by add_state_least_squares) would be those of the last phase condensed.
+  // Each QP, with a cost across stages added, is that of a fresh condenser.
+  std::mt19937 rng(29);
+  const RandomOcpQp r = random_ocp_qp(rng, 5, 3, 2, 2, 0.0);
+  std::vector<ocp::OcpQp> phases(2, r.qp);
+  phases[1][2].A(0, 1) += 0.4;
+  phases[1][1].lg(0) = -kInf;  // its own layout
+  phases[1][1].ug(0) = kInf;
+  const std::vector<Condenser::StateTerm> terms = {{0, 4, 0, 1.0}, {0, 1, 0, -1.0}, {1, 5, 2, 0.5}};
+  const VectorXd target = VectorXd::Constant(2, 0.3);
+  Condenser cycling(5, 3, 2, 2);
+  for (int round = 0; round < 6; ++round) {
+    const ocp::OcpQp& qp = phases[static_cast<std::size_t>(round % 2)];
+    cycling.condense(qp);
+    cycling.add_state_least_squares(terms, target, 2.0);
+    cycling.embed(r.dx0);
+    Condenser fresh(5, 3, 2, 2);
+    fresh.condense(qp);
+    fresh.add_state_least_squares(terms, target, 2.0);
+    fresh.embed(r.dx0);
+    EXPECT_LE((cycling.qp().H - fresh.qp().H).lpNorm<Eigen::Infinity>(), 1e-12) << round;
+    EXPECT_LE((cycling.qp().g - fresh.qp().g).lpNorm<Eigen::Infinity>(), 1e-10) << round;
+  }
+}
+
 TEST(Condensing, FixedControlsAreEliminated) {
   std::mt19937 rng(1);
   const RandomOcpQp r = random_ocp_qp(rng, 5, 3, 2, 0, 0.0);

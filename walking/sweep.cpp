@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 
@@ -274,7 +275,13 @@ SweepRow parse_sweep_csv_line(const std::string& line, int axes) {
   if (static_cast<int>(f.size()) != 1 + axes + kMetricCount + kTimingCount)
     throw std::runtime_error("a sweep row with " + std::to_string(f.size()) + " fields, expected " +
                              std::to_string(1 + axes + kMetricCount + kTimingCount));
-  const auto real = [](const std::string& s) { return s == "nan" ? std::nan("") : std::stod(s); };
+  // strtod, not stod: stod throws on the subnormal numbers %.17g prints.
+  const auto real = [](const std::string& s) {
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end != '\0') throw std::runtime_error("a sweep row with a malformed number '" + s + "'");
+    return v;
+  };
   SweepRow r;
   std::size_t i = 0;
   r.index = std::stoi(f[i++]);

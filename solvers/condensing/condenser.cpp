@@ -149,9 +149,11 @@ void Condenser::condense(const ocp::OcpQp& qp) {
     condense_vectors(qp);
     condense_row_vectors(qp);
     reused_ = true;
-  } else if (layout_id_ >= 0 && snapshot_matches(qp)) {
+  } else if (same_forward && layout_id_ >= 0 && snapshot_matches(qp)) {
     // This layout met these very matrices at its last condense (a periodic LTV problem: the gait
     // repeats its stages, and a predefined CoM height with them): its H and rows as they were.
+    // Only with A, B those of saved_: the predictions M_ (read by add_state_least_squares and
+    // the prediction accessors) are saved_'s.
     const Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
     H_ = s.H;
     Gx0_ = s.Gx0;

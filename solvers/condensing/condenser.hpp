@@ -54,8 +54,9 @@ class Condenser {
   /// Adds δ to the diagonal of the QP's Hessian (regularisation of an indefinite exact
   /// Hessian); undone by the next condense.
   void add_to_hessian_diagonal(double delta) { reduced_.H.diagonal().array() += delta; }
-  /// Whether the last condense reused the previous matrices (A, B, Q, S, R, C, D and the rows
-  /// unchanged; which controls are fixed may change).
+  /// Whether the last condense reused condensed matrices instead of computing them: A, B, Q, S,
+  /// R, C, D and the rows as at the previous condense, or as at this layout's last one (which
+  /// controls are fixed may change).
   bool reused_matrices() const { return reused_; }
   int n_free() const { return static_cast<int>(free_.size()); }
   int n_rows() const { return static_cast<int>(rows_.size()); }

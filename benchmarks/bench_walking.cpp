@@ -33,19 +33,27 @@ struct Medians {
 };
 Medians measured[3];  // [cold, warm] of herdt2010, [2] chapter 3 with toes, of the last run
 
-Medians walk(benchmark::State& state, const Scenario& s) {
-  std::vector<double> sample, qp;
+// The samples of walks: controller step and QP times, QP iterations.
+struct Samples {
+  std::vector<double> step_us, qp_us;
   double iterations = 0.0;
-  for (auto _ : state) {
-    const WalkResult r = simulate_walk(s);
+  void add(const WalkResult& r) {
     benchmark::DoNotOptimize(r.samples.data());
     for (const WalkSample& w : r.samples) {
-      sample.push_back(w.solve_us);
-      qp.push_back(w.qp_us);
+      step_us.push_back(w.solve_us);
+      qp_us.push_back(w.qp_us);
       iterations += w.qp_iterations;
     }
   }
-  const Medians m{median_of(sample), median_of(qp), iterations / static_cast<double>(qp.size())};
+  Medians medians() const {
+    return {median_of(step_us), median_of(qp_us), iterations / static_cast<double>(qp_us.size())};
+  }
+};
+
+Medians walk(benchmark::State& state, const Scenario& s) {
+  Samples samples;
+  for (auto _ : state) samples.add(simulate_walk(s));
+  const Medians m = samples.medians();
   state.counters["sample_us"] = m.sample_us;
   state.counters["qp_us"] = m.qp_us;
   state.counters["qp_iterations"] = m.iterations;
@@ -68,20 +76,13 @@ void toes(benchmark::State& state) {
   ltv.vertical.enabled = true;
   ltv.vertical.redirection_speed = 0.05;
   ltv.reachability.constraints = FeasibilityScheme::ComPolyhedronToes;
-  std::vector<double> baseline, sample, qp;
-  double iterations = 0.0;
+  Samples baseline, samples;
   for (auto _ : state) {
-    for (const WalkSample& w : simulate_walk(lti).samples) baseline.push_back(w.solve_us);
-    const WalkResult r = simulate_walk(ltv);
-    benchmark::DoNotOptimize(r.samples.data());
-    for (const WalkSample& w : r.samples) {
-      sample.push_back(w.solve_us);
-      qp.push_back(w.qp_us);
-      iterations += w.qp_iterations;
-    }
+    baseline.add(simulate_walk(lti));
+    samples.add(simulate_walk(ltv));
   }
-  measured[2] = {median_of(sample), median_of(qp), iterations / static_cast<double>(qp.size())};
-  ltv_ratio = measured[2].sample_us / median_of(baseline);
+  measured[2] = samples.medians();
+  ltv_ratio = measured[2].sample_us / baseline.medians().sample_us;
   state.counters["sample_us"] = measured[2].sample_us;
   state.counters["qp_us"] = measured[2].qp_us;
   state.counters["qp_iterations"] = measured[2].iterations;

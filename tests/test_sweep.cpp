@@ -106,8 +106,9 @@ TEST(Section34, PolyhedraMakeEveryWalkRealisableAndToesWalkFaster) {
   EXPECT_EQ(unrealisable["com_polyhedron_toes"], 0);
   EXPECT_GT(unrealisable["foot_polygon"], 1000);
   for (const SweepRow& r : rows)
-    if (r.values[Scheme] == "foot_polygon" && value(r, Reference) >= 0.6)
+    if (r.values[Scheme] == "foot_polygon" && value(r, Reference) >= 0.6) {
       EXPECT_GT(r.unrealisable_samples, 0) << "run " << r.index;
+    }
   // Claim 8: toes raise the largest attained forward speed, most where the CoM is high.
   EXPECT_GT(fastest["com_polyhedron_toes"], fastest["com_polyhedron"] + 0.005);
   double at_084[2] = {0.0, 0.0};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include <stride/walking/orientation.hpp>
@@ -93,11 +94,10 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
 
   WalkingMpc mpc(scenario);
   // Every scheme is judged with the CoM offset the CoM polygons assume (§3.2's fixed offset).
-  const robot::ReachableSet reachable =
+  std::optional<robot::ReachableSet> loaded;  // only if the MPC has none
+  const robot::ReachableSet& reachable =
       mpc.reachable_set() ? *mpc.reachable_set()
-                          : robot::load_reachable_set(scenario.reachability.reachable_set.empty()
-                                                          ? robot::default_reachable_set()
-                                                          : scenario.reachability.reachable_set);
+                          : loaded.emplace(robot::load_reachable_set(scenario.reachability.reachable_set_file()));
   const bool toes = scenario.reachability.uses_toes();
   const RealisabilityCheck realisability(robot::Biped(), robot, reachable.com_offset, toes);
   // (3.12): φ_t = K z⁺ for the support foot, z⁺ its CoP beyond the toe joint; the rear foot

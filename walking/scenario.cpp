@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string_view>
 
+#include <stride/robot/reachable_set.hpp>
 #include <stride/walking/limits.hpp>
 #include <stride/walking/yaml_reader.hpp>
 
@@ -15,6 +16,10 @@ const ReferenceSegment& Scenario::reference_at(double t) const {
   std::size_t i = 0;
   while (i + 1 < references.size() && references[i + 1].start <= t) ++i;
   return references[i];
+}
+
+std::filesystem::path Reachability::reachable_set_file() const {
+  return reachable_set.empty() ? robot::default_reachable_set() : reachable_set;
 }
 
 const char* to_string(FeasibilityScheme scheme) {

@@ -125,6 +125,8 @@ struct Reachability {
   // scenario file is relative to that file's folder.
   std::filesystem::path reachable_set;
   bool uses_toes() const { return constraints == FeasibilityScheme::ComPolyhedronToes; }
+  /// reachable_set, or the shipped biped's file if it is empty.
+  std::filesystem::path reachable_set_file() const;
 };
 
 struct Scenario {

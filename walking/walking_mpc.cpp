@@ -45,9 +45,7 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
       condenser_(scenario.horizon.samples, models::LipmWalking::nx, models::LipmWalking::nu,
                  models::LipmWalking::nh) {
   if (scenario.reachability.constraints != FeasibilityScheme::FootPolygon) {
-    const std::filesystem::path file = scenario.reachability.reachable_set.empty()
-                                           ? robot::default_reachable_set()
-                                           : scenario.reachability.reachable_set;
+    const std::filesystem::path file = scenario.reachability.reachable_set_file();
     reachable_ = robot::load_reachable_set(file);
     if (reachable_->options.faces > models::LipmWalking::max_com_faces)
       throw ScenarioError("reachability.reachable_set: " + file.string() + " has " +
@@ -109,6 +107,7 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
   parameters_.setZero(np);
   height_.setConstant(N_, scenario.robot.com_height);  // chapter 2's constant height
   sample_height_.setConstant(N_ + 2, scenario.robot.com_height);
+  sample_acceleration_.setZero(N_ + 2);
   height_acceleration_.setZero(N_);
   stage_reference_.setZero(2, N_);
   u_lower_.setZero(nu);
@@ -168,9 +167,10 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
     now = {in.com_height_now, 0.0, in.com_height_acceleration_now};
   else if (scenario_.vertical.enabled)
     now = com_height_at(gait, scenario_.vertical, robot.com_height, T);
-  double height_k = now.position, acceleration_k = now.acceleration;
   sample_height_(0) = now.position;
-  for (int k = 0; k < N_; ++k) sample_height_(k + 1) = height_given ? in.com_height(k) : height_(k);
+  sample_acceleration_(0) = now.acceleration;
+  sample_height_.segment(1, N_) = height_given ? in.com_height : height_;
+  sample_acceleration_.segment(1, N_) = height_given ? in.com_height_acceleration : height_acceleration_;
   sample_height_(N_ + 1) = sample_height_(N_);
   // The polygons hold for the heights they were computed for: a predefined height beyond them
   // (over a single support, where no row constrains the CoM) is one no scheme can make realisable.
@@ -195,10 +195,8 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
     stage_reference_.col(k) = in.trunk_yaw.size() == N_
                                   ? rotate(in.trunk_yaw(k), in.velocity_reference)
                                   : in.velocity_reference;
-    const double height_next = height_given ? in.com_height(k) : height_(k);
-    const double acceleration_next = height_given ? in.com_height_acceleration(k) : height_acceleration_(k);
     parameters_.head<10>() << stage_reference_.col(k), std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw),
-        std::sin(yaw), height_next, acceleration_next, height_k, acceleration_k;
+        std::sin(yaw), sample_height_(k + 1), sample_acceleration_(k + 1), sample_height_(k), sample_acceleration_(k);
     parameters_.tail<models::LipmWalking::max_com_faces>().setZero();
 
     u_lower_.head<2>().setConstant(-kInf);  // jerks
@@ -265,8 +263,6 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
     transcription_->set_parameters(k, parameters_);
     transcription_->set_constraint_bounds(k, h_lower_, h_upper_);
     support = s.next_support;
-    height_k = height_next;
-    acceleration_k = acceleration_next;
   }
   transcription_->set_parameters(N_, parameters_);
   transcription_->set_initial_state(x0_);

@@ -128,7 +128,8 @@ class WalkingMpc {
   std::optional<robot::ReachableSet> reachable_;  // the CoM polygons (§3.2), if the scheme uses them
   std::array<bool, models::LipmWalking::max_polygon_edges> inner_edge_{};  // edges facing the support
   double toe_joint_ = 0.0, max_cop_beyond_toe_ = 0.0;
-  Eigen::VectorXd sample_height_;  // c^z at samples 0..N+1 of the preview (N+1: as N)
+  // c^z, c̈^z at samples 0..N+1 of the preview (0: now; N+1: c^z as at N, for the rows of k + 2)
+  Eigen::VectorXd sample_height_, sample_acceleration_;
   std::array<double, models::LipmWalking::max_com_faces> com_offsets_{}, flat_offsets_{};
   Eigen::VectorXd height_, height_acceleration_;  // c^z, c̈^z at samples k + 1 (vertical_motion.hpp)
   int previous_plan_age_ = 0;

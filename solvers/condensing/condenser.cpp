@@ -385,25 +385,24 @@ void Condenser::take_snapshot(const ocp::OcpQp& qp) {
   if (layout_id_ < 0) return;
   if (snapshots_.size() <= static_cast<std::size_t>(layout_id_)) snapshots_.resize(static_cast<std::size_t>(layout_id_) + 1);
   Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
-  if (s.matrices.horizon != N_) s.matrices = ocp::OcpQp(N_, nx_, nu_, nh_);  // once per layout
-  for (int k = 0; k <= N_; ++k) {
-    ocp::OcpQpStage& t = s.matrices[k];
-    const ocp::OcpQpStage& q = qp[k];
-    t.A = q.A, t.B = q.B, t.Q = q.Q, t.S = q.S, t.R = q.R, t.C = q.C, t.D = q.D;
-  }
+  copy_matrices(qp, s.matrices, true);
   s.H = H_;
   s.Gx0 = Gx0_;
   s.valid = true;
 }
 
-void Condenser::save_matrices(const ocp::OcpQp& qp, bool dynamics) {
-  if (saved_.horizon != N_) saved_ = ocp::OcpQp(N_, nx_, nu_, nh_);
+void Condenser::copy_matrices(const ocp::OcpQp& qp, ocp::OcpQp& to, bool dynamics) const {
+  if (to.horizon != N_) to = ocp::OcpQp(N_, nx_, nu_, nh_);  // once
   for (int k = 0; k <= N_; ++k) {
-    ocp::OcpQpStage& t = saved_[k];
+    ocp::OcpQpStage& t = to[k];
     const ocp::OcpQpStage& s = qp[k];
     if (dynamics) t.A = s.A, t.B = s.B, t.Q = s.Q, t.S = s.S, t.R = s.R;
     t.C = s.C, t.D = s.D;
   }
+}
+
+void Condenser::save_matrices(const ocp::OcpQp& qp, bool dynamics) {
+  copy_matrices(qp, saved_, dynamics);
   matrices_valid_ = true;
 }
 

@@ -146,7 +146,9 @@ class Condenser {
   // Whether a C or D differs from `saved`'s; with `forget`, marks the bank rows whose C, D row
   // changed as stale.
   bool changed_rows(const ocp::OcpQp& qp, const ocp::OcpQp& saved, bool forget);
-  void save_matrices(const ocp::OcpQp& qp, bool dynamics);  // C, D, and A…R if `dynamics`
+  // C, D, and A…R if `dynamics`, into `to` (or saved_).
+  void copy_matrices(const ocp::OcpQp& qp, ocp::OcpQp& to, bool dynamics) const;
+  void save_matrices(const ocp::OcpQp& qp, bool dynamics);
   ocp::OcpQp saved_;  // the matrices of the last full condense
   bool matrices_valid_ = false, reused_ = false;
   bool hessian_of_saved_ = true;  // H_, Gx0_ are those of saved_ (not of a snapshot)

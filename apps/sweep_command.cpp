@@ -122,8 +122,9 @@ int run_sweep(const SweepCommand& command) {
   std::cout << "; " << unrealisable_runs << " with samples the biped cannot take\n"
             << "  wrote " << (dir / "results.csv").string() << ", " << (dir / "results.json").string() << ", "
             << (dir / "runs").string() << "/\n";
-  if (command.plots && !plot_with_script("stride sweep", "plot_sweep.py", dir, {"velocity.png", "trajectories.png"}))
-    return 1;
+  std::vector<std::string> plots = {"velocity.png", "trajectories.png"};
+  if (!spec.energy_series.empty()) plots.insert(plots.end(), {"energy.png", "energy.md"});
+  if (command.plots && !plot_with_script("stride sweep", "plot_sweep.py", dir, plots)) return 1;
   return 0;
 }
 

@@ -97,7 +97,9 @@ void Biped::swap(Biped& other) noexcept {
   std::swap(data_, other.data_);
   std::swap(legs_, other.legs_);
   std::swap(qpos_, other.qpos_);
+  std::swap(dof_, other.dof_);
   std::swap(toe_qpos_, other.toe_qpos_);
+  std::swap(toe_dof_, other.toe_dof_);
   std::swap(ankle_site_, other.ankle_site_);
   std::swap(sole_site_, other.sole_site_);
   std::swap(waist_body_, other.waist_body_);
@@ -132,10 +134,12 @@ void Biped::check_structure(const std::string& file) {
     for (int k = 0; k < 6; ++k) {
       joints[s][k] = hinge(prefix(side) + std::string(kLegJointNames[k]));
       qpos_[s][k] = model_->jnt_qposadr[joints[s][k]];
+      dof_[s][k] = model_->jnt_dofadr[joints[s][k]];
       legs_[s].limits[k] = {model_->jnt_range[2 * joints[s][k]], model_->jnt_range[2 * joints[s][k] + 1]};
     }
     toes[s] = hinge(prefix(side) + "toe");
     toe_qpos_[s] = model_->jnt_qposadr[toes[s]];
+    toe_dof_[s] = model_->jnt_dofadr[toes[s]];
     legs_[s].toe_limits = {model_->jnt_range[2 * toes[s]], model_->jnt_range[2 * toes[s] + 1]};
     ankle_site_[s] = id(mjOBJ_SITE, prefix(side) + "ankle", "site");
     sole_site_[s] = id(mjOBJ_SITE, prefix(side) + "sole", "site");
@@ -154,8 +158,8 @@ void Biped::check_structure(const std::string& file) {
     for (int k = 0; k < 6; ++k)
       if ((vec(data_->xaxis + 3 * joints[s][k]) - axes[k]).norm() > kStructureTolerance)
         fail("joint " + std::string(kLegJointNames[k]) + " does not turn about the expected axis at q = 0");
-    if ((vec(data_->xaxis + 3 * toes[s]) - Vector3d::UnitY()).norm() > kStructureTolerance)
-      fail("toe joint does not pitch (turn about y) at q = 0");
+    if ((vec(data_->xaxis + 3 * toes[s]) + Vector3d::UnitY()).norm() > kStructureTolerance)
+      fail("toe joint does not turn about -y at q = 0 (+ lifts the heel)");
     const Vector3d hip = anchor(0), knee = anchor(3), ankle = anchor(4);
     if ((anchor(1) - hip).norm() > kStructureTolerance || (anchor(2) - hip).norm() > kStructureTolerance)
       fail("hip's yaw, roll and pitch axes do not meet in one point");
@@ -171,6 +175,23 @@ void Biped::check_structure(const std::string& file) {
     if (g.thigh <= 0.0 || g.shank <= 0.0) fail("has a thigh or shank of non-positive length");
     g.sole_offset = foot.rotation.transpose() * (vec(data_->site_xpos + 3 * sole_site_[s]) - ankle);
     g.toe_offset = foot.rotation.transpose() * (vec(data_->xanchor + 3 * toes[s]) - ankle);
+    // The sole: the undersides of the heel and toe boxes, which must lie in the sole's plane.
+    const auto underside = [&](const std::string& name, const Vector3d& origin) {
+      const int geom = id(mjOBJ_GEOM, prefix(side) + name, "geom");
+      if (model_->geom_type[geom] != mjGEOM_BOX) fail("geom " + prefix(side) + name + " is not a box");
+      const Vector3d centre = vec(data_->geom_xpos + 3 * geom) - origin, half = vec(model_->geom_size + 3 * geom);
+      if ((mat(data_->geom_xmat + 9 * geom) - Matrix3d::Identity()).norm() > kStructureTolerance)
+        fail("geom " + prefix(side) + name + " is turned at q = 0");
+      if (std::abs(centre.z() - half.z() - (g.sole_offset.z() - (origin - ankle).z())) > kStructureTolerance)
+        fail("geom " + prefix(side) + name + " does not rest on the sole's plane");
+      return SoleRectangle{centre.x() - half.x(), centre.x() + half.x(), centre.y() - half.y(), centre.y() + half.y()};
+    };
+    const Vector3d sole_centre = ankle + g.sole_offset, toe_joint = ankle + g.toe_offset;
+    const SoleRectangle heel = underside("heel", sole_centre);
+    g.toe = underside("toe", toe_joint);
+    const double toe_shift = g.toe_offset.x() - g.sole_offset.x();
+    g.sole = {std::min(heel.x_min, g.toe.x_min + toe_shift), std::max(heel.x_max, g.toe.x_max + toe_shift),
+              std::min(heel.y_min, g.toe.y_min), std::max(heel.y_max, g.toe.y_max)};
   }
 
   // Masses: the whole robot, and each leg's subtree (from the hip yaw link down).
@@ -206,6 +227,33 @@ void Biped::set_configuration(const BipedConfiguration& c) {
   mj_kinematics(model_, data_);
   mj_comPos(model_, data_);
 }
+
+void Biped::set_motion(const BipedConfiguration& c, const BipedRates& v, const BipedRates& a) {
+  // The free joint's rates: the waist origin's linear velocity in the world frame, its angular
+  // velocity in the waist frame; d/dt (Rᵀω) = Rᵀω̇ (the term −Rᵀ(ω × ω) vanishes).
+  const int root = model_->jnt_dofadr[model_->body_jntadr[waist_body_]];
+  const auto fill = [&](mjtNum* out, const BipedRates& r) {
+    const Vector3d local = c.waist.rotation.transpose() * r.waist_angular;
+    for (int i = 0; i < 3; ++i) out[root + i] = r.waist_linear(i), out[root + 3 + i] = local(i);
+    for (int k = 0; k < 6; ++k) {
+      out[dof_[0][k]] = r.left(k);
+      out[dof_[1][k]] = r.right(k);
+    }
+    out[toe_dof_[0]] = r.left_toe;
+    out[toe_dof_[1]] = r.right_toe;
+  };
+  fill(data_->qvel, v);
+  fill(data_->qacc, a);
+  set_configuration(c);
+}
+
+int Biped::body_count() const { return model_->nbody; }
+double Biped::body_mass(int body) const { return model_->body_mass[body]; }
+Eigen::Vector3d Biped::body_inertia(int body) const { return vec(model_->body_inertia + 3 * body); }
+Pose Biped::body_inertial_frame(int body) const { return {vec(data_->xipos + 3 * body), mat(data_->ximat + 9 * body)}; }
+
+int Biped::foot_body(Side side) const { return model_->jnt_bodyid[model_->dof_jntid[dof_[index(side)][5]]]; }
+int Biped::toe_body(Side side) const { return model_->jnt_bodyid[model_->dof_jntid[toe_dof_[index(side)]]]; }
 
 Pose Biped::site_pose(int site) const { return {vec(data_->site_xpos + 3 * site), mat(data_->site_xmat + 9 * site)}; }
 Pose Biped::ankle(Side side) const { return site_pose(ankle_site_[index(side)]); }

@@ -6,7 +6,8 @@
 //
 // Leg structure the IK needs, checked when a model is loaded: hip yaw (z), roll (x) and pitch (y)
 // axes meeting at the hip point; thigh and shank straight down along −z at q = 0; knee pitch (y);
-// ankle pitch (y) and roll (x) meeting at the ankle point; a toe pitch joint (y) in the sole.
+// ankle pitch (y) and roll (x) meeting at the ankle point; a toe pitch joint (−y: + lifts the
+// heel) in the sole; box geoms `<side>_heel` and `<side>_toe` whose undersides are the sole.
 #include <array>
 #include <filesystem>
 #include <string>
@@ -40,6 +41,19 @@ struct BipedConfiguration {
   double left_toe = 0.0, right_toe = 0.0;  // [rad], + lifts the heel part about the toe joint
 };
 
+/// Rates (or their derivatives) of a configuration: the waist's linear and angular velocity in
+/// the world frame, the joint rates.
+struct BipedRates {
+  Eigen::Vector3d waist_linear = Eigen::Vector3d::Zero(), waist_angular = Eigen::Vector3d::Zero();
+  LegAngles left = LegAngles::Zero(), right = LegAngles::Zero();
+  double left_toe = 0.0, right_toe = 0.0;
+};
+
+/// A rectangle of the sole in a foot frame: x in [x_min, x_max], y in [y_min, y_max] [m].
+struct SoleRectangle {
+  double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
+};
+
 /// What the model says about one leg, read from the MJCF at load time.
 struct LegGeometry {
   Eigen::Vector3d hip_offset;   // the hip point in the waist frame
@@ -47,6 +61,8 @@ struct LegGeometry {
   double shank = 0.0;           // knee axis → ankle point [m]
   Eigen::Vector3d sole_offset;  // the sole's centre in the foot (ankle) frame
   Eigen::Vector3d toe_offset;   // the toe joint in the foot frame
+  SoleRectangle sole;           // the whole sole (heel part and toe), about the sole's centre, foot frame
+  SoleRectangle toe;            // the toe segment's underside, about the toe joint, toe frame
   std::array<std::pair<double, double>, 6> limits;  // each joint's range [rad]
   std::pair<double, double> toe_limits;
 };
@@ -86,12 +102,21 @@ class Biped {
 
   /// Sets MuJoCo's configuration and runs its forward kinematics and centre-of-mass pass.
   void set_configuration(const BipedConfiguration& configuration);
+  /// Sets the configuration with its velocities and accelerations (MuJoCo's qpos, qvel, qacc)
+  /// and runs the kinematics, as the inverse dynamics (robot/inverse_dynamics.hpp) need them.
+  void set_motion(const BipedConfiguration& configuration, const BipedRates& velocity, const BipedRates& acceleration);
   /// Frames after set_configuration: the ankle point with the foot's orientation, the sole's
   /// centre, the waist; the whole robot's centre of mass.
   Pose ankle(Side side) const;
   Pose sole(Side side) const;
   Pose waist() const;
   Eigen::Vector3d com() const;
+  /// The rigid bodies, 1 ≤ b < body_count() (0 is the world): mass, principal moments of
+  /// inertia, and after set_configuration the inertial frame (the body's CoM, principal axes).
+  int body_count() const;
+  double body_mass(int body) const;
+  Eigen::Vector3d body_inertia(int body) const;
+  Pose body_inertial_frame(int body) const;
 
   /// The leg's joint angles that put its ankle frame at `ankle` with the waist at `waist`
   /// (knee flexed forward, the only branch within the knee's range).
@@ -99,6 +124,12 @@ class Biped {
 
   const mjModel_* model() const { return model_; }
   mjData_* data() { return data_; }
+  const mjData_* data() const { return data_; }
+  /// MuJoCo's ids: the foot and toe bodies of a leg, the dof of each leg joint and of the toe.
+  int foot_body(Side side) const;
+  int toe_body(Side side) const;
+  int joint_dof(Side side, int joint) const { return dof_[index(side)][joint]; }
+  int toe_dof(Side side) const { return toe_dof_[index(side)]; }
 
  private:
   static int index(Side side) { return side == Side::Left ? 0 : 1; }
@@ -110,7 +141,8 @@ class Biped {
   mjData_* data_ = nullptr;
   std::array<LegGeometry, 2> legs_;
   std::array<std::array<int, 6>, 2> qpos_ = {};  // qpos address of each leg joint
-  std::array<int, 2> toe_qpos_ = {}, ankle_site_ = {}, sole_site_ = {};
+  std::array<std::array<int, 6>, 2> dof_ = {};   // dof address of each leg joint
+  std::array<int, 2> toe_qpos_ = {}, toe_dof_ = {}, ankle_site_ = {}, sole_site_ = {};
   int waist_body_ = -1;
   double total_mass_ = 0.0;
   std::array<double, 2> leg_mass_ = {};

@@ -8,3 +8,5 @@ grid:
 figures:
   velocity: {x: "references[1].vx", series: reachability.constraints}
   trajectories: {series: reachability.constraints, at: {"references[1].vx": 0.6}}
+  energy: {series: reachability.constraints, baseline: foot_polygon}
+multibody: true

@@ -2,7 +2,8 @@
 # instants c^z(t_r) in [0.8, 0.9] m, the redirection speed |ċ^z(t_r)| in [0, 0.1] m/s (3.22) and
 # the forward reference in [0.1, 0.8] m/s (3.23), each walked for 10 s by the three schemes:
 # chapter 2's landing polygon, the CoM polyhedra (3.8)–(3.9), and those with toes (3.17).
-# 6 x 3 x 8 x 3 = 432 runs. `stride sweep sweeps/section_3_4.yaml` (or under mpirun -n K).
+# 6 x 3 x 8 x 3 = 432 runs, each also judged by the biped's inverse dynamics (multibody: true).
+# `stride sweep sweeps/section_3_4.yaml` (or under mpirun -n K).
 name: section_3_4
 scenario: ../scenarios/walk_com_polyhedron.yaml
 grid:
@@ -17,3 +18,7 @@ figures:
   trajectories:      # figure 3.6: CoM, CoP and feet of the three schemes at one high reference
     series: reachability.constraints
     at: {robot.com_height: 0.80, vertical.redirection_speed: 0.05, "references[1].vx": 0.6}
+  energy:            # figure 3.4: (3.24) and (3.25) on the biped against the realised velocity
+    series: reachability.constraints
+    baseline: com_polyhedron   # energy.md: toes against the same walks without
+multibody: true      # judge every run by the biped's inverse dynamics (energy, true CoP)

@@ -429,6 +429,9 @@ add_test(NAME cli.sweep_bad_axis
 add_test(NAME cli.sweep_bad_figure
   COMMAND ${expect} 2 "bad_figure.yaml:6:.*figures.velocity.x: 'robot.com_height' is not a grid axis"
           $<TARGET_FILE:stride> sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweeps/bad_figure.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-bad)
+add_test(NAME cli.sweep_bad_energy_baseline
+  COMMAND ${expect} 2 "bad_energy_baseline.yaml:6:.*figures.energy.baseline: 'foot_polygon' is not a value of figures.energy.series"
+          $<TARGET_FILE:stride> sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweeps/bad_energy_baseline.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-bad)
 add_test(NAME cli.sweep_bad_index
   COMMAND ${expect} 2 "override references\\[5\\].vx=0.3: the file has no item \\[5\\] there \\(2 items\\)"
           $<TARGET_FILE:stride> sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweeps/bad_index.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-bad)

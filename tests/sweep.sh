@@ -16,12 +16,17 @@ OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ASAN_OPTIONS="${ASAN_O
   mpirun -n 2 --oversubscribe -x ASAN_OPTIONS "$stride" sweep "$sweep" --out "$work/mpi" --no-plots > "$work/mpi.log" 2>&1 ||
   { cat "$work/mpi.log"; fail "mpirun -n 2 failed"; }
 grep -q "on 2 ranks" "$work/mpi.log" || { cat "$work/mpi.log"; fail "mpirun -n 2 did not run on 2 ranks"; }
-[ -s "$work/one/velocity.png" ] && [ -s "$work/one/trajectories.png" ] || fail "no figures"
+[ -s "$work/one/velocity.png" ] && [ -s "$work/one/trajectories.png" ] && [ -s "$work/one/energy.png" ] || fail "no figures"
+grep -q '^| 0.6 | ' "$work/one/energy.md" || fail "energy.md has no row for the reference 0.6"
+# The multibody truth judged every run: (3.24) is a number in every row that walked.
+torque=$(head -1 "$work/one/results.csv" | tr ',' '\n' | grep -n '^torque_squared$' | cut -d: -f1)
+[ -n "$torque" ] || fail "results.csv has no torque_squared column"
+cut -d, -f"$torque" "$work/one/results.csv" | tail -n +2 | grep -qv '^[0-9]' && fail "a run without (3.24)"
 
-# The columns up to samples are the machine-independent ones (walking/sweep.hpp).
-columns() { head -1 "$1/results.csv" | tr ',' '\n' | grep -n '^samples$' | cut -d: -f1; }
+# The columns up to unsupported_samples are the machine-independent ones (walking/sweep.hpp).
+columns() { head -1 "$1/results.csv" | tr ',' '\n' | grep -n '^unsupported_samples$' | cut -d: -f1; }
 last=$(columns "$work/one")
-[ -n "$last" ] || fail "results.csv has no samples column"
+[ -n "$last" ] || fail "results.csv has no unsupported_samples column"
 [ "$(wc -l < "$work/one/results.csv")" -eq 5 ] || fail "quick.yaml has 4 runs, results.csv $(($(wc -l < "$work/one/results.csv") - 1)) rows"
 for other in two mpi; do
   cut -d, -f1-"$last" "$work/one/results.csv" > "$work/one.cut"

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
+#include <vector>
 
 #include <stride/walking/sweep.hpp>
 
@@ -80,8 +82,10 @@ TEST(Sweep, RowsSurviveTheirCsvLineAndFailedRunsAreRows) {
 // Claims 8 and 9 of §3.4 on the whole grid: 6 CoM heights x 3 redirection speeds x 8 references x
 // 3 schemes, each a 10 s walk judged on the biped.
 TEST(Section34, PolyhedraMakeEveryWalkRealisableAndToesWalkFaster) {
-  const SweepSpec spec = load_sweep(kSource / "sweeps/section_3_4.yaml");
+  SweepSpec spec = load_sweep(kSource / "sweeps/section_3_4.yaml");
   ASSERT_EQ(spec.run_count(), 432);
+  ASSERT_TRUE(spec.multibody);
+  spec.multibody = false;  // the claims here are the walks'; Section34.Energy has the truth's
   std::vector<SweepRow> rows;
   for (int i = 0; i < spec.run_count(); ++i) rows.push_back(run_sweep_point(spec, i));
   const auto value = [](const SweepRow& r, std::size_t axis) { return std::stod(r.values[axis]); };
@@ -146,6 +150,70 @@ TEST(Section34, PolyhedraMakeEveryWalkRealisableAndToesWalkFaster) {
             << fastest["com_polyhedron"] << ", with toes " << fastest["com_polyhedron_toes"] << "; at 0.84 m "
             << at_084[0] << " and " << at_084[1] << "\n"
             << "[ info     ] foot lead at 0.6 m/s, 0.80 m: " << lead[0] << ", " << lead[1] << ", " << lead[2] << " m\n";
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Figure 3.4 and appendix C on the grid's row at 0.84 m (the height where toes matter most for
+// speed): the polyhedral schemes with and without toes, every walk judged by the multibody truth.
+TEST(Section34, EnergyAndTheTrueCoPOnTheBiped) {
+  SweepSpec spec = load_sweep(kSource / "sweeps/section_3_4.yaml");
+  enum { Height, Speed, Reference, Scheme };
+  ASSERT_EQ(spec.grid[Scheme].key, "reachability.constraints");
+  spec.grid[Height].values = {"0.84"};
+  spec.grid[Scheme].values = {"com_polyhedron", "com_polyhedron_toes"};
+  std::vector<SweepRow> rows;
+  for (int i = 0; i < spec.run_count(); ++i) rows.push_back(run_sweep_point(spec, i));
+  const auto realisable = [](const SweepRow& r) { return r.status == "ok" && r.unrealisable_samples == 0; };
+  std::map<std::string, std::vector<double>> ratio_slow, ratio_fast;  // toes / flat, (3.24) and (3.25)
+  double worst_margin[2] = {1.0, 1.0};
+  int compared = 0;
+  for (std::size_t i = 0; i + 1 < rows.size(); i += 2) {  // the scheme varies fastest: pairs
+    const SweepRow& flat = rows[i];
+    const SweepRow& toes = rows[i + 1];
+    ASSERT_EQ(flat.values[Scheme], "com_polyhedron");
+    for (const SweepRow* r : {&flat, &toes}) {
+      if (!realisable(*r)) continue;
+      EXPECT_TRUE(std::isfinite(r->torque_squared) && r->torque_squared > 0.0) << "run " << r->index;
+      EXPECT_TRUE(std::isfinite(r->joint_work) && r->joint_work > 0.0) << "run " << r->index;
+      EXPECT_GT(r->cop_error_max, 0.0);
+      worst_margin[r == &toes] = std::min(worst_margin[r == &toes], r->true_cop_margin);
+    }
+    if (!realisable(flat) || !realisable(toes)) continue;
+    ++compared;
+    auto& ratios = std::stod(flat.values[Reference]) > 0.3 ? ratio_fast : ratio_slow;
+    ratios["3.24"].push_back(toes.torque_squared / flat.torque_squared);
+    ratios["3.25"].push_back(toes.joint_work / flat.joint_work);
+  }
+  ASSERT_GT(compared, 10);
+  // Appendix C: on the stance toe the point mass's CoP deviates most from the true one — the
+  // heel's turn about the toe (3.12) swings the legs — so the true CoP leaves the toe segment
+  // farther than it ever leaves the flat sole.
+  EXPECT_LT(worst_margin[1], worst_margin[0] - 0.02);
+  // The point mass errs more the faster the walk: per redirection speed and scheme, the fastest
+  // realisable walk's largest CoP error exceeds the slowest's.
+  for (std::size_t speed = 0; speed < spec.grid[Speed].values.size(); ++speed)
+    for (int scheme = 0; scheme < 2; ++scheme) {
+      const SweepRow* slowest = nullptr;
+      const SweepRow* fastest = nullptr;
+      for (const SweepRow& r : rows)
+        if (r.values[Speed] == spec.grid[Speed].values[speed] && r.values[Scheme] == spec.grid[Scheme].values[scheme] &&
+            realisable(r)) {
+          if (!slowest || r.mean_vx < slowest->mean_vx) slowest = &r;
+          if (!fastest || r.mean_vx > fastest->mean_vx) fastest = &r;
+        }
+      ASSERT_TRUE(slowest && fastest);
+      EXPECT_GT(fastest->cop_error_max, slowest->cop_error_max) << "runs " << slowest->index << ", " << fastest->index;
+    }
+  std::cout << "[ info     ] at 0.84 m, toes / no toes (median over " << compared << " matched realisable walks): (3.24) "
+            << median(ratio_slow["3.24"]) << " up to 0.3 m/s, " << median(ratio_fast["3.24"]) << " above; (3.25) "
+            << median(ratio_slow["3.25"]) << ", " << median(ratio_fast["3.25"]) << "; worst true CoP margin "
+            << worst_margin[0] << " m flat, " << worst_margin[1] << " m with toes\n";
 }
 
 }  // namespace

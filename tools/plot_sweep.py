@@ -11,7 +11,15 @@ Writes
                         take, a triangle a fall; runs that stopped with an error are left out;
                         the dashed green line is the reference;
   DIR/trajectories.png  as figure 3.6: CoM (red), CoP (black) and feet (dashed) along x over
-                        time of the runs at figures.trajectories.at, a panel per series value.
+                        time of the runs at figures.trajectories.at, a panel per series value;
+  DIR/energy.png        as figure 3.4 (sweeps with `multibody: true` and figures.energy): the
+                        integral of squared joint torques (3.24) and of absolute joint power
+                        (3.25) on the biped against the realised mean velocity, a marker per
+                        value of figures.energy.series, only walks without unrealisable samples
+                        that did not fall; dashed black lines at the velocity references;
+  DIR/energy.md         the same as a table: per reference and series value, the realisable
+                        walks, their mean (3.24) and (3.25), and the median over matched runs
+                        (the same other parameters) of the ratio to figures.energy.baseline.
 """
 
 import csv
@@ -134,6 +142,73 @@ def plot_trajectories(directory, grid, runs, figure):
     plt.close(fig)
 
 
+def realisable(run):
+    return (run["status"] == "ok" and run["unrealisable_samples"] == 0 and run.get("torque_squared") is not None
+            and run.get("joint_work_j") is not None)
+
+
+def median(values):
+    values = sorted(values)
+    n = len(values)
+    return float("nan") if n == 0 else (values[n // 2] if n % 2 else 0.5 * (values[n // 2 - 1] + values[n // 2]))
+
+
+def plot_energy(directory, grid, runs, figure):
+    energy = figure.get("energy", {})
+    series_key = energy.get("series", "")
+    if not series_key:
+        return
+    series = next(a["values"] for a in grid if a["key"] == series_key)
+    # In the order of section_3_4.yaml: chapter 2 (black), without toes (green x), with (red +).
+    styles = [("black", "."), ("tab:green", "x"), ("tab:red", "+"), ("tab:blue", "1")]
+    fig, axes = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    references = sorted({float(r["parameters"][figure["velocity"]["x"]]) for r in runs}) if figure["velocity"]["x"] else []
+    for ax, column, label in ((axes[0], "torque_squared", "(3.24) ∫ Σ τ² dt [N² m² s]"),
+                              (axes[1], "joint_work_j", "(3.25) ∫ Σ |τ q̇| dt [J]")):
+        for x in references:
+            ax.axvline(x, linestyle="--", color="black", linewidth=0.6)
+        for s, (colour, marker) in zip(series, itertools.cycle(styles)):
+            mine = [r for r in runs if same(r["parameters"][series_key], s) and realisable(r)]
+            ax.plot([r["mean_vx"] for r in mine], [r[column] for r in mine], marker, color=colour, linestyle="none",
+                    markersize=5, label=f"{s} ({len(mine)} walks)")
+        ax.set_ylabel(label)
+        ax.grid(True, linewidth=0.3)
+    axes[0].legend(fontsize=7)
+    axes[1].set_xlabel("realised mean vx [m/s]")
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, "energy.png"), dpi=110)
+    plt.close(fig)
+
+    baseline = energy.get("baseline", "")
+    x_key = figure["velocity"]["x"]
+    others = [a["key"] for a in grid if a["key"] not in (series_key, x_key)]
+    lines = ["| " + (x_key or "all") + " | " + " | ".join(
+        f"{s}: walks, (3.24), (3.25)" + (f", ratio to {baseline}" if baseline and s != baseline else "")
+        for s in series) + " |", "|---" * (len(series) + 1) + "|"]
+    for x in (references or [None]):
+        cells = []
+        at_x = [r for r in runs if x is None or same(r["parameters"][x_key], str(x))]
+        for s in series:
+            mine = [r for r in at_x if same(r["parameters"][series_key], s) and realisable(r)]
+            mean = lambda c: sum(r[c] for r in mine) / len(mine) if mine else float("nan")  # noqa: E731
+            cell = f"{len(mine)}, {mean('torque_squared'):.4g}, {mean('joint_work_j'):.4g}"
+            if baseline and s != baseline:
+                ratios = {"torque_squared": [], "joint_work_j": []}
+                for r in mine:
+                    match = next((b for b in at_x if same(b["parameters"][series_key], baseline) and realisable(b)
+                                  and all(same(b["parameters"][k], r["parameters"][k]) for k in others)), None)
+                    if match:
+                        for c in ratios:
+                            ratios[c].append(r[c] / match[c])
+                cell += (f", {median(ratios['torque_squared']):.3f} / {median(ratios['joint_work_j']):.3f}"
+                         f" ({len(ratios['torque_squared'])} pairs)")
+            cells.append(cell)
+        lines.append(f"| {x if x is not None else 'all'} | " + " | ".join(cells) + " |")
+    with open(os.path.join(directory, "energy.md"), "w", encoding="utf-8") as f:
+        f.write("Figure 3.4's criteria on the biped (multibody truth), realisable walks only; ratios are medians over"
+                " matched runs, (3.24) / (3.25).\n\n" + "\n".join(lines) + "\n")
+
+
 def main(argv):
     if len(argv) != 2:
         print("usage: plot_sweep.py DIR", file=sys.stderr)
@@ -142,6 +217,7 @@ def main(argv):
         _, grid, runs, figure = load(argv[1])
         plot_velocity(argv[1], grid, runs, figure)
         plot_trajectories(argv[1], grid, runs, figure)
+        plot_energy(argv[1], grid, runs, figure)
     except InputError as e:
         print(f"plot_sweep.py: {e}", file=sys.stderr)
         return 1

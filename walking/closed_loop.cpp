@@ -201,6 +201,8 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
     const HeightState height = com_height_at(gait, scenario.vertical, robot.com_height, T);
     const double ratio = height.position / (robot.gravity + height.acceleration);
     s.com_height = height.position;
+    s.com_height_rate = height.velocity;
+    s.com_height_acceleration = height.acceleration;
     s.cop << in.com(0) - ratio * in.com(2), in.com(3) - ratio * in.com(5);
     s.left = on_ground(in.left);
     s.right = on_ground(in.right);
@@ -214,6 +216,8 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
     }
     s.reference << ref.vx, ref.vy, ref.wz;
     s.trunk_yaw = trunk_yaw;
+    s.trunk_yaw_rate = trunk_yaw_rate;
+    s.trunk_yaw_acceleration = trunk_yaw_acceleration;
     s.qp_iterations = sol.qp_iterations;
     s.qp_variables = sol.qp_variables;
     s.qp_constraints = sol.qp_constraints;
@@ -240,9 +244,18 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
         swing.replan(t, target, target_yaw, touchdown);
       (air == Support::Left ? s.left : s.right) = swing.at(t);
       // Lifting off (DS⁺) and one sample later the foot keeps the angle its CoP gave it (the
-      // MPC's lift-off rows hold at both samples).
+      // MPC's lift-off rows hold at both samples); then it turns flat by one sample before
+      // touchdown, along the quintic with zero rate and acceleration at both ends.
       if (j == 0) lifted_toe = rear_toe;
-      if (j <= 1) (air == Support::Left ? s.left : s.right).toe_angle = lifted_toe;
+      FootState& lifted = air == Support::Left ? s.left : s.right;
+      const double flat_from = (P - 2 - std::max(j, 1)) * T, relax = (P - 3) * T;  // time left, span
+      const double u = relax > 0.0 ? std::clamp(flat_from / relax, 0.0, 1.0) : 0.0;   // 1 at j ≤ 1, 0 from P − 2
+      const double smooth = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+      lifted.toe_angle = lifted_toe * smooth;
+      if (j >= 1 && u > 0.0 && u < 1.0) {
+        lifted.toe_rate = -lifted_toe * 30.0 * u * u * (1.0 - u) * (1.0 - u) / relax;
+        lifted.toe_acceleration = lifted_toe * 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (relax * relax);
+      }
     }
     record_realisability(realisability, s, result.metrics);
     result.samples.push_back(s);

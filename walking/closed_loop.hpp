@@ -23,11 +23,12 @@ struct WalkSample {
   double t = 0.0;
   Support support = Support::Double;
   Eigen::Matrix<double, 6, 1> com = Eigen::Matrix<double, 6, 1>::Zero();  // (c, ċ, c̈) per axis
-  double com_height = 0.0;                                                // the constant c^z
+  double com_height = 0.0;  // c^z, constant or predefined (§3.1)
+  double com_height_rate = 0.0, com_height_acceleration = 0.0;            // ċ^z, c̈^z
   Eigen::Vector2d cop = Eigen::Vector2d::Zero();                          // z = c − (h/g) c̈
   FootState left, right;  // the foot in the air on its swing trajectory
   Eigen::Vector3d reference = Eigen::Vector3d::Zero();  // (vx, vy) trunk frame, wz: in force
-  double trunk_yaw = 0.0;
+  double trunk_yaw = 0.0, trunk_yaw_rate = 0.0, trunk_yaw_acceleration = 0.0;
   Eigen::Vector2d planned_landing = Eigen::Vector2d::Constant(std::nan(""));
   int qp_iterations = 0, qp_variables = 0, qp_constraints = 0;
   double solve_us = 0.0;  // the whole controller step: QP assembly and solve

@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include <stride/platform/build_record.hpp>
+#include <stride/robot/reachable_set.hpp>
 #include <stride/walking/closed_loop.hpp>
+#include <stride/walking/multibody_truth.hpp>
 #include <stride/walking/percentile.hpp>
 #include <stride/walking/walk_output.hpp>
 #include <stride/walking/yaml_reader.hpp>
@@ -80,9 +82,10 @@ std::vector<std::string> csv_fields(const std::string& line) {
 
 constexpr const char* kMetricColumns =
     "status,message,mean_vx,mean_vy,min_cop_margin,unrealisable_samples,unreachable_samples,worst_limit_violation,"
-    "infeasible_samples,steps,falling_at_end,fall_time,mean_foot_lead,max_toe_angle,max_com_height,samples";
+    "infeasible_samples,steps,falling_at_end,fall_time,mean_foot_lead,max_toe_angle,max_com_height,samples,"
+    "torque_squared,joint_work,true_cop_margin,cop_error_mean,cop_error_max,unsupported_samples";
 constexpr const char* kTimingColumns = "solve_us_median,solve_us_p95,solve_us_max,wall_s";
-constexpr int kMetricCount = 16, kTimingCount = 4;
+constexpr int kMetricCount = 22, kTimingCount = 4;
 
 }  // namespace
 
@@ -137,9 +140,18 @@ SweepSpec load_sweep(const std::filesystem::path& file) {
               spec.grid.push_back(std::move(axis));
             }
           }},
+         {"multibody", [&](const YAML::Node& v, const std::string& k) { spec.multibody = r.boolean(v, k); }},
          {"figures", [&](const YAML::Node& v, const std::string& k) {
             r.map(v, k,
-                  {{"velocity",
+                  {{"energy",
+                    [&](const YAML::Node& f, const std::string& fk) {
+                      r.map(f, fk,
+                            {{"series", [&](const YAML::Node& x, const std::string& xk) { spec.energy_series = r.text(x, xk); }},
+                             {"baseline", [&](const YAML::Node& x, const std::string& xk) {
+                                spec.energy_baseline = r.text(x, xk);
+                              }}});
+                    }},
+                   {"velocity",
                     [&](const YAML::Node& f, const std::string& fk) {
                       r.map(f, fk,
                             {{"x", [&](const YAML::Node& x, const std::string& xk) { spec.velocity_x = r.text(x, xk); }},
@@ -164,6 +176,16 @@ SweepSpec load_sweep(const std::filesystem::path& file) {
     return std::any_of(spec.grid.begin(), spec.grid.end(), [&](const SweepAxis& a) { return a.key == key; });
   };
   if (!spec.velocity_x.empty() && !is_axis(spec.velocity_x)) r.fail("figures.velocity.x", "'" + spec.velocity_x + "' is not a grid axis");
+  if (!spec.energy_series.empty() && !is_axis(spec.energy_series))
+    r.fail("figures.energy.series", "'" + spec.energy_series + "' is not a grid axis");
+  if (!spec.energy_baseline.empty()) {
+    const auto axis = std::find_if(spec.grid.begin(), spec.grid.end(),
+                                   [&](const SweepAxis& a) { return a.key == spec.energy_series; });
+    if (axis == spec.grid.end() || std::none_of(axis->values.begin(), axis->values.end(), [&](const std::string& v) {
+          return same_value(v, spec.energy_baseline);
+        }))
+      r.fail("figures.energy.baseline", "'" + spec.energy_baseline + "' is not a value of figures.energy.series");
+  }
   if (!spec.velocity_series.empty() && !is_axis(spec.velocity_series))
     r.fail("figures.velocity.series", "'" + spec.velocity_series + "' is not a grid axis");
   if (!spec.trajectories_series.empty() && !is_axis(spec.trajectories_series))
@@ -239,6 +261,18 @@ SweepRow run_sweep_point(const SweepSpec& spec, int index, const std::filesystem
       ++touchdowns;
     }
     row.mean_foot_lead = touchdowns > 0 ? lead / touchdowns : std::nan("");
+    if (spec.multibody && r.samples.size() >= 2) {
+      robot::Biped biped;
+      const Eigen::Vector3d offset = robot::load_reachable_set(scenario.reachability.reachable_set_file()).com_offset;
+      const TruthSummary truth =
+          multibody_truth(r, scenario.horizon.sample_time, scenario.robot.gravity, offset, biped).summary;
+      row.torque_squared = truth.torque_squared;
+      row.joint_work = truth.joint_work;
+      row.true_cop_margin = truth.min_margin;
+      row.cop_error_mean = truth.cop_error_mean;
+      row.cop_error_max = truth.cop_error_max;
+      row.unsupported_samples = truth.unsupported_samples;
+    }
   } catch (const std::exception& e) {
     row.status = "error";
     row.message = e.what();
@@ -263,7 +297,8 @@ std::string sweep_csv_line(const SweepRow& r, bool with_timing) {
         std::to_string(r.unrealisable_samples), std::to_string(r.unreachable_samples), number(r.worst_limit_violation),
         std::to_string(r.infeasible_samples), std::to_string(r.steps), std::string(r.falling_at_end ? "1" : "0"),
         number(r.fall_time), number(r.mean_foot_lead), number(r.max_toe_angle), number(r.max_com_height),
-        std::to_string(r.samples)})
+        std::to_string(r.samples), number(r.torque_squared), number(r.joint_work), number(r.true_cop_margin),
+        number(r.cop_error_mean), number(r.cop_error_max), std::to_string(r.unsupported_samples)})
     line.append(",").append(f);
   if (with_timing)
     for (double v : {r.solve_us_median, r.solve_us_p95, r.solve_us_max, r.wall_s}) line.append(",").append(number(v));
@@ -302,6 +337,12 @@ SweepRow parse_sweep_csv_line(const std::string& line, int axes) {
   r.max_toe_angle = real(f[i++]);
   r.max_com_height = real(f[i++]);
   r.samples = std::stoi(f[i++]);
+  r.torque_squared = real(f[i++]);
+  r.joint_work = real(f[i++]);
+  r.true_cop_margin = real(f[i++]);
+  r.cop_error_mean = real(f[i++]);
+  r.cop_error_max = real(f[i++]);
+  r.unsupported_samples = std::stoi(f[i++]);
   r.solve_us_median = real(f[i++]);
   r.solve_us_p95 = real(f[i++]);
   r.solve_us_max = real(f[i++]);
@@ -342,6 +383,12 @@ void write_sweep_results(const std::filesystem::path& dir, const SweepSpec& spec
                     {"max_toe_angle_rad", json_number(r.max_toe_angle)},
                     {"max_com_height_m", json_number(r.max_com_height)},
                     {"samples", r.samples},
+                    {"torque_squared", json_number(r.torque_squared)},
+                    {"joint_work_j", json_number(r.joint_work)},
+                    {"true_cop_margin_m", json_number(r.true_cop_margin)},
+                    {"cop_error_mean_m", json_number(r.cop_error_mean)},
+                    {"cop_error_max_m", json_number(r.cop_error_max)},
+                    {"unsupported_samples", r.unsupported_samples},
                     {"solve_us_median", json_number(r.solve_us_median)},
                     {"solve_us_p95", json_number(r.solve_us_p95)},
                     {"solve_us_max", json_number(r.solve_us_max)},
@@ -353,8 +400,10 @@ void write_sweep_results(const std::filesystem::path& dir, const SweepSpec& spec
                             {"source", spec.source.string()},
                             {"scenario", spec.scenario.string()},
                             {"grid", grid},
+                            {"multibody", spec.multibody},
                             {"figures",
-                             {{"velocity", {{"x", spec.velocity_x}, {"series", spec.velocity_series}}},
+                             {{"energy", {{"series", spec.energy_series}, {"baseline", spec.energy_baseline}}},
+                              {"velocity", {{"x", spec.velocity_x}, {"series", spec.velocity_series}}},
                               {"trajectories", {{"series", spec.trajectories_series}, {"at", at}}}}},
                             {"runs", runs}};
   platform::record_build(results);

@@ -29,6 +29,12 @@ struct SweepSpec {
   // runs whose other axes take the values of `trajectories_at`.
   std::string trajectories_series;
   std::vector<ScenarioOverride> trajectories_at;
+  // Figure 3.4: the energy criteria (3.24)–(3.25) against the realised mean velocity, a marker
+  // per value of `energy_series`.
+  std::string energy_series, energy_baseline;  // energy.md: ratios to the baseline value's runs
+  // `multibody: true`: every run is also judged by the multibody truth (multibody_truth.hpp):
+  // the energy criteria, the true CoP's margin and the point mass's CoP error.
+  bool multibody = false;
 
   int run_count() const;
   /// The overrides of run `index` (0 ≤ index < run_count()).
@@ -57,6 +63,12 @@ struct SweepRow {
   double mean_foot_lead = 0.0;
   double max_toe_angle = 0.0, max_com_height = 0.0;
   int samples = 0;
+  // The multibody truth (NaN / 0 without `multibody: true`): (3.24) [N² m² s], (3.25) [J] (NaN
+  // also if a leg cannot reach), the true CoP's smallest margin in single support [m], the
+  // point-mass CoP's mean and largest error [m], samples whose wrench the feet cannot carry.
+  double torque_squared = std::nan(""), joint_work = std::nan(""), true_cop_margin = std::nan("");
+  double cop_error_mean = std::nan(""), cop_error_max = std::nan("");
+  int unsupported_samples = 0;
   double solve_us_median = 0.0, solve_us_p95 = 0.0, solve_us_max = 0.0, wall_s = 0.0;
 };
 

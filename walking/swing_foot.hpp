@@ -27,6 +27,7 @@ struct FootState {
   double yaw_rate = 0.0;          // [rad/s]
   double yaw_acceleration = 0.0;  // [rad/s²]
   double toe_angle = 0.0;         // [rad]: the heel lifted about the toe joint (§3.3)
+  double toe_rate = 0.0, toe_acceleration = 0.0;  // [rad/s], [rad/s²]
 };
 
 /// Coefficients (a, b, c, d, e, f) of q(τ) = a τ⁵ + b τ⁴ + c τ³ + d τ² + e τ + f, as in (3.39).

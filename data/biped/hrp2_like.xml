@@ -28,7 +28,8 @@
   Joint limits [deg] (assumption, of the order of HRP-2's): hip yaw -45..30 (left: + turns the
   toes outwards), hip roll -20..35 (left: + abducts), hip pitch -125..42 (- flexes forward),
   knee 0..150 (+ flexes), ankle pitch -75..42, ankle roll -20..35 (left), toe 0..60 (+ lifts the
-  heel part about the toe). The right leg's yaw, roll and ankle-roll ranges are mirrored.
+  heel part about the toe: the toe turns about -y relative to the foot, so that with the foot
+  turned heel up by an angle the toe segment lies flat when the toe joint has that angle). The right leg's yaw, roll and ankle-roll ranges are mirrored.
 -->
 <mujoco model="hrp2_like">
   <compiler angle="degree" autolimits="true"/>
@@ -73,7 +74,7 @@
                   <site name="left_ankle" pos="0 0 0" size="0.01"/>
                   <site name="left_sole" pos="0 0 -0.105" size="0.01"/>
                   <body name="left_toe" pos="0.0386 0 -0.105">
-                    <joint name="left_toe" axis="0 1 0" range="0 60"/>
+                    <joint name="left_toe" axis="0 -1 0" range="0 60"/>
                     <!-- 0.3 kg; 0.07 x 0.138 x 0.02 -->
                     <inertial pos="0.035 0 0.01" mass="0.3" diaginertia="0.0005 0.0001 0.0006"/>
                     <geom name="left_toe" type="box" pos="0.035 0 0.01" size="0.035 0.069 0.01"/>
@@ -110,7 +111,7 @@
                   <site name="right_ankle" pos="0 0 0" size="0.01"/>
                   <site name="right_sole" pos="0 0 -0.105" size="0.01"/>
                   <body name="right_toe" pos="0.0386 0 -0.105">
-                    <joint name="right_toe" axis="0 1 0" range="0 60"/>
+                    <joint name="right_toe" axis="0 -1 0" range="0 60"/>
                     <inertial pos="0.035 0 0.01" mass="0.3" diaginertia="0.0005 0.0001 0.0006"/>
                     <geom name="right_toe" type="box" pos="0.035 0 0.01" size="0.035 0.069 0.01"/>
                     <site name="right_toe_tip" pos="0.07 0 0" size="0.01"/>

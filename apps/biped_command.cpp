@@ -6,9 +6,21 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
 #include <stride/apps/progress.hpp>
+#include <stride/platform/build_record.hpp>
+#include <stride/platform/resources.hpp>
 #include <stride/robot/reachable_set.hpp>
+#include <stride/walking/closed_loop.hpp>
+#include <stride/walking/multibody_truth.hpp>
 #include <stride/walking/realisability.hpp>
+#include <stride/walking/scenario.hpp>
+#include <stride/walking/scenario_error.hpp>
+#include <stride/walking/three_mass.hpp>
 
 namespace stride::apps {
 
@@ -38,6 +50,116 @@ int run_reachable_set(const ReachableSetCommand& c) {
   std::printf("wrote %s: %zu bands, CoM heights %.3f to %.3f m, CoM offset (%.4f, %.4f, %.4f) m\n", out.c_str(),
               set.bands.size(), set.lowest(), set.highest(), set.com_offset.x(), set.com_offset.y(),
               set.com_offset.z());
+  return 0;
+}
+
+namespace {
+
+struct IdentificationRun {
+  double speed = 0.0;
+  bool fitted = false;
+  walking::WalkResult walk;
+  walking::MultibodyTruth truth;
+  double mean_vx = 0.0;
+};
+
+std::string format(const char* pattern, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
+  char text[200];
+  std::snprintf(text, sizeof text, pattern, a, b, c, d);
+  return text;
+}
+
+}  // namespace
+
+int run_identify(const IdentifyCommand& c) {
+  const std::filesystem::path file =
+      c.scenario.empty() ? platform::resource_folder("scenarios") / "walk_com_polyhedron.yaml" : std::filesystem::path(c.scenario);
+  if (c.fit.empty()) throw std::invalid_argument("biped identify: --fit needs at least one speed");
+  std::vector<IdentificationRun> runs;
+  for (const auto& [speeds, fitted] : {std::pair{&c.fit, true}, std::pair{&c.held_out, false}})
+    for (double v : *speeds) runs.push_back({v, fitted, {}, {}, 0.0});
+  const std::vector<walking::ScenarioOverride> base = {{"duration", format("%.6g", c.duration)}};
+  Progress progress("stride biped identify", static_cast<double>(runs.size()), " walks");
+  walking::Scenario scenario;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    IdentificationRun& r = runs[i];
+    std::vector<walking::ScenarioOverride> overrides = base;
+    overrides.push_back({"references[1].vx", format("%.6g", r.speed)});
+    try {
+      scenario = walking::load_scenario(file, overrides);
+    } catch (const walking::ScenarioError& e) {
+      std::cerr << "stride biped identify: " << e.what() << '\n';
+      return 2;
+    }
+    r.walk = walking::simulate_walk(scenario);
+    if (r.walk.metrics.fell)
+      throw std::runtime_error("biped identify: the walk at " + format("%.3g", r.speed) + " m/s fell at t = " +
+                               format("%.3g", r.walk.metrics.fall_time) + " s");
+    robot::Biped biped;
+    r.truth = walking::multibody_truth(r.walk, scenario.horizon.sample_time, scenario.robot.gravity,
+                                       robot::load_reachable_set(scenario.reachability.reachable_set_file()).com_offset,
+                                       biped);
+    r.mean_vx = r.walk.metrics.segments.empty() ? 0.0 : r.walk.metrics.segments.back().mean_velocity.x();
+    progress.update(static_cast<double>(i + 1));
+  }
+  progress.finish();
+
+  // The leg particles at the height of a leg's CoM above the sole in the standing stance.
+  const walking::RealisabilityCheck stance(robot::Biped(), scenario.robot);
+  if (!stance.stance_problem().empty()) throw std::runtime_error(stance.stance_problem());
+  robot::Biped biped;
+  biped.set_configuration(stance.stance());
+  const double leg_height = biped.leg_com(robot::Side::Left).z();
+  std::vector<walking::RecordedWalk> fitted;
+  for (const IdentificationRun& r : runs)
+    if (r.fitted) fitted.push_back({&r.walk, &r.truth, scenario.horizon.sample_time});
+  const walking::MassIdentification id = walking::identify_masses(fitted, leg_height, scenario.robot.gravity);
+
+  std::ostringstream md;
+  md << "Appendix C's three masses fitted to the biped's true CoP (3.35)–(3.38), scenario " << file.filename().string()
+     << ", " << c.duration << " s walks.\n\n"
+     << "| mass | fitted [kg] | the biped's [kg] |\n|---|---|---|\n"
+     << format("| waist (at the CoM offset) | %.3f | %.1f (all but the legs) |\n", id.model.waist_mass,
+               biped.total_mass() - biped.leg_mass(robot::Side::Left) - biped.leg_mass(robot::Side::Right))
+     << format("| left leg (%.3f m above the sole) | %.3f | %.1f |\n", leg_height, id.model.left_mass,
+               biped.leg_mass(robot::Side::Left))
+     << format("| right leg | %.3f | %.1f |\n", id.model.right_mass, biped.leg_mass(robot::Side::Right))
+     << format("\nFit residual (rms of (3.35)): %.4g N m over %.0f rows.\n\n", id.rms_residual, id.rows)
+     << "| reference [m/s] | realised [m/s] | walks | point mass: mean, max CoP error [mm] | three masses: mean, max [mm] |\n"
+     << "|---|---|---|---|---|\n";
+  nlohmann::json walks = nlohmann::json::array();
+  for (const IdentificationRun& r : runs) {
+    const walking::CopPredictionError e =
+        walking::cop_prediction_error(id.model, {&r.walk, &r.truth, scenario.horizon.sample_time}, scenario.robot.gravity);
+    md << format("| %.2f | %.3f | ", r.speed, r.mean_vx) << (r.fitted ? "fitted" : "held out")
+       << format(" | %.1f, %.1f | %.1f, %.1f |\n", 1e3 * e.one_mass_mean, 1e3 * e.one_mass_max, 1e3 * e.three_mass_mean,
+                 1e3 * e.three_mass_max);
+    walks.push_back({{"reference_vx", r.speed},
+                     {"realised_vx", r.mean_vx},
+                     {"fitted", r.fitted},
+                     {"samples", e.samples},
+                     {"one_mass_cop_error_mean_m", e.one_mass_mean},
+                     {"one_mass_cop_error_max_m", e.one_mass_max},
+                     {"three_mass_cop_error_mean_m", e.three_mass_mean},
+                     {"three_mass_cop_error_max_m", e.three_mass_max}});
+  }
+  nlohmann::json json = {{"scenario", file.string()},
+                         {"duration_s", c.duration},
+                         {"leg_height_m", leg_height},
+                         {"masses_kg", {{"waist", id.model.waist_mass}, {"left", id.model.left_mass}, {"right", id.model.right_mass}}},
+                         {"rows", id.rows},
+                         {"rms_residual_nm", id.rms_residual},
+                         {"walks", walks}};
+  platform::record_build(json);
+  const std::filesystem::path dir = c.out;
+  std::filesystem::create_directories(dir);
+  for (const auto& [name, text] : {std::pair{"identification.md", md.str()}, std::pair{"identification.json", json.dump(2) + "\n"}}) {
+    std::ofstream out(dir / name);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + (dir / name).string());
+  }
+  std::cout << md.str() << "wrote " << (dir / "identification.md").string() << ", "
+            << (dir / "identification.json").string() << '\n';
   return 0;
 }
 

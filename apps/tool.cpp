@@ -7,6 +7,7 @@
 //   stride run SCENARIO.yaml [--out DIR] [--no-plots] [--push-envelope]
 //   stride run 3D_SCENARIO.yaml [--solver ipopt|sqp|rti] [--sqp-iterations K] [--integrator erk|cvodes]
 //   stride biped reachable-set [--model MJCF] [--out FILE] [...]
+//   stride biped identify [--scenario FILE] [--fit V,...] [--held-out V,...] [--duration S] [--out DIR]
 //   stride sweep SWEEP.yaml [--out DIR] [--jobs J] [--no-plots]   (also under mpirun -n K)
 #include <stride/apps/tool.hpp>
 
@@ -142,6 +143,18 @@ int run_tool(int argc, char** argv) {
   reachable->add_option("--toe-angle", rs.toe_angle_deg, "toe angle of the on-toe polygons [deg]")->capture_default_str();
   reachable->add_option("--resolution", rs.resolution, "grid resolution [m]")->capture_default_str();
 
+  auto* identify = biped->add_subcommand(
+      "identify", "fit appendix C's three masses to the biped's true CoP and compare the CoP predictions (3.35)-(3.38)");
+  stride::apps::IdentifyCommand ic;
+  identify->add_option("--scenario", ic.scenario, "walking scenario with a references[1] (default: scenarios/walk_com_polyhedron.yaml)")
+      ->check(CLI::ExistingFile);
+  identify->add_option("--fit", ic.fit, "forward references of the walks fitted to [m/s]")->delimiter(',')->capture_default_str();
+  identify->add_option("--held-out", ic.held_out, "forward references of the held-out walks [m/s]")
+      ->delimiter(',')
+      ->capture_default_str();
+  identify->add_option("--duration", ic.duration, "each walk's duration [s]")->check(CLI::PositiveNumber)->capture_default_str();
+  identify->add_option("--out", ic.out, "output folder")->capture_default_str();
+
   // CLI11's own exit codes (104–106, …) become the documented 2; --help and --version exit 0.
   const auto usage_error = [&](const CLI::ParseError& e) { return app.exit(e) == 0 ? 0 : 2; };
   try {
@@ -152,6 +165,7 @@ int run_tool(int argc, char** argv) {
   try {
     if (*codegen) return run_codegen(list, all, models, out);
     if (*reachable) return stride::apps::run_reachable_set(rs);
+    if (*identify) return stride::apps::run_identify(ic);
     if (*sweep) {
       wc.plots = !sweep_no_plots;
       return stride::apps::run_sweep(wc);

@@ -105,6 +105,7 @@ void Biped::swap(Biped& other) noexcept {
   std::swap(waist_body_, other.waist_body_);
   std::swap(total_mass_, other.total_mass_);
   std::swap(leg_mass_, other.leg_mass_);
+  std::swap(leg_body_, other.leg_body_);
 }
 
 // Finds the named joints, sites and bodies and checks, at q = 0 with the waist at the origin,
@@ -206,6 +207,7 @@ void Biped::check_structure(const std::string& file) {
       if (a == top) mass += model_->body_mass[b];
     }
     leg_mass_[index(side)] = mass;
+    leg_body_[index(side)] = top;
   }
 }
 
@@ -260,6 +262,7 @@ Pose Biped::ankle(Side side) const { return site_pose(ankle_site_[index(side)]);
 Pose Biped::sole(Side side) const { return site_pose(sole_site_[index(side)]); }
 Pose Biped::waist() const { return {vec(data_->xpos + 3 * waist_body_), mat(data_->xmat + 9 * waist_body_)}; }
 Eigen::Vector3d Biped::com() const { return vec(data_->subtree_com); }  // body 0: the world, i.e. everything
+Eigen::Vector3d Biped::leg_com(Side side) const { return vec(data_->subtree_com + 3 * leg_body_[index(side)]); }
 
 // The closed form for a leg of this structure. With r = R_fᵀ(p_hip − p_ankle), the hip seen from
 // the ankle in the foot frame, R_f = R_w Rz(q1) Rx(q2) Ry(q3) Ry(q4) Ry(q5) Rx(q6) and

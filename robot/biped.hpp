@@ -111,6 +111,8 @@ class Biped {
   Pose sole(Side side) const;
   Pose waist() const;
   Eigen::Vector3d com() const;
+  /// The centre of mass of a leg (its subtree from the hip yaw link down) after set_configuration.
+  Eigen::Vector3d leg_com(Side side) const;
   /// The rigid bodies, 1 ≤ b < body_count() (0 is the world): mass, principal moments of
   /// inertia, and after set_configuration the inertial frame (the body's CoM, principal axes).
   int body_count() const;
@@ -142,6 +144,7 @@ class Biped {
   std::array<LegGeometry, 2> legs_;
   std::array<std::array<int, 6>, 2> qpos_ = {};  // qpos address of each leg joint
   std::array<std::array<int, 6>, 2> dof_ = {};   // dof address of each leg joint
+  std::array<int, 2> leg_body_ = {};  // the hip yaw link: the top of each leg's subtree
   std::array<int, 2> toe_qpos_ = {}, toe_dof_ = {}, ankle_site_ = {}, sole_site_ = {};
   int waist_body_ = -1;
   double total_mass_ = 0.0;

@@ -437,3 +437,14 @@ add_test(NAME cli.sweep_bad_index
           $<TARGET_FILE:stride> sweep ${CMAKE_CURRENT_SOURCE_DIR}/data/sweeps/bad_index.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/sweep-bad)
 add_test(NAME cli.sweep_missing_file
   COMMAND ${expect} 2 "no_such_sweep.yaml" $<TARGET_FILE:stride> sweep no_such_sweep.yaml)
+
+# stride biped identify (issue 17): appendix C's masses fitted over two short walks, a held-out
+# one compared; the table is written; a scenario without a second reference segment is named.
+add_test(NAME cli.biped_identify
+  COMMAND ${expect} 0 "^\\| 0\\.30 \\| [0-9.]+ \\| held out \\|"
+          $<TARGET_FILE:stride> biped identify --fit 0.2,0.4 --held-out 0.3 --duration 4
+          --out ${CMAKE_CURRENT_BINARY_DIR}/identify)
+add_test(NAME cli.biped_identify_no_reference_segment
+  COMMAND ${expect} 2 "references\\[1\\].vx.*no item \\[1\\]"
+          $<TARGET_FILE:stride> biped identify --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/walking/standing_only.yaml
+          --duration 2 --out ${CMAKE_CURRENT_BINARY_DIR}/identify-bad)

@@ -51,6 +51,7 @@ RealisabilityCheck::RealisabilityCheck(robot::Biped biped, const Robot& robot, s
     stance.waist.position += error;
   }
   com_offset_ = com_offset ? *com_offset : Vector3d(biped_.com() - stance.waist.position);  // the waist is unrotated
+  stance_ = stance;
 }
 
 SampleRealisability RealisabilityCheck::check(const WalkSample& s, double* toe_left, double* toe_right) const {

@@ -42,12 +42,15 @@ class RealisabilityCheck {
   /// CoM − waist, in the waist frame [m].
   const Eigen::Vector3d& com_offset() const { return com_offset_; }
   const robot::Biped& biped() const { return biped_; }
+  /// The standing stance the offset is measured in (valid if stance_problem() is empty).
+  const robot::BipedConfiguration& stance() const { return stance_; }
   /// Empty, or why the biped cannot stand at the robot's CoM height and feet distance.
   const std::string& stance_problem() const { return stance_problem_; }
 
  private:
   robot::Biped biped_;
   std::string stance_problem_;
+  robot::BipedConfiguration stance_;
   Eigen::Vector3d com_offset_ = Eigen::Vector3d::Zero();
   bool active_toes_ = false;
 };

@@ -125,7 +125,7 @@ int run_identify(const IdentifyCommand& c) {
                biped.leg_mass(robot::Side::Left))
      << format("| right leg | %.3f | %.1f |\n", id.model.right_mass, biped.leg_mass(robot::Side::Right))
      << format("\nFit residual (rms of (3.35)): %.4g N m over %.0f rows.\n\n", id.rms_residual, id.rows)
-     << "| reference [m/s] | realised [m/s] | walks | point mass: mean, max CoP error [mm] | three masses: mean, max [mm] |\n"
+     << "| reference [m/s] | realised [m/s] | walk | point mass: mean, max CoP error [mm] | three masses: mean, max [mm] |\n"
      << "|---|---|---|---|---|\n";
   nlohmann::json walks = nlohmann::json::array();
   for (const IdentificationRun& r : runs) {

@@ -6,7 +6,8 @@ target_link_libraries(stride_catalogue PUBLIC stride_models stride_integrators)
 # Build-time code generation: stride-modelgen writes every shipped model's C into the build
 # tree, compiled into stride_generated. Keep this list equal to catalogue/registry.cpp (the
 # generator checks).
-set(STRIDE_SHIPPED_MODELS jerk_point_mass lipm_walking point_mass_3d contact_force_edges contact_force_edges_2 point_mass_acceleration_3d cart_pole
+set(STRIDE_SHIPPED_MODELS jerk_point_mass lipm_walking point_mass_3d contact_force_edges contact_force_edges_2
+    multi_particle multi_particle_2 point_mass_acceleration_3d cart_pole
     hanging_chain_1 hanging_chain_2 hanging_chain_3 hanging_chain_4
     hanging_chain_5 hanging_chain_6 hanging_chain_7 hanging_chain_8)
 add_executable(stride-modelgen generate_main.cpp)

@@ -39,6 +39,8 @@ const std::vector<ModelEntry>& shipped_models() {
     l.push_back(model_entry<PointMass3d>("3D point mass with vertical contact forces (4.30)-(4.32)"));
     l.push_back(model_entry<ContactForceEdges>("3D point mass with contact-force-edge coefficients (4.9)-(4.11), (4.45)"));
     l.push_back(model_entry<ContactForceEdges2>("two feet at their own heights with contact-force-edge coefficients (4.23), (4.9)-(4.11)"));
+    l.push_back(model_entry<MultiParticle>("waist and two leg particles (known motion) with contact-force-edge coefficients, (4.1)-(4.2) summed over particles (4.2.1)"));
+    l.push_back(model_entry<MultiParticle2>("the multi-particle model (4.2.1) on two feet at their own heights"));
     l.push_back(model_entry<PointMassAcceleration3d>("3D point mass with acceleration controls, feasibility by inequalities (4.46)-(4.49)"));
     l.push_back(model_entry<CartPole>("cart-pole swing-up benchmark"));
     add_chains(l, std::make_integer_sequence<int, 8>{});

@@ -26,7 +26,8 @@ namespace stride::catalogue {
 /// The shipped model types, for typed tests and benchmarks.
 using ShippedModelTypes =
     std::tuple<models::JerkPointMass, models::LipmWalking, models::PointMass3d, models::ContactForceEdges,
-               models::ContactForceEdges2, models::PointMassAcceleration3d, models::CartPole,
+               models::ContactForceEdges2, models::MultiParticle, models::MultiParticle2,
+               models::PointMassAcceleration3d, models::CartPole,
                models::HangingChain<1>, models::HangingChain<2>, models::HangingChain<3>, models::HangingChain<4>,
                models::HangingChain<5>, models::HangingChain<6>, models::HangingChain<7>, models::HangingChain<8>>;
 

@@ -13,15 +13,23 @@
 // gets upper bounds 0 on its coefficients (Problem::set_control_bounds). The costs refer to
 // foot 0 (the stance foot).
 //
+// ContactForceEdgesModel<F, 2> is the multi-particle model of §4.2.1 (issue 17): besides the
+// waist particle c (the state, mass m − 2 m_l) two leg particles c_l of mass m_l each whose
+// motion is known — the swing foot's path and the stance leg, positions and accelerations as
+// stage parameters. (4.1)–(4.2) summed over the particles keep the dynamics explicit and the
+// contact forces the controls (§4.2.4's conclusion for one particle carried over to several).
+//
 // Dynamics, the force balance (4.1) with g the positive magnitude (DESIGN.md):
-//   m c̈ = Σ_k f_k − m g e_z.
-// The moment balance (4.2) about the origin, c × m(c̈ − g e⃗) = Σ_k p_k × f_k (the ordering of
-// (4.12); (4.2) prints the cross products with their factors swapped), is, with the force
-// balance, Σ_k (p_k − c) × f_k = 0: the contact forces exert no torque about the CoM. It is the
-// path equality constraint h = 0 (3 rows); the solvers keep it.
+//   m_w c̈ = Σ_k f_k − m_w g e_z − Σ_l m_l (c̈_l + g e_z)     (m_w = m without legs).
+// The moment balance (4.2) about the origin, Σ_i c_i × m_i(c̈_i + g e_z) = Σ_k p_k × f_k (the
+// ordering of (4.12); (4.2) prints the cross products with their factors swapped), is, with the
+// force balance,
+//   Σ_k (p_k − c) × f_k − Σ_l (c_l − c) × m_l (c̈_l + g e_z) = 0:
+// about the waist particle the contact forces' torque is the leg particles' (none without legs).
+// It is the path equality constraint h = 0 (3 rows); the solvers keep it.
 // Costs (4.35)–(4.37): leg length, rate of the edge coefficients (the controls), the SLIP
-// compliance term (4.43) (models/slip.hpp; off with β = 0), terminal CoM above the foot at the
-// nominal leg length.
+// compliance term (4.43) (models/slip.hpp; off with β = 0) on the total contact force per unit
+// mass, terminal waist particle above the foot at the nominal leg length.
 #include <array>
 #include <string_view>
 
@@ -31,23 +39,28 @@
 
 namespace stride::models {
 
-template <int Feet>
+template <int Feet, int Legs = 0>
 struct ContactForceEdgesModel {
   static_assert(Feet == 1 || Feet == 2, "name: one or two feet");
-  static constexpr std::string_view name = Feet == 1 ? "contact_force_edges" : "contact_force_edges_2";
-  static constexpr int kFeet = Feet, kCornersPerFoot = 4, kCorners = kCornersPerFoot * Feet, kEdges = 4;
-  // x = (c, ċ) [6]; u = α_kj, corner k major (foot 0's four corners first) [16 F];
-  // p = (foot_0 centre (x, y, z = p_c^z), …, foot_{F−1} centre, at_rest, u_prev [16 F]): the
-  // feet, whether the horizon ends standing (terminal stage only, models/leg_costs.hpp) and the
-  // previous sample's coefficients for the rate term.
-  static constexpr int nx = 6, nu = kCorners * kEdges, np = 3 * Feet + 1 + nu;
+  static_assert(Legs == 0 || Legs == 2, "no leg particles, or one per leg");
+  static constexpr std::string_view name = Legs == 0 ? (Feet == 1 ? "contact_force_edges" : "contact_force_edges_2")
+                                                     : (Feet == 1 ? "multi_particle" : "multi_particle_2");
+  static constexpr int kFeet = Feet, kLegs = Legs, kCornersPerFoot = 4, kCorners = kCornersPerFoot * Feet, kEdges = 4;
+  // x = (c, ċ) [6], the waist particle (the CoM without legs); u = α_kj, corner k major (foot
+  // 0's four corners first) [16 F]; p = (foot_0 centre (x, y, z = p_c^z), …, foot_{F−1} centre,
+  // at_rest, leg particles (c_l [3], c̈_l [3]) per leg [6 Legs], u_prev [16 F]): the feet, whether
+  // the horizon ends standing (terminal stage only, models/leg_costs.hpp), the legs' known motion
+  // and the previous sample's coefficients for the rate term.
+  static constexpr int nx = 6, nu = kCorners * kEdges, np = 3 * Feet + 1 + 6 * Legs + nu;
   static constexpr int at_rest_parameter = 3 * Feet;
+  static constexpr int leg_parameter = 3 * Feet + 1;  // leg l's c_l at leg_parameter + 6 l, c̈_l 3 later
   // r = (‖c − p_foot0‖ − l0, u − u_prev [16 F], SLIP (4.43) [3]); terminal r = (c − p_foot0 −
   // (0, 0, l0) [3], at_rest · ċ [3]).
   static constexpr int nr = 1 + nu + 3, nr_terminal = 6;
   static constexpr int nh = 3;  // Σ_k (p_k − c) × f_k = 0
 
-  double mass = 50.0;         // m [kg], §4.3.1
+  double mass = 50.0;         // m [kg], §4.3.1: all particles together
+  double leg_mass = Legs == 0 ? 0.0 : 0.15 * 50.0;  // m_l [kg] per leg particle (HRP-2: legs 30 %, §3.6.2)
   double gravity = 9.81;      // g [m/s²], positive magnitude
   double leg_length = 1.0;    // l0 [m]
   double foot_length = 0.20;  // along x [m]
@@ -95,32 +108,63 @@ struct ContactForceEdgesModel {
            kCornerSigns[static_cast<std::size_t>(k % kCornersPerFoot)][static_cast<std::size_t>(axis)] * half;
   }
 
+  double waist_mass() const { return mass - Legs * leg_mass; }
+
+  /// Σ_k f_k [3].
   template <class T>
-  void dynamics(const T* x, const T* u, const T* p, T* xdot) const {
-    (void)p;
-    T total[3] = {T(0.0), T(0.0), T(0.0)};
+  void total_force(const T* u, T* total) const {
+    total[0] = total[1] = total[2] = T(0.0);
     for (int k = 0; k < kCorners; ++k) {
       T f[3];
       corner_force(u, k, f);
       for (int i = 0; i < 3; ++i) total[i] = total[i] + f[i];
     }
-    for (int i = 0; i < 3; ++i) xdot[i] = x[3 + i];
-    xdot[3] = total[0] / mass;  // (4.1)
-    xdot[4] = total[1] / mass;
-    xdot[5] = total[2] / mass - gravity;
   }
 
-  // Σ_k (p_k − c) × f_k: zero by the moment balance (4.2), (4.12).
+  /// Leg particle l's weight-and-inertia force m_l (c̈_l + g e_z) [3] (a constant of the stage).
+  template <class T>
+  void leg_load(const T* p, int l, T* load) const {
+    const T* a = p + leg_parameter + 6 * l + 3;
+    for (int i = 0; i < 3; ++i) load[i] = leg_mass * (i == 2 ? a[i] + gravity : a[i]);
+  }
+
+  template <class T>
+  void dynamics(const T* x, const T* u, const T* p, T* xdot) const {
+    T total[3];
+    total_force(u, total);
+    for (int l = 0; l < Legs; ++l) {
+      T load[3];
+      leg_load(p, l, load);
+      for (int i = 0; i < 3; ++i) total[i] = total[i] - load[i];
+    }
+    for (int i = 0; i < 3; ++i) xdot[i] = x[3 + i];
+    const double m_w = waist_mass();
+    xdot[3] = total[0] / m_w;  // (4.1)
+    xdot[4] = total[1] / m_w;
+    xdot[5] = total[2] / m_w - gravity;
+  }
+
+  // Σ_k (p_k − c) × f_k − Σ_l (c_l − c) × m_l (c̈_l + g e_z): zero by the moment balance (4.2), (4.12).
   template <class T>
   void path_constraints(const T* x, const T* u, const T* p, T* h) const {
     h[0] = h[1] = h[2] = T(0.0);
+    const auto add_torque = [&](const T* r, const T* f, double sign) {
+      h[0] = h[0] + sign * (r[1] * f[2] - r[2] * f[1]);
+      h[1] = h[1] + sign * (r[2] * f[0] - r[0] * f[2]);
+      h[2] = h[2] + sign * (r[0] * f[1] - r[1] * f[0]);
+    };
     for (int k = 0; k < kCorners; ++k) {
       T f[3];
       corner_force(u, k, f);
       const T r[3] = {corner(p, k, 0) - x[0], corner(p, k, 1) - x[1], corner(p, k, 2) - x[2]};
-      h[0] = h[0] + (r[1] * f[2] - r[2] * f[1]);
-      h[1] = h[1] + (r[2] * f[0] - r[0] * f[2]);
-      h[2] = h[2] + (r[0] * f[1] - r[1] * f[0]);
+      add_torque(r, f, 1.0);
+    }
+    for (int l = 0; l < Legs; ++l) {
+      T load[3];
+      leg_load(p, l, load);
+      const T* c = p + leg_parameter + 6 * l;
+      const T r[3] = {c[0] - x[0], c[1] - x[1], c[2] - x[2]};
+      add_torque(r, load, -1.0);
     }
   }
 
@@ -128,9 +172,11 @@ struct ContactForceEdgesModel {
   void stage_residual(const T* x, const T* u, const T* p, T* r) const {
     r[0] = leg_length_residual(x, p, leg_length);  // (4.35)
     for (int i = 0; i < nu; ++i) r[1 + i] = u[i] - p[np - nu + i];  // (4.36)
-    T xdot[nx];
-    dynamics(x, u, p, xdot);
-    slip.residual(x, xdot + 3, p, mass, gravity, leg_length, r + 1 + nu);  // (4.43)
+    // (4.43) on the ground reaction: Σf/m − g e_z, the waist particle's c̈ without legs.
+    T acceleration[3];
+    total_force(u, acceleration);
+    for (int i = 0; i < 3; ++i) acceleration[i] = acceleration[i] / mass - (i == 2 ? gravity : 0.0);
+    slip.residual(x, acceleration, p, mass, gravity, leg_length, r + 1 + nu);
   }
 
   template <class T>
@@ -167,7 +213,13 @@ using ContactForceEdges = ContactForceEdgesModel<1>;
 /// Two feet, each at its own height: double support (on stairs).
 using ContactForceEdges2 = ContactForceEdgesModel<2>;
 
+/// The multi-particle model of §4.2.1: waist and two leg particles, one foot or two.
+using MultiParticle = ContactForceEdgesModel<1, 2>;
+using MultiParticle2 = ContactForceEdgesModel<2, 2>;
+
 static_assert(ocp::check_model<ContactForceEdges>());
 static_assert(ocp::check_model<ContactForceEdges2>());
+static_assert(ocp::check_model<MultiParticle>());
+static_assert(ocp::check_model<MultiParticle2>());
 
 }  // namespace stride::models

@@ -66,6 +66,9 @@ Biped::Biped(const std::filesystem::path& mjcf) {
   char error[1000] = "";
   model_ = mj_loadXML(mjcf.c_str(), nullptr, error, sizeof error);
   if (!model_) throw std::runtime_error("cannot load the biped model " + mjcf.string() + ": " + error);
+  // The biped is never simulated forward: its joint ranges bound the IK (leg_ik), they exert no
+  // force. Without this, mj_inverse would count a range's constraint force past its edge.
+  model_->opt.disableflags |= mjDSBL_CONSTRAINT;
   data_ = mj_makeData(model_);
   if (!data_) {
     mj_deleteModel(model_);
@@ -190,9 +193,11 @@ void Biped::check_structure(const std::string& file) {
     const Vector3d sole_centre = ankle + g.sole_offset, toe_joint = ankle + g.toe_offset;
     const SoleRectangle heel = underside("heel", sole_centre);
     g.toe = underside("toe", toe_joint);
-    const double toe_shift = g.toe_offset.x() - g.sole_offset.x();
-    g.sole = {std::min(heel.x_min, g.toe.x_min + toe_shift), std::max(heel.x_max, g.toe.x_max + toe_shift),
-              std::min(heel.y_min, g.toe.y_min), std::max(heel.y_max, g.toe.y_max)};
+    if (std::abs(g.toe_offset.z() - g.sole_offset.z()) > kStructureTolerance)
+      fail("toe joint does not lie in the sole's plane");
+    const Vector3d toe_shift = g.toe_offset - g.sole_offset;
+    g.sole = {std::min(heel.x_min, g.toe.x_min + toe_shift.x()), std::max(heel.x_max, g.toe.x_max + toe_shift.x()),
+              std::min(heel.y_min, g.toe.y_min + toe_shift.y()), std::max(heel.y_max, g.toe.y_max + toe_shift.y())};
   }
 
   // Masses: the whole robot, and each leg's subtree (from the hip yaw link down).

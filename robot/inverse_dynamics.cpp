@@ -1,5 +1,6 @@
 #include <stride/robot/inverse_dynamics.hpp>
 
+#include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -84,7 +85,10 @@ const InverseDynamicsResult& InverseDynamics::compute(Biped& biped, const std::a
     c.cop = patch_cop(c.patch, c.wrench);
     c.margin = std::isfinite(c.cop.x()) ? rectangle_margin(c.patch.rectangle, c.cop) : std::nan("");
     const Side side = foot_of[i] == 0 ? Side::Left : Side::Right;
-    const int body = c.contact == FootContact::Toe ? biped.toe_body(side) : biped.foot_body(side);
+    const LegGeometry& leg = biped.leg(side);
+    const bool on_toe_segment = c.contact == FootContact::Toe ||
+                                (std::isfinite(c.cop.x()) && c.cop.x() > leg.toe_offset.x() - leg.sole_offset.x());
+    const int body = on_toe_segment ? biped.toe_body(side) : biped.foot_body(side);
     mj_jac(m, d, jacp_.data(), jacr_.data(), c.patch.origin.data(), body);
     generalised_.noalias() -= jacp_.transpose() * c.wrench.force + jacr_.transpose() * c.wrench.moment;
   }

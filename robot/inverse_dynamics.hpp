@@ -5,10 +5,14 @@
 // robot — its force, and its moment about the waist — since nothing else acts from outside; the
 // feet in contact carry it (robot/wrench_split.hpp), and what the joints' rows need beyond what
 // the feet's wrenches bring through the legs' Jacobians is the joint torques
-//   τ = (M q̈ + h − τ_passive)_joints − Σ_feet J_footᵀ w_foot.
+//   τ = (M q̈ + h − τ_passive)_joints − Σ_feet J_footᵀ w_foot
+// (the joint ranges exert no force: Biped disables MuJoCo's constraints).
 // The ground is flat; a flat foot touches it with its whole sole (the rectangle about the sole's
 // centre), a foot whose heel is up only with its toe segment (the toe's rectangle about the toe
-// joint, §3.3). The robot's CoP (ZMP) is where the total moment has no horizontal part on the
+// joint, §3.3). A flat foot's wrench acts on the segment under its CoP: the heel part (the foot
+// body) while the CoP is behind the toe joint, the toe segment when it is ahead — the least toe
+// torque a unilateral contact allows, F^z times the CoP's distance ahead of the joint, and
+// continuous (zero) as the CoP crosses it. The robot's CoP (ZMP) is where the total moment has no horizontal part on the
 // ground plane: z^x = −M_O^y / F^z, z^y = M_O^x / F^z for the ground at height 0 (M_O about the
 // point of the ground below the origin).
 #include <array>
@@ -54,7 +58,8 @@ class InverseDynamics {
   InverseDynamics() = default;
 
   /// For the motion last set by biped.set_motion and the feet's contacts (at least one). The
-  /// ground's height is that of the first foot in contact. Allocation-free after the first call.
+  /// ground's height is that of the first foot in contact. Allocation-free after the first call
+  /// while the wrench is supported (an unsupported split allocates the QP's message).
   /// Throws std::invalid_argument if no foot is in contact.
   const InverseDynamicsResult& compute(Biped& biped, const std::array<FootContact, 2>& contacts);
 

@@ -11,9 +11,11 @@
 // moments costly, so each foot's CoP stays near its patch origin and the vertical load goes to
 // the feet in proportion to the total CoP's closeness (the lever rule) as far as the rectangles
 // allow. Friction is not limited: the tangential force splits by the same objective. When no
-// such split exists (the total CoP outside both patches, or no upward force) the rule drops the
-// inequalities (least squares under the two equalities alone) and says the wrench is not
-// supported. Solved with stride's dense QP (solvers/qp), allocation-free after construction.
+// such split exists (the total CoP outside the convex hull of both rectangles, or no upward
+// force) — or the QP ends otherwise than solved — the rule drops the inequalities (least
+// squares under the two equalities alone) and says the wrench is not supported. Solved with
+// stride's dense QP (solvers/qp), allocation-free after construction while the split is
+// supported (an unsupported one allocates the QP's message).
 #include <array>
 
 #include <Eigen/Core>

@@ -59,9 +59,9 @@ inline Point<PointMass3d> random_point(const PointMass3d&, std::mt19937& rng) {
   return pt;
 }
 
-template <int Feet>
-Point<ContactForceEdgesModel<Feet>> random_point(const ContactForceEdgesModel<Feet>&, std::mt19937& rng) {
-  using M = ContactForceEdgesModel<Feet>;
+template <int Feet, int Legs>
+Point<ContactForceEdgesModel<Feet, Legs>> random_point(const ContactForceEdgesModel<Feet, Legs>&, std::mt19937& rng) {
+  using M = ContactForceEdgesModel<Feet, Legs>;
   Point<M> pt;
   pt.x = {uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3), uniform(rng, 0.8, 1.1),
           uniform(rng, -1, 1),     uniform(rng, -1, 1),     uniform(rng, -1, 1)};
@@ -72,6 +72,10 @@ Point<ContactForceEdgesModel<Feet>> random_point(const ContactForceEdgesModel<Fe
     pt.p[static_cast<std::size_t>(3 * foot + 2)] = uniform(rng, -0.05, 0.1);
   }
   pt.p[static_cast<std::size_t>(M::at_rest_parameter)] = uniform(rng, 0, 1);
+  for (int l = 0; l < Legs; ++l)  // leg particles around the feet, accelerating
+    for (int i = 0; i < 6; ++i)
+      pt.p[static_cast<std::size_t>(M::leg_parameter + 6 * l + i)] =
+          i < 3 ? uniform(rng, -0.3, 0.3) + (i == 2 ? 0.3 : 0.0) : uniform(rng, -5, 5);
   for (int i = 0; i < M::nu; ++i) pt.p[static_cast<std::size_t>(M::np - M::nu + i)] = uniform(rng, 0, 150);
   return pt;
 }

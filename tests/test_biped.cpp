@@ -3,6 +3,9 @@
 // the joint ranges, and "unreachable" / "outside joint limits" with messages naming why.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -177,6 +180,52 @@ TEST(Biped, ABadModelFileIsNamed) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("legless.xml: the biped model has no joint 'left_hip_yaw'"), std::string::npos) << e.what();
   }
+}
+
+// The sole and the toe segment as read from the heel and toe boxes of the shipped MJCF: a sole
+// of 0.2172 × 0.138 m about its centre, a toe segment 0.07 m long ahead of the joint.
+TEST(Biped, TheSoleAndToeRectanglesComeFromTheModelsBoxes) {
+  const Biped biped;
+  for (Side side : {Side::Left, Side::Right}) {
+    const LegGeometry& g = biped.leg(side);
+    EXPECT_NEAR(g.sole.x_min, -0.1086, 1e-12);
+    EXPECT_NEAR(g.sole.x_max, 0.1086, 1e-12);
+    EXPECT_NEAR(g.sole.y_min, -0.069, 1e-12);
+    EXPECT_NEAR(g.sole.y_max, 0.069, 1e-12);
+    EXPECT_NEAR(g.toe.x_min, 0.0, 1e-12);
+    EXPECT_NEAR(g.toe.x_max, 0.07, 1e-12);
+  }
+}
+
+// A model whose toe or sole does not have the structure the contacts assume is named.
+TEST(Biped, ABadToeOrSoleIsNamed) {
+  std::ifstream in(Biped::default_model());
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string shipped = text.str();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "stride_biped_test";
+  std::filesystem::create_directories(dir);
+  const auto message = [&](const std::string& from, const std::string& to) {
+    std::string changed = shipped;
+    const std::size_t at = changed.find(from);
+    if (at == std::string::npos) return std::string("'") + from + "' not in the model";
+    changed.replace(at, from.size(), to);
+    const std::filesystem::path file = dir / "changed.xml";
+    std::ofstream(file) << changed;
+    try {
+      Biped b(file);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("<joint name=\"left_toe\" axis=\"0 -1 0\"", "<joint name=\"left_toe\" axis=\"0 1 0\"")
+                .find("left leg toe joint does not turn about -y"), std::string::npos);
+  EXPECT_NE(message("<geom name=\"left_heel\" type=\"box\" pos=\"-0.035 0 -0.095\"",
+                    "<geom name=\"left_heel\" type=\"box\" pos=\"-0.035 0 -0.085\"")
+                .find("geom left_heel does not rest on the sole's plane"), std::string::npos);
+  EXPECT_NE(message("<geom name=\"right_toe\" type=\"box\"", "<geom name=\"right_toe\" type=\"sphere\"")
+                .find("geom right_toe is not a box"), std::string::npos);
 }
 
 }  // namespace

@@ -179,6 +179,8 @@ TEST(Models, DualMatchesFiniteDifferencesAndTraceMatchesDouble) {
   check_all_functions(PointMass3d{});
   check_all_functions(ContactForceEdges{});
   check_all_functions(ContactForceEdges2{});
+  check_all_functions(MultiParticle{});
+  check_all_functions(MultiParticle2{});
   check_all_functions(PointMassAcceleration3d{});
   check_all_functions(CartPole{});
   check_all_functions(HangingChain<1>{});
@@ -607,10 +609,19 @@ void check_force_and_moment_balance() {
       total += f;
       moment += p.cross(f);
     }
+    // (4.1)–(4.2) summed over the particles: Σ_i m_i (c̈_i + g e_z) = Σ f, and the moments
+    // Σ_i c_i × m_i (c̈_i + g e_z) = Σ p × f when h = 0, so h is their difference.
     const Eigen::Vector3d c(pt.x[0], pt.x[1], pt.x[2]);
-    const Eigen::Vector3d inertial = model.mass * Eigen::Vector3d(xdot[3], xdot[4], xdot[5] + model.gravity);
+    Eigen::Vector3d inertial = model.waist_mass() * Eigen::Vector3d(xdot[3], xdot[4], xdot[5] + model.gravity);
+    Eigen::Vector3d inertial_moment = c.cross(inertial);
+    for (int l = 0; l < M::kLegs; ++l) {
+      const double* leg = pt.p.data() + M::leg_parameter + 6 * l;
+      const Eigen::Vector3d load = model.leg_mass * Eigen::Vector3d(leg[3], leg[4], leg[5] + model.gravity);
+      inertial += load;
+      inertial_moment += Eigen::Vector3d(leg[0], leg[1], leg[2]).cross(load);
+    }
     EXPECT_LT((inertial - total).norm(), 1e-10 * total.norm());
-    const Eigen::Vector3d balance = moment - c.cross(inertial);
+    const Eigen::Vector3d balance = moment - inertial_moment;
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(h[i], balance(i), 1e-9 * (1 + moment.norm())) << i;
   }
 }
@@ -618,6 +629,51 @@ void check_force_and_moment_balance() {
 TEST(ContactForceEdges, ForceAndMomentBalanceOnRandomInputs) {
   check_force_and_moment_balance<ContactForceEdges>();
   check_force_and_moment_balance<ContactForceEdges2>();
+  check_force_and_moment_balance<MultiParticle>();
+  check_force_and_moment_balance<MultiParticle2>();
+}
+
+// §4.2.1's multi-particle model with massless legs is the one-particle model: the same dynamics,
+// moment balance and costs wherever the leg particles are.
+TEST(MultiParticle, MasslessLegsGiveTheOneParticleModel) {
+  MultiParticle legs;
+  legs.leg_mass = 0.0;
+  const ContactForceEdges one;
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Point<MultiParticle> pt = random_point(legs, rng);
+    std::array<double, ContactForceEdges::np> p{};  // feet, at_rest, then u_prev: the legs' slots dropped
+    for (int i = 0; i <= ContactForceEdges::at_rest_parameter; ++i) p[static_cast<std::size_t>(i)] = pt.p[static_cast<std::size_t>(i)];
+    for (int i = 0; i < ContactForceEdges::nu; ++i)
+      p[static_cast<std::size_t>(ContactForceEdges::np - ContactForceEdges::nu + i)] =
+          pt.p[static_cast<std::size_t>(MultiParticle::np - MultiParticle::nu + i)];
+    double a[6], b[6], ha[3], hb[3], ra[MultiParticle::nr], rb[ContactForceEdges::nr];
+    legs.dynamics(pt.x.data(), pt.u.data(), pt.p.data(), a);
+    one.dynamics(pt.x.data(), pt.u.data(), p.data(), b);
+    legs.path_constraints(pt.x.data(), pt.u.data(), pt.p.data(), ha);
+    one.path_constraints(pt.x.data(), pt.u.data(), p.data(), hb);
+    legs.stage_residual(pt.x.data(), pt.u.data(), pt.p.data(), ra);
+    one.stage_residual(pt.x.data(), pt.u.data(), p.data(), rb);
+    for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(a[i], b[i]);
+    for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(ha[i], hb[i]);
+    for (int i = 0; i < MultiParticle::nr; ++i) EXPECT_DOUBLE_EQ(ra[i], rb[i]);
+  }
+}
+
+// A leg particle accelerating forward pushes the waist particle back (the ground force fixed):
+// m_w c̈_w = Σf − m_l c̈_l horizontally.
+TEST(MultiParticle, ALegsAccelerationReactsOnTheWaist) {
+  const MultiParticle model;
+  std::mt19937 rng(18);
+  Point<MultiParticle> pt = random_point(model, rng);
+  double still[6], swinging[6];
+  for (int l = 0; l < 2; ++l)
+    for (int i = 3; i < 6; ++i) pt.p[static_cast<std::size_t>(MultiParticle::leg_parameter + 6 * l + i)] = 0.0;
+  model.dynamics(pt.x.data(), pt.u.data(), pt.p.data(), still);
+  pt.p[static_cast<std::size_t>(MultiParticle::leg_parameter + 3)] = 4.0;  // leg 0 forward at 4 m/s²
+  model.dynamics(pt.x.data(), pt.u.data(), pt.p.data(), swinging);
+  EXPECT_NEAR(swinging[3] - still[3], -model.leg_mass * 4.0 / model.waist_mass(), 1e-12);
+  EXPECT_DOUBLE_EQ(swinging[4], still[4]);
 }
 
 // Double support across a stair (feet 6 cm apart in height): the SQP finds controls that keep

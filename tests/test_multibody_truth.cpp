@@ -14,6 +14,7 @@
 #include <stride/robot/wrench_split.hpp>
 #include <stride/walking/closed_loop.hpp>
 #include <stride/walking/multibody_truth.hpp>
+#include <stride/walking/realisability.hpp>
 #include <stride/walking/scenario.hpp>
 #include <stride/walking/walk_plan.hpp>
 
@@ -26,7 +27,8 @@ using Eigen::Vector3d;
 // ---- the plan -------------------------------------------------------------------------------
 
 TEST(WalkPlan, ReproducesTheCoMCubicUnderConstantJerkAndRampsTheToe) {
-  // Two samples 0.1 s apart of a CoM under jerk 3 m/s³ on x, and a foot whose toe turns.
+  // Three samples 0.1 s apart of a CoM under jerk 3 m/s³ on x, a foot whose toe turns and one
+  // that lifts.
   const double T = 0.1, jerk = 3.0;
   std::vector<WalkSample> samples(3);
   for (int i = 0; i < 3; ++i) {
@@ -52,11 +54,18 @@ TEST(WalkPlan, ReproducesTheCoMCubicUnderConstantJerkAndRampsTheToe) {
   EXPECT_NEAR(plan.at(0.1).left.toe_rate, 0.0, 1e-12);
   EXPECT_NEAR(plan.at(0.1).left.toe_acceleration, 0.0, 1e-9);
   EXPECT_NEAR(plan.at(0.05).left.toe_angle, 0.15, 1e-12);
-  EXPECT_GT(plan.at(0.05).left.toe_rate, 0.0);
+  double previous = 0.0;
+  for (int i = 1; i < 10; ++i) {  // rising monotonically towards the sample's angle
+    const double t = 0.01 * i;
+    EXPECT_GT(plan.at(t).left.toe_angle, previous) << t;
+    EXPECT_GT(plan.at(t).left.toe_rate, 0.0) << t;
+    previous = plan.at(t).left.toe_angle;
+  }
   EXPECT_TRUE(plan.at(0.05).right_on_ground);
   EXPECT_FALSE(plan.at(0.15).right_on_ground);
   EXPECT_THROW(WalkPlan(samples, 0.2), std::invalid_argument);
-  EXPECT_THROW(WalkPlan({samples[0]}, T), std::invalid_argument);
+  const std::vector<WalkSample> one = {samples[0]};
+  EXPECT_THROW(WalkPlan(one, T), std::invalid_argument);
 }
 
 // ---- the split ------------------------------------------------------------------------------
@@ -116,7 +125,10 @@ TEST(WrenchSplit, ACoPOutsideBothSolesIsNotSupportedButStillSums) {
   const auto& r = split.split(F, M, left, &right);
   EXPECT_FALSE(r.supported);
   const Vector3d f = r.feet[0].force + r.feet[1].force;
+  const Vector3d m = r.feet[0].moment + left.origin.cross(r.feet[0].force) + r.feet[1].moment +
+                     right.origin.cross(r.feet[1].force);
   EXPECT_LT((f - F).norm(), 1e-9 * F.norm());
+  EXPECT_LT((m - M).norm(), 1e-9 * M.norm());
   // Single support: the foot takes the wrench; supported iff its CoP is on its sole.
   wrench_through(580.0, 0.05, 0.12, F, M);
   EXPECT_TRUE(split.split(F, M, left).supported);
@@ -141,6 +153,11 @@ WalkResult standing_still() {
     walk.samples.push_back(s);
   }
   return walk;
+}
+
+Robot standing_robot() {
+  Robot r;  // herdt2010's: CoM 0.814 m, feet 0.2 m apart
+  return r;
 }
 
 Vector3d default_offset() { return robot::load_reachable_set(Reachability{}.reachable_set_file()).com_offset; }
@@ -181,7 +198,7 @@ TEST(MultibodyTruth, TheInverseDynamicsCoPIsTheRigidBodyFormulaOfTheBodiesMotion
   EXPECT_EQ(truth.summary.unreachable_samples, 0);
   // MuJoCo's recursive Newton–Euler against (3.32) from the bodies' kinematics alone; the
   // difference is that of the differences in time (h = 1 ms, fourth order).
-  EXPECT_LT(truth.summary.cop_formula_error_max, 1e-5);
+  EXPECT_LT(truth.summary.cop_formula_error_max, 1e-6);
   int toe_contacts = 0, double_supports = 0;
   for (const TruthSample& s : truth.samples) {
     toe_contacts += (s.contacts[0] == robot::FootContact::Toe) + (s.contacts[1] == robot::FootContact::Toe);
@@ -203,19 +220,66 @@ TEST(MultibodyTruth, TheFeetsWrenchesBalanceTheFreeJointAndTheToeCarriesTheLoadO
   const MultibodyTruth truth = multibody_truth(walk, scenario.horizon.sample_time, scenario.robot.gravity, default_offset(), biped);
   const double weight = biped.total_mass() * scenario.robot.gravity;
   EXPECT_LT(truth.summary.root_residual_max, 1e-9 * weight) << "the free joint needs nothing beyond the feet";
-  // In single support the toe joint of the stance foot carries the body when the heel is up,
-  // and only the toe segment's own weight when the sole is flat.
-  double on_toe = 0.0, flat = 0.0;
+  // In single support the toe joint of the stance foot carries the body when the heel is up. With
+  // the sole flat it holds only the toe segment's weight while the CoP is behind the joint, and
+  // F^z times the CoP's distance ahead of it otherwise (the segment under the CoP takes the load).
+  const double toe_joint = biped.leg(robot::Side::Left).toe_offset.x() - biped.leg(robot::Side::Left).sole_offset.x();
+  const double toe_weight = 0.3 * 9.81 * 0.07;  // the segment's mass, at most its length away
+  double on_toe = 0.0, flat_behind = 0.0, flat_ahead_error = 0.0;
+  int flat_ahead = 0;
   for (const TruthSample& s : truth.samples)
     for (int foot = 0; foot < 2; ++foot) {
       if (s.contacts[1 - foot] != robot::FootContact::None) continue;
       const double toe = std::abs(s.torques(12 + foot));
       if (s.contacts[foot] == robot::FootContact::Toe) on_toe = std::max(on_toe, toe);
-      if (s.contacts[foot] == robot::FootContact::Sole) flat = std::max(flat, toe);
+      if (s.contacts[foot] != robot::FootContact::Sole) continue;
+      const robot::FootWrench& w = s.feet[static_cast<std::size_t>(foot)];
+      const double ahead = -w.moment.y() / w.force.z() - toe_joint;  // the walk is straight: world = foot frame
+      if (ahead <= 0.0) {
+        flat_behind = std::max(flat_behind, toe);
+      } else {
+        ++flat_ahead;
+        flat_ahead_error = std::max(flat_ahead_error, std::abs(toe - w.force.z() * ahead));
+      }
     }
   EXPECT_GT(on_toe, 5.0);
-  EXPECT_LT(flat, 0.3 * 9.81 * 0.07);
-  std::cout << "[ info     ] stance toe torque: on the toe up to " << on_toe << " N m, flat up to " << flat << " N m\n";
+  EXPECT_LT(flat_behind, toe_weight);
+  EXPECT_GT(flat_ahead, 0);
+  EXPECT_LT(flat_ahead_error, toe_weight + 0.5) << "the toe segment's own weight and inertia";
+  std::cout << "[ info     ] stance toe torque: on the toe up to " << on_toe << " N m, flat behind the joint up to "
+            << flat_behind << " N m; ahead of it within " << flat_ahead_error << " N m of F^z d\n";
+}
+
+// A turning walk (the waist yawed up to 2 rad): the waist's angular rates and the free joint's
+// frames are right when the CoP of the inverse dynamics is still that of (3.32) and the feet's
+// wrenches still balance the free joint.
+TEST(MultibodyTruth, OnATurningWalkTheFramesStayConsistent) {
+  Scenario scenario = forward_walk(0.2, FeasibilityScheme::ComPolyhedron);
+  scenario.references.back().wz = 0.3;
+  const WalkResult walk = simulate_walk(scenario);
+  double largest_yaw = 0.0;
+  for (const WalkSample& s : walk.samples) largest_yaw = std::max(largest_yaw, std::abs(s.trunk_yaw));
+  ASSERT_GT(largest_yaw, 1.0);
+  robot::Biped biped;
+  const MultibodyTruth truth = multibody_truth(walk, scenario.horizon.sample_time, scenario.robot.gravity, default_offset(), biped);
+  EXPECT_LT(truth.summary.cop_formula_error_max, 1e-6);
+  EXPECT_LT(truth.summary.root_residual_max, 1e-9 * biped.total_mass() * 9.81);
+}
+
+// The joint ranges bound the IK; they exert no force: a knee bent past its straight end needs
+// the torque a gravity field gives it there, continuous across the range's edge.
+TEST(MultibodyTruth, JointRangesExertNoForce) {
+  robot::Biped biped;
+  robot::InverseDynamics dynamics;
+  const RealisabilityCheck stance(robot::Biped(), standing_robot());
+  double knee[2] = {0.0, 0.0};
+  for (int side = 0; side < 2; ++side) {
+    robot::BipedConfiguration q = stance.stance();
+    q.right(3) = side == 0 ? 0.01 : -0.01;  // the right knee just inside, just past its range [0, 150°]
+    biped.set_motion(q, {}, {});
+    knee[side] = dynamics.compute(biped, {robot::FootContact::Sole, robot::FootContact::None}).torques(9);
+  }
+  EXPECT_NEAR(knee[0], knee[1], 1.0);
 }
 
 TEST(MultibodyTruth, ThePointMassCoPErrsMoreAtHigherSpeed) {
@@ -237,12 +301,28 @@ TEST(MultibodyTruth, ThePointMassCoPErrsMoreAtHigherSpeed) {
 TEST(MultibodyTruth, SettingsThatDoNotFitTheWalkAreNamed) {
   const WalkResult walk = standing_still();
   robot::Biped biped;
+  const auto message = [&](const WalkResult& w, const TruthSettings& settings) {
+    try {
+      multibody_truth(w, 0.1, 9.81, default_offset(), biped, settings);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
   TruthSettings bad;
   bad.sample_time = 0.03;
-  EXPECT_THROW(multibody_truth(walk, 0.1, 9.81, default_offset(), biped, bad), std::invalid_argument);
+  EXPECT_NE(message(walk, bad).find("sample_time 0.030000 s does not divide the control period"), std::string::npos)
+      << message(walk, bad);
   bad.sample_time = 0.01;
   bad.difference_step = 0.005;
-  EXPECT_THROW(multibody_truth(walk, 0.1, 9.81, default_offset(), biped, bad), std::invalid_argument);
+  EXPECT_NE(message(walk, bad).find("difference_step 0.005000 s must be positive"), std::string::npos)
+      << message(walk, bad);
+  WalkResult one = walk;
+  one.samples.resize(1);
+  EXPECT_NE(message(one, {}).find("at least two samples"), std::string::npos) << message(one, {});
+  WalkResult flying = walk;  // both feet in the air
+  for (WalkSample& s : flying.samples) s.left.position.z() = s.right.position.z() = 0.1;
+  EXPECT_NE(message(flying, {}).find("no foot is on the ground at t = 0.005"), std::string::npos) << message(flying, {});
 }
 
 }  // namespace

@@ -177,6 +177,9 @@ TEST(Section34, EnergyAndTheTrueCoPOnTheBiped) {
     const SweepRow& flat = rows[i];
     const SweepRow& toes = rows[i + 1];
     ASSERT_EQ(flat.values[Scheme], "com_polyhedron");
+    ASSERT_EQ(toes.values[Scheme], "com_polyhedron_toes");
+    ASSERT_EQ(std::vector<std::string>(flat.values.begin(), flat.values.end() - 1),
+              std::vector<std::string>(toes.values.begin(), toes.values.end() - 1));
     for (const SweepRow* r : {&flat, &toes}) {
       if (!realisable(*r)) continue;
       EXPECT_TRUE(std::isfinite(r->torque_squared) && r->torque_squared > 0.0) << "run " << r->index;
@@ -191,6 +194,12 @@ TEST(Section34, EnergyAndTheTrueCoPOnTheBiped) {
     ratios["3.25"].push_back(toes.joint_work / flat.joint_work);
   }
   ASSERT_GT(compared, 10);
+  // §3.4: toes lower the torque criterion (3.24) above 0.3 m/s, and not below it; here by about
+  // 8 %. The work criterion (3.25) rises instead: (3.12) turns the heel up by 45° within a
+  // sample or so, and the legs work to follow.
+  EXPECT_LT(median(ratio_fast["3.24"]), 0.97);
+  EXPECT_GT(median(ratio_slow["3.24"]), 0.99);
+  EXPECT_GT(median(ratio_fast["3.25"]), 1.5);
   // Appendix C: on the stance toe the point mass's CoP deviates most from the true one — the
   // heel's turn about the toe (3.12) swings the legs — so the true CoP leaves the toe segment
   // farther than it ever leaves the flat sole.

@@ -249,7 +249,8 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
       if (j == 0) lifted_toe = rear_toe;
       FootState& lifted = air == Support::Left ? s.left : s.right;
       const double flat_from = (P - 2 - std::max(j, 1)) * T, relax = (P - 3) * T;  // time left, span
-      const double u = relax > 0.0 ? std::clamp(flat_from / relax, 0.0, 1.0) : 0.0;   // 1 at j ≤ 1, 0 from P − 2
+      // 1 at j ≤ 1, 0 from P − 2 on (with P ≤ 3 the foot lands at j = 1 or 2: it stays turned at j ≤ 1)
+      const double u = relax > 0.0 ? std::clamp(flat_from / relax, 0.0, 1.0) : (j <= 1 ? 1.0 : 0.0);
       const double smooth = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
       lifted.toe_angle = lifted_toe * smooth;
       if (j >= 1 && u > 0.0 && u < 1.0) {

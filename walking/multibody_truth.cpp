@@ -53,9 +53,10 @@ robot::FootContact contact_of(bool on_ground, const FootState& foot) {
 
 MultibodyTruth multibody_truth(const WalkResult& walk, double control_sample_time, double gravity,
                                const Vector3d& com_offset, robot::Biped& biped, const TruthSettings& settings) {
-  const double dt = settings.sample_time, h = settings.difference_step;
+  const double dt = settings.sample_time > 0.0 ? settings.sample_time : 0.1 * control_sample_time;
+  const double h = settings.difference_step;
   const double per_control = control_sample_time / dt;
-  if (!(dt > 0.0) || std::abs(per_control - std::round(per_control)) > 1e-9 * per_control)
+  if (!(dt > 0.0) || !(settings.sample_time >= 0.0) || std::abs(per_control - std::round(per_control)) > 1e-9 * per_control)
     throw std::invalid_argument("multibody truth: sample_time " + std::to_string(dt) +
                                 " s does not divide the control period " + std::to_string(control_sample_time) + " s");
   if (!(h > 0.0) || 4.0 * h >= dt)
@@ -70,7 +71,7 @@ MultibodyTruth multibody_truth(const WalkResult& walk, double control_sample_tim
   robot::InverseDynamics dynamics;
   const int bodies = biped.body_count();
   std::vector<std::array<robot::Pose, kStencil>> frames(static_cast<std::size_t>(bodies));
-  double torque_squared = 0.0, joint_work = 0.0, cop_error = 0.0;
+  double torque_squared = 0.0, joint_work = 0.0, cop_error = 0.0, cop_error_max = 0.0;
   for (int j = 0; j < count; ++j) {
     TruthSample s;
     s.t = plan.start_time() + (j + 0.5) * dt;
@@ -152,9 +153,9 @@ MultibodyTruth multibody_truth(const WalkResult& walk, double control_sample_tim
     }
     s.cop_bodies = moment / vertical;
 
-    const double error = (s.cop - s.cop_plan).norm();
+    const double error = (s.cop - s.cop_plan).norm();  // NaN without upward force: it stays NaN
     cop_error += error;
-    sum.cop_error_max = std::max(sum.cop_error_max, error);
+    cop_error_max = std::isnan(error) || std::isnan(cop_error_max) ? std::nan("") : std::max(cop_error_max, error);
     sum.cop_formula_error_max = std::max(sum.cop_formula_error_max, (s.cop - s.cop_bodies).norm());
     sum.com_error_max = std::max(sum.com_error_max, (s.com - s.com_plan).norm());
     if (std::isfinite(s.margin) && !(sum.min_margin <= s.margin)) sum.min_margin = s.margin;
@@ -166,7 +167,7 @@ MultibodyTruth multibody_truth(const WalkResult& walk, double control_sample_tim
     truth.samples.push_back(s);
   }
   const int computed = sum.samples - sum.unreachable_samples;
-  sum.cop_error_mean = computed > 0 ? cop_error / computed : 0.0;
+  if (computed > 0) sum.cop_error_mean = cop_error / computed, sum.cop_error_max = cop_error_max;
   if (sum.unreachable_samples == 0) {
     sum.torque_squared = torque_squared;
     sum.joint_work = joint_work;

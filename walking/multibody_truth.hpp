@@ -1,7 +1,7 @@
 #pragma once
 // The multibody truth of a walk (issue 17, appendix C): what the biped of robot/biped.hpp
 // needs to move as a walk's plan says. Along the plan in continuous time (walk_plan.hpp), at
-// the middle of every interval of `sample_time`:
+// the middle of every interval of `sample_time` (a tenth of the control period by default):
 //  - the configuration: the waist upright, turned by the trunk yaw and placed under the planned
 //    CoM at the fixed offset of the point-mass model (§3.2's assumption, realisability.hpp), the
 //    feet at their planned poses turned about their toes, the legs by IK; the joints' rates and
@@ -31,7 +31,7 @@
 namespace stride::walking {
 
 struct TruthSettings {
-  double sample_time = 0.01;       // [s], must divide the walk's control period
+  double sample_time = 0.0;        // [s], must divide the walk's control period; 0: a tenth of it
   double difference_step = 1e-3;   // h of the central differences [s]
 };
 
@@ -57,7 +57,7 @@ struct TruthSummary {
   int samples = 0, unreachable_samples = 0, unsupported_samples = 0;
   double torque_squared = std::nan("");  // (3.24) [N² m² s]; NaN if a sample is unreachable
   double joint_work = std::nan("");      // (3.25) [J]; likewise
-  double cop_error_mean = 0.0, cop_error_max = 0.0;  // ‖cop − cop_plan‖ [m]
+  double cop_error_mean = std::nan(""), cop_error_max = std::nan("");  // ‖cop − cop_plan‖ [m], NaN if none
   double cop_formula_error_max = 0.0;                // ‖cop − cop_bodies‖ [m]
   double com_error_max = 0.0;                        // ‖com − com_plan‖ [m]
   double min_margin = std::nan("");                  // over single support [m]

@@ -178,6 +178,10 @@ SweepSpec load_sweep(const std::filesystem::path& file) {
   if (!spec.velocity_x.empty() && !is_axis(spec.velocity_x)) r.fail("figures.velocity.x", "'" + spec.velocity_x + "' is not a grid axis");
   if (!spec.energy_series.empty() && !is_axis(spec.energy_series))
     r.fail("figures.energy.series", "'" + spec.energy_series + "' is not a grid axis");
+  if (!spec.energy_series.empty() && !spec.multibody)
+    r.fail("figures.energy", "the energy figure needs the multibody truth: add 'multibody: true'");
+  if (!spec.energy_baseline.empty() && spec.energy_series.empty())
+    r.fail("figures.energy.baseline", "a baseline needs figures.energy.series");
   if (!spec.energy_baseline.empty()) {
     const auto axis = std::find_if(spec.grid.begin(), spec.grid.end(),
                                    [&](const SweepAxis& a) { return a.key == spec.energy_series; });

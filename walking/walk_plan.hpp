@@ -5,9 +5,10 @@
 // exactly what the closed loop moves along: the CoM's cubic under constant jerk, the height's
 // quintics (§3.1), the yaw cubics, the swing foot's horizontal quintics (3.39)–(3.48) — only
 // the swing height's apex, where two quintics meet inside one sample interval, is one quintic
-// here. Two things the samples do not carry follow a rule: a toe angle (3.12), set per sample,
-// moves between its sample values with zero rate and acceleration at the samples; a push's
-// velocity jump spreads over its sample interval.
+// here. A toe angle follows its samples' angles, rates and accelerations: a support foot's
+// (3.12), set per sample, has zero rate and acceleration there, so it moves between its sample
+// values along a smooth step; a lifted foot's follows the closed loop's quintic back to flat. A
+// push's velocity jump spreads over its sample interval.
 //
 // A foot is on the ground over a sample interval when it rests on the ground (height, velocity
 // and acceleration zero) at both its samples.
@@ -34,6 +35,7 @@ class WalkPlan {
   /// The samples of a walk, `sample_time` apart (at least two); throws std::invalid_argument
   /// otherwise, or if their times are not that far apart.
   WalkPlan(const std::vector<WalkSample>& samples, double sample_time);
+  WalkPlan(std::vector<WalkSample>&& samples, double sample_time) = delete;  // the plan refers to them
 
   /// The plan at t, clamped to [start_time(), end_time()].
   PlanPoint at(double t) const;

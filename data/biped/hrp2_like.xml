@@ -11,7 +11,7 @@
   this order); the thigh (0.30 m) and shank (0.30 m) hang straight down along -z at q = 0; the
   ankle's pitch (y) and roll (x) axes meet at the ankle point, 0.105 m above the sole (assumption).
   This is the structure the analytic leg IK of robot/biped.cpp needs; the loader checks it.
-  The sole (heel part + toe) is centred under the ankle; the toe joint (pitch, y) lies 0.07 m
+  The sole (heel part + toe) is centred under the ankle; the toe joint (pitch, about -y) lies 0.07 m
   behind the sole's front edge (assumption), so the toe segment is 0.07 m of the 0.2172 m.
 
   Masses (total 58 kg): trunk 40.6 kg (waist, chest, head and arms as one rigid body, a box

@@ -5,7 +5,7 @@
 # previewed foot; the controls are the vertical corner forces (4.27)–(4.32).
 # Every value is stated, even where it equals the default, because this file is the reference.
 name: stairs
-model: point_mass_3d              # or contact_force_edges ((4.9)–(4.11)), point_mass_acceleration_3d (app. D)
+model: point_mass_3d              # or contact_force_edges ((4.9)–(4.11)), point_mass_acceleration_3d (app. D), multi_particle (§4.2.1)
 
 robot:
   mass: 50.0                      # m [kg]

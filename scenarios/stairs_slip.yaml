@@ -6,7 +6,7 @@
 # compliance) instead of shrinking as in figure 4.4 (scenarios/README.md, "SLIP target").
 # Every value is stated, even where it equals the default, because this file is the reference.
 name: stairs_slip
-model: point_mass_3d              # or contact_force_edges ((4.9)–(4.11)), point_mass_acceleration_3d (app. D)
+model: point_mass_3d              # or contact_force_edges ((4.9)–(4.11)), point_mass_acceleration_3d (app. D), multi_particle (§4.2.1)
 
 robot:
   mass: 50.0                      # m [kg]

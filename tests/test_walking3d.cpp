@@ -26,6 +26,7 @@
 #include <vector>
 
 #include <stride/walking3d/closed_loop.hpp>
+#include <stride/walking3d/leg_particles.hpp>
 #include <stride/walking3d/scenario.hpp>
 
 namespace stride::walking3d {
@@ -60,13 +61,14 @@ const RunResult3d& run_of(const std::string& key) {
   const std::string file = key.substr(0, key.find(':'));
   Scenario3d s = load_scenario3d(kScenarios / (file + ".yaml"));
   if (key.ends_with(":ipopt")) s.solver.solver = solvers::MpcSolver::Ipopt;
-  if (key.ends_with(":sqp")) {
+  if (key.ends_with(":sqp")) {  // to convergence
     s.solver.solver = solvers::MpcSolver::Sqp;
     s.solver.iterations = 0;
   }
   if (key.ends_with(":as_printed")) s.slip.target = models::SlipTarget::AsPrinted;
   if (key.ends_with(":edges")) s.model = ContactModel::ForceEdges;
-  if (key.ends_with(":accelerations")) s.model = ContactModel::Accelerations;
+  if (key.find(":accelerations") != std::string::npos) s.model = ContactModel::Accelerations;
+  if (key.find(":multi_particle") != std::string::npos) s.model = ContactModel::MultiParticle;
   return runs[key] = simulate_3d(s);
 }
 
@@ -121,7 +123,7 @@ TEST(Scenario3dFiles, ErrorsNameFileLineAndKey) {
   } cases[] = {
       {"model: point_mass_3d\ngait: {single_support: 0.05}\n", "2:24: gait.single_support: the contact schedule has no sampled support"},
       {"model: point_mass_3d\ngait: {single_support: 0.75}\n", "gait.single_support: must be a whole number of samples"},
-      {"model: point_mass\n", "1:8: model: expected point_mass_3d or contact_force_edges or point_mass_acceleration_3d, got 'point_mass'"},
+      {"model: point_mass\n", "1:8: model: expected point_mass_3d or contact_force_edges or point_mass_acceleration_3d or multi_particle, got 'point_mass'"},
       {"model: point_mass_3d\nrobot: {mas: 50}\n", "2:9: robot.mas: unknown key 'mas'"},
       {"model: point_mass_3d\nstep_heights: [0, .nan]\n", "step_heights[1]: must be a finite number"},
       {"model: point_mass_3d\nstep_heights: [0, -0.5]\n", "step_heights[1]: footstep 1 (surface at -0.5 m) is out of the leg's reach"},
@@ -129,6 +131,8 @@ TEST(Scenario3dFiles, ErrorsNameFileLineAndKey) {
       {"model: point_mass_3d\ninitial: {com: [0, 0]}\n", "initial.com: expected [x, y, z], got 2 numbers"},
       {"model: point_mass_3d\ninitial: {com: [0, 0.1, -0.2]}\n", "initial.com: the CoM must stand above footstep 0"},
       {"model: point_mass_3d\nweights: {slip: -1}\n", "weights.slip: must not be negative"},
+      {"model: multi_particle\nrobot: {leg_mass: 25}\n", "2:19: robot.leg_mass: two leg particles of 25 kg leave no mass for the waist"},
+      {"model: multi_particle\nrobot: {swing_height: -0.1}\n", "robot.swing_height: must not be negative"},
       {"model: [point_mass_3d\n", "YAML syntax error"},
       // Sizes refused before allocation (walking/limits.hpp).
       {"model: point_mass_3d\nhorizon: 100000\n", "2:10: horizon: 100000 stages is more than stride's limit of 500"},
@@ -352,11 +356,14 @@ struct ReferenceRow {
   std::array<double, 4> forces;
 };
 
-void check_against_reference(const std::string& scenario) {
-  const RunResult3d& r = run_of(scenario);
+// `key` as run_of's; the reference file is named after it (':' → '_').
+void check_against_reference(const std::string& key) {
+  const RunResult3d& r = run_of(key);
   ASSERT_EQ(r.end_status, "completed") << r.message;
-  const fs::path file = kData / (scenario + "_reference.csv");
-  const Scenario3d s = load_scenario3d(kScenarios / (scenario + ".yaml"));
+  std::string name = key;
+  std::replace(name.begin(), name.end(), ':', '_');
+  const fs::path file = kData / (name + "_reference.csv");
+  const Scenario3d s = load_scenario3d(kScenarios / (key.substr(0, key.find(':')) + ".yaml"));
   const auto step = static_cast<std::size_t>(s.plant_substeps);  // one row per sample
   if (std::getenv("STRIDE_REGENERATE_REFERENCE")) {
     std::ofstream out(file);
@@ -395,6 +402,45 @@ void check_against_reference(const std::string& scenario) {
 
 TEST(Walking3dRegression, StairsWithinOneMillimetreAndOneNewton) { check_against_reference("stairs"); }
 TEST(Walking3dRegression, StairsSlipWithinOneMillimetreAndOneNewton) { check_against_reference("stairs_slip"); }
+TEST(Walking3dRegression, MultiParticleStairsWithinOneMillimetreAndOneNewton) {
+  check_against_reference("stairs:multi_particle");
+}
+
+// §4.2.1's multi-particle model on the stairs: Ipopt and SQP reach the same optima (0.5 mm),
+// RTI stays close, and the legs' known motion changes the plan. The ground reaction is the
+// particles' Σ m (c̈ + g e_z), the waist particle's alone no longer.
+TEST(Walking3dClaims, MultiParticleStairsAgreeAcrossSolvers) {
+  const RunResult3d& ipopt = run_of("stairs:multi_particle:ipopt");
+  const RunResult3d& sqp = run_of("stairs:multi_particle:sqp");
+  const RunResult3d& rti = run_of("stairs:multi_particle");
+  const RunResult3d& point = run_of("stairs:edges");
+  for (const RunResult3d* r : {&ipopt, &sqp, &rti, &point}) ASSERT_EQ(r->end_status, "completed") << r->message;
+  ASSERT_EQ(ipopt.rows.size(), sqp.rows.size());
+  ASSERT_EQ(ipopt.rows.size(), rti.rows.size());
+  const Scenario3d s = load_scenario3d(kScenarios / "stairs.yaml");
+  const double m = s.robot.mass, m_l = s.robot.leg_mass;
+  double sqp_com = 0.0, rti_com = 0.0, waist_from_point = 0.0, com_from_point = 0.0;
+  for (std::size_t i = 0; i < ipopt.rows.size(); ++i) {
+    sqp_com = std::max(sqp_com, (ipopt.rows[i].com - sqp.rows[i].com).cwiseAbs().maxCoeff());
+    rti_com = std::max(rti_com, (ipopt.rows[i].com - rti.rows[i].com).cwiseAbs().maxCoeff());
+    // The particles' CoM: the waist particle (the state) with the legs at their known places.
+    const auto legs = leg_particles(s, ipopt.rows[i].t);
+    const Eigen::Vector3d com = ((m - 2 * m_l) * ipopt.rows[i].com + m_l * (legs[0].position + legs[1].position)) / m;
+    waist_from_point = std::max(waist_from_point, (ipopt.rows[i].com - point.rows[i].com).norm());
+    com_from_point = std::max(com_from_point, (com - point.rows[i].com).norm());
+  }
+  std::cout << "[ info     ] multi-particle stairs: Ipopt vs SQP CoM " << sqp_com << " m, vs RTI-2 " << rti_com
+            << " m; against the one-particle model's CoM: the waist particle up to " << waist_from_point
+            << " m, the particles' CoM up to " << com_from_point << " m\n";
+  EXPECT_LT(sqp_com, 5e-4);
+  EXPECT_LT(rti_com, 1e-3);
+  // The costs hold the waist particle at the leg length the one particle kept, so the waist
+  // follows nearly that path, displaced by the legs' swing (the particles' CoM lies lower: the
+  // leg particles are 0.4 m above the feet).
+  EXPECT_GT(waist_from_point, 5e-3) << "the legs' motion changes the plan";
+  EXPECT_LT(waist_from_point, 0.1);
+  EXPECT_EQ(run_of("stairs_slip:multi_particle").end_status, "completed") << "stairs_slip.yaml takes it too";
+}
 
 }  // namespace
 }  // namespace stride::walking3d

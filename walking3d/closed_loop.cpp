@@ -11,6 +11,7 @@
 #include <stride/models/point_mass_acceleration_3d.hpp>
 #include <stride/transcription/multiple_shooting.hpp>
 #include <stride/solvers/mpc_controller.hpp>
+#include <stride/walking3d/leg_particles.hpp>
 
 namespace stride::walking3d {
 
@@ -38,6 +39,9 @@ M make_model(const Scenario3d& s) {
   if constexpr (!std::is_same_v<M, models::PointMassAcceleration3d>) {
     m.max_force_factor = s.robot.max_force_factor;
   }
+  if constexpr (std::is_same_v<M, models::MultiParticle>) {
+    m.leg_mass = s.robot.leg_mass;
+  }
   return m;
 }
 
@@ -49,7 +53,7 @@ std::array<double, 4> corner_normal_forces(const M& model, const double* x, cons
     double f[12];  // per unit mass
     model.minimum_norm_forces(x, u, p, f);
     for (std::size_t k = 0; k < 4; ++k) normal[k] = model.mass * f[3 * k + 2];
-  } else if constexpr (std::is_same_v<M, models::ContactForceEdges>) {
+  } else if constexpr (std::is_same_v<M, models::ContactForceEdges> || std::is_same_v<M, models::MultiParticle>) {
     for (int k = 0; k < 4; ++k) {
       double f[3];
       model.corner_force(u, k, f);
@@ -68,12 +72,33 @@ Eigen::VectorXd standing_controls(const M& model) {
   return Eigen::VectorXd::Constant(M::nu, model.mass * model.gravity / M::nu);
 }
 
-// Stage parameters p = (foot centre, at_rest, u_prev), the layout of the 3D models.
+// Stage parameters p = (foot centre, at_rest, [leg particles at time t,] u_prev), the layout of
+// the 3D models.
 template <class M>
-void fill_parameters(const Vector3d& foot, bool at_rest, const double* u_prev, VectorXd& p) {
+void fill_parameters(const Scenario3d& s, double t, const Vector3d& foot, bool at_rest, const double* u_prev,
+                     VectorXd& p) {
   p.head<3>() = foot;
   p(M::at_rest_parameter) = at_rest ? 1.0 : 0.0;
+  if constexpr (std::is_same_v<M, models::MultiParticle>) {
+    const std::array<LegParticle, 2> legs = leg_particles(s, t);
+    for (int l = 0; l < 2; ++l) {
+      p.segment<3>(M::leg_parameter + 6 * l) = legs[static_cast<std::size_t>(l)].position;
+      p.segment<3>(M::leg_parameter + 6 * l + 3) = legs[static_cast<std::size_t>(l)].acceleration;
+    }
+  }
   p.tail<M::nu>() = Eigen::Map<const Eigen::Matrix<double, M::nu, 1>>(u_prev);
+}
+
+// The ground reaction force Σ f [N]: the particles' m (c̈ + g e_z) summed.
+template <class M>
+Vector3d ground_reaction(const M& model, const double* u, const Vector3d& acceleration) {
+  if constexpr (std::is_same_v<M, models::MultiParticle>) {
+    Vector3d f;
+    model.total_force(u, f.data());
+    return f;
+  } else {
+    return model.mass * (acceleration + Vector3d(0, 0, model.gravity));
+  }
 }
 
 template <class M>
@@ -86,7 +111,7 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
   ocp::Problem<M> problem(model, N, T);
   const VectorXd u_stand = standing_controls(model);
   VectorXd p(M::np);
-  fill_parameters<M>(s.footstep(0), false, u_stand.data(), p);
+  fill_parameters<M>(s, 0.0, s.footstep(0), false, u_stand.data(), p);
   problem.fill_parameters(p);
   VectorXd x(nx);
   x << s.initial_com, s.initial_velocity;
@@ -129,7 +154,7 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
     for (int k = 0; k <= N; ++k) {
       const double* u_prev = k == 0 ? u_applied.data() : plan.data() + nlp->u_offset(std::min(k, N - 1));
       const bool ends_standing = k == N && j + N >= walked_samples;
-      fill_parameters<M>(s.footstep(s.support_of_sample(j + k)), ends_standing, u_prev, p);
+      fill_parameters<M>(s, (j + k) * T, s.footstep(s.support_of_sample(j + k)), ends_standing, u_prev, p);
       nlp->set_parameters(k, p);
     }
   };
@@ -177,16 +202,16 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
     plan = controller.plan();
     const int support = s.support_of_sample(j);
     const Vector3d foot = s.footstep(support);
-    fill_parameters<M>(foot, false, u_applied.data(), p);
     for (int i = 0; i < substeps; ++i) {
       TrajectoryRow row;
       row.t = t0 + i * dt;
+      fill_parameters<M>(s, row.t, foot, false, u_applied.data(), p);
       row.support = support;
       row.com = x.head<3>();
       row.velocity = x.tail<3>();
       model.dynamics(x.data(), u.data(), p.data(), xdot.data());
       row.acceleration = xdot.tail<3>();
-      row.grf = model.mass * (row.acceleration + Vector3d(0, 0, model.gravity));
+      row.grf = ground_reaction(model, u.data(), row.acceleration);
       row.foot = foot;
       double sum = 0.0;
       Eigen::Vector2d moment = Eigen::Vector2d::Zero();
@@ -246,6 +271,7 @@ RunResult3d simulate_3d(const Scenario3d& scenario, const RunOptions& options) {
     case ContactModel::VerticalForces: return run<models::PointMass3d>(s, options);
     case ContactModel::ForceEdges: return run<models::ContactForceEdges>(s, options);
     case ContactModel::Accelerations: return run<models::PointMassAcceleration3d>(s, options);
+    case ContactModel::MultiParticle: return run<models::MultiParticle>(s, options);
   }
   throw std::logic_error("simulate_3d: unknown contact model");
 }

@@ -15,6 +15,7 @@ std::string_view model_name(ContactModel model) {
     case ContactModel::VerticalForces: return "point_mass_3d";
     case ContactModel::ForceEdges: return "contact_force_edges";
     case ContactModel::Accelerations: return "point_mass_acceleration_3d";
+    case ContactModel::MultiParticle: return "multi_particle";
   }
   return "unknown";
 }
@@ -112,6 +113,12 @@ void check_values(const Scenario3d& s, const KeyLocations& at) {
   if (s.horizon > walking::kMaxHorizonSamples)
     fail(at, "horizon", std::to_string(s.horizon) + " stages is more than stride's limit of " +
                             std::to_string(walking::kMaxHorizonSamples) + " (walking/limits.hpp)");
+  check_non_negative(at, "robot.leg_mass", r.leg_mass);
+  if (!(2.0 * r.leg_mass < r.mass))
+    fail(at, "robot.leg_mass", "two leg particles of " + str(r.leg_mass) + " kg leave no mass for the waist (robot.mass " +
+                                   str(r.mass) + " kg)");
+  check_non_negative(at, "robot.leg_particle_height", r.leg_particle_height);
+  check_non_negative(at, "robot.swing_height", r.swing_height);
   check_non_negative(at, "weights.leg_length", s.weights.leg_length);
   check_non_negative(at, "weights.force_rate", s.weights.force_rate);
   check_non_negative(at, "weights.terminal", s.weights.terminal);
@@ -198,8 +205,9 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario3d& s) {
          {"model",
           [&](const YAML::Node& v, const std::string& k) {
             constexpr ContactModel models[] = {ContactModel::VerticalForces, ContactModel::ForceEdges,
-                                               ContactModel::Accelerations};
-            s.model = models[r.choice(v, k, {"point_mass_3d", "contact_force_edges", "point_mass_acceleration_3d"})];
+                                               ContactModel::Accelerations, ContactModel::MultiParticle};
+            s.model = models[r.choice(
+                v, k, {"point_mass_3d", "contact_force_edges", "point_mass_acceleration_3d", "multi_particle"})];
           }},
          {"robot",
           [&](const YAML::Node& v, const std::string& k) {
@@ -212,7 +220,10 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario3d& s) {
                    {"max_force_factor", r.into(robot.max_force_factor)},
                    {"friction", r.into(robot.friction)},
                    {"min_leg_length", r.into(robot.min_leg_length)},
-                   {"max_leg_length", r.into(robot.max_leg_length)}});
+                   {"max_leg_length", r.into(robot.max_leg_length)},
+                   {"leg_mass", r.into(robot.leg_mass)},
+                   {"leg_particle_height", r.into(robot.leg_particle_height)},
+                   {"swing_height", r.into(robot.swing_height)}});
           }},
          {"gait",
           [&](const YAML::Node& v, const std::string& k) {

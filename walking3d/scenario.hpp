@@ -29,9 +29,10 @@ enum class ContactModel {
   VerticalForces,  // models/point_mass_3d.hpp: one vertical force per foot corner, (4.27)–(4.32)
   ForceEdges,      // models/contact_force_edges.hpp: friction-pyramid edges (4.9)–(4.11)
   Accelerations,   // models/point_mass_acceleration_3d.hpp: c̈ controls, feasibility (4.46)–(4.49)
+  MultiParticle,   // models/contact_force_edges.hpp MultiParticle: waist and two leg particles, §4.2.1
 };
 
-/// "point_mass_3d", "contact_force_edges", "point_mass_acceleration_3d": the model's name.
+/// "point_mass_3d", "contact_force_edges", "point_mass_acceleration_3d", "multi_particle".
 std::string_view model_name(ContactModel model);
 
 struct Robot {
@@ -47,6 +48,11 @@ struct Robot {
   // a CoM farther than max_leg_length from its support foot has fallen).
   double min_leg_length = 0.7;  // [m]
   double max_leg_length = 1.1;  // [m]
+  // MultiParticle: each leg particle's mass, its height above its foot, and how high the swing
+  // foot rises above the line between its footsteps (walking3d/leg_particles.hpp).
+  double leg_mass = 7.5;               // [kg], HRP-2's legs: 30 % of the mass together (§3.6.2)
+  double leg_particle_height = 0.4;    // [m]
+  double swing_height = 0.05;          // [m]
 };
 
 struct Gait {

@@ -6,7 +6,9 @@
 //   rti   — one real-time iteration per sample (preparation + feedback);
 // each with the scenario's RK4 (erk) and with CVODES. Each benchmark iteration is the whole run;
 // the counters are the medians and 95th percentiles over its samples, and the table at the end
-// gives each median as a ratio to ipopt/erk's, measured in the same process.
+// gives each median as a ratio to ipopt/erk's, measured in the same process. `stairs_models`
+// times the RTI sample (erk) of each contact model, the multi-particle model of §4.2.1 as a
+// ratio to the 3D point mass's (issue 17: at most 2×).
 //   build/benchmarks/bench_stairs [--benchmark_filter=erk] [--benchmark_repetitions=N]
 #include <benchmark/benchmark.h>
 
@@ -63,6 +65,31 @@ BENCHMARK(stairs)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
+std::map<std::string, double> model_medians;  // contact model → median µs per RTI sample
+
+void stairs_models(benchmark::State& state) {
+  constexpr walking3d::ContactModel kModels[] = {walking3d::ContactModel::VerticalForces,
+                                                 walking3d::ContactModel::ForceEdges,
+                                                 walking3d::ContactModel::MultiParticle};
+  walking3d::Scenario3d s = walking3d::load_scenario3d(std::string(STRIDE_SOURCE_DIR) + "/scenarios/stairs.yaml");
+  s.model = kModels[state.range(0)];
+  s.solver.solver = solvers::MpcSolver::Rti;
+  s.solver.iterations = 1;
+  std::vector<double> samples;
+  int failed = 0;
+  for (auto _ : state) {
+    const walking3d::RunResult3d r = walking3d::simulate_3d(s);
+    samples.insert(samples.end(), r.solve_us.begin(), r.solve_us.end());
+    failed += r.failed_samples + (r.end_status != "completed");
+  }
+  const std::string name(walking3d::model_name(s.model));
+  model_medians[name] = walking::percentile(samples, 0.5);
+  state.counters["sample_us"] = model_medians[name];
+  state.counters["failed"] = failed;
+  state.SetLabel(name + " rti/erk");
+}
+BENCHMARK(stairs_models)->Name("stairs_models")->ArgName("model")->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,5 +101,11 @@ int main(int argc, char** argv) {
     std::printf("  %-14s %10.1f us  %s\n", name.c_str(), median,
                 baseline > 0 ? (std::to_string(median / baseline).substr(0, 5) + "x").c_str() : "");
   std::printf("targets: sqp2/erk <= 500 us, rti/erk <= 250 us\n");
+  if (model_medians.count("point_mass_3d") && model_medians.count("multi_particle"))
+    std::printf("\nRTI sample per contact model (erk), ratio to point_mass_3d: contact_force_edges %.2fx, "
+                "multi_particle %.2fx (target <= 2x); multi_particle to contact_force_edges %.2fx\n",
+                model_medians["contact_force_edges"] / model_medians["point_mass_3d"],
+                model_medians["multi_particle"] / model_medians["point_mass_3d"],
+                model_medians["multi_particle"] / model_medians["contact_force_edges"]);
   return 0;
 }

@@ -160,12 +160,14 @@ double median(std::vector<double> v) {
 }
 
 // Figure 3.4 and appendix C on the grid's row at 0.84 m (the height where toes matter most for
-// speed): the polyhedral schemes with and without toes, every walk judged by the multibody truth.
+// speed), redirection speeds 0 and 0.05 m/s: the polyhedral schemes with and without toes, every
+// walk judged by the multibody truth.
 TEST(Section34, EnergyAndTheTrueCoPOnTheBiped) {
   SweepSpec spec = load_sweep(kSource / "sweeps/section_3_4.yaml");
   enum { Height, Speed, Reference, Scheme };
   ASSERT_EQ(spec.grid[Scheme].key, "reachability.constraints");
   spec.grid[Height].values = {"0.84"};
+  spec.grid[Speed].values = {"0.0", "0.05"};  // 32 walks (the sanitizer build runs them too)
   spec.grid[Scheme].values = {"com_polyhedron", "com_polyhedron_toes"};
   std::vector<SweepRow> rows;
   for (int i = 0; i < spec.run_count(); ++i) rows.push_back(run_sweep_point(spec, i));
@@ -195,7 +197,7 @@ TEST(Section34, EnergyAndTheTrueCoPOnTheBiped) {
   }
   ASSERT_GT(compared, 10);
   // §3.4: toes lower the torque criterion (3.24) above 0.3 m/s, and not below it; here by about
-  // 8 %. The work criterion (3.25) rises instead: (3.12) turns the heel up by 45° within a
+  // 10 %. The work criterion (3.25) rises instead: (3.12) turns the heel up by 45° within a
   // sample or so, and the legs work to follow.
   EXPECT_LT(median(ratio_fast["3.24"]), 0.97);
   EXPECT_GT(median(ratio_slow["3.24"]), 0.99);

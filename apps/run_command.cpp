@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -11,9 +12,13 @@
 #include <stride/platform/output_folder.hpp>
 #include <stride/platform/process.hpp>
 #include <stride/platform/resources.hpp>
+#include <stride/robot/biped.hpp>
+#include <stride/robot/reachable_set.hpp>
 #include <stride/walking/closed_loop.hpp>
+#include <stride/walking/multibody_truth.hpp>
 #include <stride/walking/push_envelope.hpp>
 #include <stride/walking/scenario.hpp>
+#include <stride/walking/truth_output.hpp>
 #include <stride/walking/walk_output.hpp>
 #include <stride/walking3d/closed_loop.hpp>
 #include <stride/walking3d/output.hpp>
@@ -39,6 +44,10 @@ int run_3d(const RunCommand& command) {
       throw walking3d::ScenarioError(command.scenario +
                                      ": --push-envelope is for the chapter-2 walking scenarios; a 3D scenario "
                                      "(a `model:` key) has no pushes");
+    if (command.multibody)
+      throw walking3d::ScenarioError(command.scenario +
+                                     ": --multibody is for the 2D walking scenarios; the 3D scenarios' robot (l0 = "
+                                     "robot.leg_length) is not the biped's");
     scenario = walking3d::load_scenario3d(command.scenario);
     if (!command.solver.empty()) {
       const auto solver = solvers::parse_mpc_solver(command.solver);
@@ -143,7 +152,16 @@ int run_2d(const RunCommand& command) {
     return 2;
   }
   trajectory.close();
-  walking::write_walk_summary(dir, scenario, result, command.push_envelope ? &envelope : nullptr);
+  std::optional<walking::MultibodyTruth> truth;
+  if (command.multibody && result.samples.size() >= 2) {
+    robot::Biped biped;
+    truth = walking::multibody_truth(result, scenario.horizon.sample_time, scenario.robot.gravity,
+                                     robot::load_reachable_set(scenario.reachability.reachable_set_file()).com_offset,
+                                     biped);
+    walking::write_truth_csv(dir / "multibody.csv", *truth);
+  }
+  walking::write_walk_summary(dir, scenario, result, command.push_envelope ? &envelope : nullptr,
+                              truth ? &truth->summary : nullptr);
   const walking::WalkMetrics& m = result.metrics;
   std::cout << "stride run: " << scenario.name << ": " << result.samples.size() << " samples, "
             << m.steps << " steps, min CoP margin " << m.min_cop_margin * 1e3
@@ -154,7 +172,15 @@ int run_2d(const RunCommand& command) {
       std::cout << "  reference from " << s.start << " s (" << s.reference.x() << ", "
                 << s.reference.y() << ") m/s: two-step mean velocity (" << s.mean_velocity.x()
                 << ", " << s.mean_velocity.y() << "), error " << s.error << " m/s\n";
-  std::cout << "  wrote " << (dir / "trajectory.csv").string() << ", " << (dir / "summary.json").string() << '\n';
+  if (truth) {
+    const walking::TruthSummary& t = truth->summary;
+    std::cout << "  multibody: (3.24) " << t.torque_squared << " N²m²s, (3.25) " << t.joint_work
+              << " J, point-mass CoP error mean " << t.cop_error_mean * 1e3 << " mm (max " << t.cop_error_max * 1e3
+              << "), true CoP margin " << t.min_margin * 1e3 << " mm, unsupported samples " << t.unsupported_samples
+              << '\n';
+  }
+  std::cout << "  wrote " << (dir / "trajectory.csv").string() << ", " << (dir / "summary.json").string()
+            << (truth ? ", " + (dir / "multibody.csv").string() : std::string()) << '\n';
   int status = 0;
   if (m.fell) {
     std::cerr << "stride run: " << scenario.name << ": the robot fell at t = " << m.fall_time

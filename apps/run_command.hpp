@@ -24,6 +24,7 @@ struct RunCommand {
   std::string out;
   bool plots = true;
   bool push_envelope = false;  // bisection on the first push, then the run just below it
+  bool multibody = false;      // 2D: also the walk's multibody truth (multibody.csv, summary)
   // 3D scenarios only; empty / negative: the scenario's value.
   std::string solver, integrator;
   int sqp_iterations = -1;

@@ -4,7 +4,7 @@
 //   stride codegen --all --out DIR
 //   stride qp solve FILE... [--warm-sequence] [--out DIR]
 //   stride solve --list | PROBLEM [--solver ipopt|sqp|rti] [--integrator erk|cvodes] [...]
-//   stride run SCENARIO.yaml [--out DIR] [--no-plots] [--push-envelope]
+//   stride run SCENARIO.yaml [--out DIR] [--no-plots] [--push-envelope] [--multibody]
 //   stride run 3D_SCENARIO.yaml [--solver ipopt|sqp|rti] [--sqp-iterations K] [--integrator erk|cvodes]
 //   stride biped reachable-set [--model MJCF] [--out FILE] [...]
 //   stride biped identify [--scenario FILE] [--fit V,...] [--held-out V,...] [--duration S] [--out DIR]
@@ -111,6 +111,9 @@ int run_tool(int argc, char** argv) {
   run->add_flag("--no-plots", no_plots, "skip the plots");
   run->add_flag("--push-envelope", rc.push_envelope,
                 "find the largest first push survived (bisection), then run with it");
+  run->add_flag("--multibody", rc.multibody,
+                "2D scenarios: also replay the walk on the MuJoCo biped (multibody.csv: true CoP, wrench, torques; "
+                "summary.json: multibody)");
   run->add_option("--solver", rc.solver, "3D scenarios: ipopt, sqp or rti (default: the scenario's)");
   run->add_option("--sqp-iterations", rc.sqp_iterations,
                   "3D scenarios: SQP iterations per sample (sqp: 0 = to convergence; rti: >= 1)")

@@ -448,3 +448,14 @@ add_test(NAME cli.biped_identify_no_reference_segment
   COMMAND ${expect} 2 "references\\[1\\].vx.*no item \\[1\\]"
           $<TARGET_FILE:stride> biped identify --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/walking/standing_only.yaml
           --duration 2 --out ${CMAKE_CURRENT_BINARY_DIR}/identify-bad)
+
+# stride run --multibody (issue 17): the walk replayed on the biped, multibody.csv and the
+# summary's multibody section written; refused for 3D scenarios.
+add_test(NAME cli.run_multibody
+  COMMAND ${expect} --whole 0 "multibody: \\(3.24\\) [0-9.e+]+ N²m²s, \\(3.25\\) [0-9.e+]+ J.*wrote .*multibody.csv"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/herdt2010.yaml --multibody --no-plots
+          --out ${CMAKE_CURRENT_BINARY_DIR}/run-multibody)
+add_test(NAME cli.run_multibody_3d_refused
+  COMMAND ${expect} 2 "--multibody is for the 2D walking scenarios"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --multibody --no-plots
+          --out ${CMAKE_CURRENT_BINARY_DIR}/run-multibody-3d)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <stride/platform/build_record.hpp>
+#include <stride/walking/truth_output.hpp>
 
 namespace stride::walking {
 
@@ -53,7 +54,7 @@ void write_row(CsvFile& trajectory, const WalkSample& s) {
 }
 
 void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenario,
-                        const WalkResult& result, const PushEnvelope* envelope) {
+                        const WalkResult& result, const PushEnvelope* envelope, const TruthSummary* truth) {
   const std::filesystem::path path = dir / "summary.json";
   const WalkMetrics& m = result.metrics;
   const Robot& r = scenario.robot;
@@ -117,6 +118,7 @@ void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenar
                                 {"direction", {envelope->direction.x(), envelope->direction.y()}},
                                 {"runs", envelope->runs},
                                 {"plotted_push_mps", envelope->survived}};
+  if (truth) summary["multibody"] = truth_summary_json(*truth);
   platform::record_build(summary);
   std::ofstream out = open(path);
   out << summary.dump(2) << '\n';

@@ -7,6 +7,7 @@
 #include <stride/walking/csv_file.hpp>
 
 #include <stride/walking/closed_loop.hpp>
+#include <stride/walking/multibody_truth.hpp>
 #include <stride/walking/push_envelope.hpp>
 #include <stride/walking/scenario.hpp>
 
@@ -18,8 +19,9 @@ CsvFile open_trajectory(const std::filesystem::path& file);
 void write_row(CsvFile& trajectory, const WalkSample& sample);
 
 /// Writes DIR/summary.json (DIR must exist; with a `push_envelope` section when `envelope` is
-/// given); throws std::runtime_error naming the path on failure.
+/// given, a `multibody` one when `truth` is); throws std::runtime_error naming the path on failure.
 void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenario,
-                        const WalkResult& result, const PushEnvelope* envelope = nullptr);
+                        const WalkResult& result, const PushEnvelope* envelope = nullptr,
+                        const TruthSummary* truth = nullptr);
 
 }  // namespace stride::walking

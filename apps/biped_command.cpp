@@ -95,10 +95,7 @@ int run_identify(const IdentifyCommand& c) {
     if (r.walk.metrics.fell)
       throw std::runtime_error("biped identify: the walk at " + format("%.3g", r.speed) + " m/s fell at t = " +
                                format("%.3g", r.walk.metrics.fall_time) + " s");
-    robot::Biped biped;
-    r.truth = walking::multibody_truth(r.walk, scenario.horizon.sample_time, scenario.robot.gravity,
-                                       robot::load_reachable_set(scenario.reachability.reachable_set_file()).com_offset,
-                                       biped);
+    r.truth = walking::multibody_truth(r.walk, scenario);
     r.mean_vx = r.walk.metrics.segments.empty() ? 0.0 : r.walk.metrics.segments.back().mean_velocity.x();
     progress.update(static_cast<double>(i + 1));
   }

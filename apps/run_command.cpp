@@ -12,8 +12,6 @@
 #include <stride/platform/output_folder.hpp>
 #include <stride/platform/process.hpp>
 #include <stride/platform/resources.hpp>
-#include <stride/robot/biped.hpp>
-#include <stride/robot/reachable_set.hpp>
 #include <stride/walking/closed_loop.hpp>
 #include <stride/walking/multibody_truth.hpp>
 #include <stride/walking/push_envelope.hpp>
@@ -154,10 +152,7 @@ int run_2d(const RunCommand& command) {
   trajectory.close();
   std::optional<walking::MultibodyTruth> truth;
   if (command.multibody && result.samples.size() >= 2) {
-    robot::Biped biped;
-    truth = walking::multibody_truth(result, scenario.horizon.sample_time, scenario.robot.gravity,
-                                     robot::load_reachable_set(scenario.reachability.reachable_set_file()).com_offset,
-                                     biped);
+    truth = walking::multibody_truth(result, scenario);
     walking::write_truth_csv(dir / "multibody.csv", *truth);
   }
   walking::write_walk_summary(dir, scenario, result, command.push_envelope ? &envelope : nullptr,

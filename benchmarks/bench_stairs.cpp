@@ -37,6 +37,18 @@ const char* const kIntegrators[] = {"erk", "cvodes"};
 
 std::map<std::string, double> sample_medians;  // "rti/erk" → median µs per sample
 
+// One closed-loop run per benchmark iteration: every sample's solve time; `failed` counts failed
+// samples and runs that did not complete.
+std::vector<double> run_samples(benchmark::State& state, const walking3d::Scenario3d& s, int& failed) {
+  std::vector<double> samples;
+  for (auto _ : state) {
+    const walking3d::RunResult3d r = walking3d::simulate_3d(s);
+    samples.insert(samples.end(), r.solve_us.begin(), r.solve_us.end());
+    failed += r.failed_samples + (r.end_status != "completed");
+  }
+  return samples;
+}
+
 void stairs(benchmark::State& state) {
   const Variant& v = kVariants[state.range(0)];
   const std::string integrator = kIntegrators[state.range(1)];
@@ -44,13 +56,8 @@ void stairs(benchmark::State& state) {
   s.solver.solver = v.solver;
   s.solver.iterations = v.iterations;
   s.solver.integrator = integrator;
-  std::vector<double> samples;
   int failed = 0;
-  for (auto _ : state) {
-    const walking3d::RunResult3d r = walking3d::simulate_3d(s);
-    samples.insert(samples.end(), r.solve_us.begin(), r.solve_us.end());
-    failed += r.failed_samples + (r.end_status != "completed");
-  }
+  const std::vector<double> samples = run_samples(state, s, failed);
   const double median = walking::percentile(samples, 0.5);
   sample_medians[std::string(v.name) + "/" + integrator] = median;
   state.counters["sample_us"] = median;
@@ -75,13 +82,8 @@ void stairs_models(benchmark::State& state) {
   s.model = kModels[state.range(0)];
   s.solver.solver = solvers::MpcSolver::Rti;
   s.solver.iterations = 1;
-  std::vector<double> samples;
   int failed = 0;
-  for (auto _ : state) {
-    const walking3d::RunResult3d r = walking3d::simulate_3d(s);
-    samples.insert(samples.end(), r.solve_us.begin(), r.solve_us.end());
-    failed += r.failed_samples + (r.end_status != "completed");
-  }
+  const std::vector<double> samples = run_samples(state, s, failed);
   const std::string name(walking3d::model_name(s.model));
   model_medians[name] = walking::percentile(samples, 0.5);
   state.counters["sample_us"] = model_medians[name];

@@ -34,9 +34,7 @@ Recorded record(double speed) {
   const Scenario s = forward_walk(speed);
   Recorded r;
   r.walk = simulate_walk(s);
-  robot::Biped biped;
-  r.truth = multibody_truth(r.walk, s.horizon.sample_time, s.robot.gravity,
-                            robot::load_reachable_set(s.reachability.reachable_set_file()).com_offset, biped);
+  r.truth = multibody_truth(r.walk, s);
   return r;
 }
 

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include <stride/robot/reachable_set.hpp>
 #include <stride/walking/walk_plan.hpp>
 
 namespace stride::walking {
@@ -173,6 +174,12 @@ MultibodyTruth multibody_truth(const WalkResult& walk, double control_sample_tim
     sum.joint_work = joint_work;
   }
   return truth;
+}
+
+MultibodyTruth multibody_truth(const WalkResult& walk, const Scenario& scenario) {
+  robot::Biped biped;
+  return multibody_truth(walk, scenario.horizon.sample_time, scenario.robot.gravity,
+                         robot::load_reachable_set(scenario.reachability.reachable_set_file()).com_offset, biped);
 }
 
 }  // namespace stride::walking

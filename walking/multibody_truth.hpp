@@ -27,6 +27,7 @@
 #include <stride/robot/biped.hpp>
 #include <stride/robot/inverse_dynamics.hpp>
 #include <stride/walking/closed_loop.hpp>
+#include <stride/walking/scenario.hpp>
 
 namespace stride::walking {
 
@@ -77,5 +78,9 @@ struct MultibodyTruth {
 MultibodyTruth multibody_truth(const WalkResult& walk, double control_sample_time, double gravity,
                                const Eigen::Vector3d& com_offset, robot::Biped& biped,
                                const TruthSettings& settings = {});
+
+/// The truth of a walk of `scenario` on the shipped biped, with the CoM offset of the
+/// scenario's reachable set (the one its realisability check uses).
+MultibodyTruth multibody_truth(const WalkResult& walk, const Scenario& scenario);
 
 }  // namespace stride::walking

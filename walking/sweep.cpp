@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <stride/platform/build_record.hpp>
-#include <stride/robot/reachable_set.hpp>
+#include <stride/walking/json_number.hpp>
 #include <stride/walking/closed_loop.hpp>
 #include <stride/walking/multibody_truth.hpp>
 #include <stride/walking/percentile.hpp>
@@ -46,7 +46,6 @@ std::string number(double v) {
   return text;
 }
 
-nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string csv_field(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
@@ -266,10 +265,7 @@ SweepRow run_sweep_point(const SweepSpec& spec, int index, const std::filesystem
     }
     row.mean_foot_lead = touchdowns > 0 ? lead / touchdowns : std::nan("");
     if (spec.multibody && r.samples.size() >= 2) {
-      robot::Biped biped;
-      const Eigen::Vector3d offset = robot::load_reachable_set(scenario.reachability.reachable_set_file()).com_offset;
-      const TruthSummary truth =
-          multibody_truth(r, scenario.horizon.sample_time, scenario.robot.gravity, offset, biped).summary;
+      const TruthSummary truth = multibody_truth(r, scenario).summary;
       row.torque_squared = truth.torque_squared;
       row.joint_work = truth.joint_work;
       row.true_cop_margin = truth.min_margin;

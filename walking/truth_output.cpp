@@ -7,6 +7,7 @@
 
 #include <stride/robot/biped.hpp>
 #include <stride/walking/csv_file.hpp>
+#include <stride/walking/json_number.hpp>
 
 namespace stride::walking {
 
@@ -20,8 +21,6 @@ const char* contact_name(robot::FootContact c) {
   }
   return "?";
 }
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string header() {
   std::string h =
@@ -54,15 +53,15 @@ nlohmann::json truth_summary_json(const TruthSummary& s) {
   return {{"samples", s.samples},
           {"unreachable_samples", s.unreachable_samples},
           {"unsupported_samples", s.unsupported_samples},
-          {"torque_squared", number(s.torque_squared)},
-          {"joint_work_j", number(s.joint_work)},
-          {"cop_error_mean_m", number(s.cop_error_mean)},
-          {"cop_error_max_m", number(s.cop_error_max)},
-          {"cop_formula_error_max_m", number(s.cop_formula_error_max)},
-          {"com_error_max_m", number(s.com_error_max)},
-          {"min_margin_m", number(s.min_margin)},
-          {"max_torque_nm", number(s.max_torque)},
-          {"root_residual_max", number(s.root_residual_max)}};
+          {"torque_squared", json_number(s.torque_squared)},
+          {"joint_work_j", json_number(s.joint_work)},
+          {"cop_error_mean_m", json_number(s.cop_error_mean)},
+          {"cop_error_max_m", json_number(s.cop_error_max)},
+          {"cop_formula_error_max_m", json_number(s.cop_formula_error_max)},
+          {"com_error_max_m", json_number(s.com_error_max)},
+          {"min_margin_m", json_number(s.min_margin)},
+          {"max_torque_nm", json_number(s.max_torque)},
+          {"root_residual_max", json_number(s.root_residual_max)}};
 }
 
 }  // namespace stride::walking

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <stride/platform/build_record.hpp>
+#include <stride/walking/json_number.hpp>
 #include <stride/walking/truth_output.hpp>
 
 namespace stride::walking {
@@ -20,10 +21,6 @@ std::ofstream open(const std::filesystem::path& path) {
   return out;
 }
 
-// JSON has no NaN: a metric that does not exist (a segment shorter than two steps) is null.
-nlohmann::json number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
 
 }  // namespace
 
@@ -66,9 +63,9 @@ void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenar
                         {"end", s.end},
                         {"ref_vx", s.reference.x()},
                         {"ref_vy", s.reference.y()},
-                        {"mean_vx", number(s.mean_velocity.x())},
-                        {"mean_vy", number(s.mean_velocity.y())},
-                        {"error", number(s.error)},
+                        {"mean_vx", json_number(s.mean_velocity.x())},
+                        {"mean_vy", json_number(s.mean_velocity.y())},
+                        {"error", json_number(s.error)},
                         {"samples", s.samples}});
   nlohmann::json footprints = nlohmann::json::array();
   for (const FootPose& f : result.footprints)
@@ -90,8 +87,8 @@ void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenar
       {"duration", scenario.duration},
       {"samples", result.samples.size()},
       {"steps", m.steps},
-      {"min_cop_margin_m", number(m.min_cop_margin)},
-      {"min_cop_margin_double_support_m", number(m.min_cop_margin_double_support)},
+      {"min_cop_margin_m", json_number(m.min_cop_margin)},
+      {"min_cop_margin_double_support_m", json_number(m.min_cop_margin_double_support)},
       {"mean_velocity_error_mps", segments},
       {"solve_us",
        {{"median", m.solve_us_median}, {"p95", m.solve_us_p95}, {"max", m.solve_us_max}}},
@@ -104,12 +101,12 @@ void write_walk_summary(const std::filesystem::path& dir, const Scenario& scenar
         {"unrealisable_samples", m.unrealisable_samples},
         {"unreachable_samples", m.unreachable_samples},
         {"worst_limit_violation_rad", m.worst_limit_violation},
-        {"first_unrealisable_time", number(m.first_unrealisable_time)},
+        {"first_unrealisable_time", json_number(m.first_unrealisable_time)},
         {"first_unrealisable_reason", m.first_unrealisable_reason}}},
       {"fell", m.fell},
       {"falling_at_end", m.falling_at_end},
-      {"final_capture_margin_m", number(m.final_capture_margin)},
-      {"fall_time", number(m.fall_time)},
+      {"final_capture_margin_m", json_number(m.final_capture_margin)},
+      {"fall_time", json_number(m.fall_time)},
       {"footprints", footprints},
       {"warnings", scenario.warnings}};
   if (envelope)

@@ -140,13 +140,51 @@ int run_identify(const IdentifyCommand& c) {
                      {"three_mass_cop_error_mean_m", e.three_mass_mean},
                      {"three_mass_cop_error_max_m", e.three_mass_max}});
   }
+  // Closed loop with the identified model (§3.6.4): each walk again with the three-mass MPC
+  // (the legs' mean mass), both replayed on the biped.
+  md << "\nClosed loop with the identified model (the legs' mean mass), each walk replayed on the biped: the true "
+        "CoP's least margin inside the feet (negative: outside) and the truth samples whose wrench no split of the "
+        "support can carry.\n\n"
+     << "| reference [m/s] | one mass: true CoP margin [mm], unsupported | three masses: true CoP margin [mm], "
+        "unsupported |\n|---|---|---|\n";
+  nlohmann::json closed_loop = nlohmann::json::array();
+  const bool toes = scenario.reachability.uses_toes();  // the three-mass MPC has no toe rows (3.17)
+  if (toes) md << "| (none: the three-mass MPC does not run com_polyhedron_toes) | | |\n";
+  Progress loop_progress("stride biped identify: three-mass closed loops", toes ? 0.0 : static_cast<double>(runs.size()),
+                         " walks");
+  for (std::size_t i = 0; i < runs.size() && !toes; ++i) {
+    const IdentificationRun& r = runs[i];
+    std::vector<walking::ScenarioOverride> overrides = base;
+    overrides.push_back({"references[1].vx", format("%.6g", r.speed)});
+    walking::Scenario three = walking::load_scenario(file, overrides);
+    three.three_mass = {true, id.model.waist_mass, 0.5 * (id.model.left_mass + id.model.right_mass), leg_height};
+    const walking::WalkResult walk = walking::simulate_walk(three);
+    const walking::TruthSummary& one_mass = r.truth.summary;
+    md << format("| %.2f | %.1f, %.0f | ", r.speed, 1e3 * one_mass.min_margin, one_mass.unsupported_samples);
+    nlohmann::json row = {{"reference_vx", r.speed},
+                          {"one_mass_true_cop_margin_m", one_mass.min_margin},
+                          {"one_mass_unsupported_samples", one_mass.unsupported_samples}};
+    if (walk.metrics.fell) {
+      md << format("fell at t = %.2f s |\n", walk.metrics.fall_time);
+      row["three_mass_fell_at_s"] = walk.metrics.fall_time;
+    } else {
+      const walking::TruthSummary three_mass = walking::multibody_truth(walk, three).summary;
+      md << format("%.1f, %.0f |\n", 1e3 * three_mass.min_margin, three_mass.unsupported_samples);
+      row["three_mass_true_cop_margin_m"] = three_mass.min_margin;
+      row["three_mass_unsupported_samples"] = three_mass.unsupported_samples;
+    }
+    closed_loop.push_back(row);
+    loop_progress.update(static_cast<double>(i + 1));
+  }
+  loop_progress.finish();
   nlohmann::json json = {{"scenario", file.string()},
                          {"duration_s", c.duration},
                          {"leg_height_m", leg_height},
                          {"masses_kg", {{"waist", id.model.waist_mass}, {"left", id.model.left_mass}, {"right", id.model.right_mass}}},
                          {"rows", id.rows},
                          {"rms_residual_nm", id.rms_residual},
-                         {"walks", walks}};
+                         {"walks", walks},
+                         {"closed_loop", closed_loop}};
   platform::record_build(json);
   const std::filesystem::path dir = c.out;
   std::filesystem::create_directories(dir);

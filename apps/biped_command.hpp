@@ -3,7 +3,8 @@
 // stores them with it (robot/reachable_set.hpp), e.g. data/biped/hrp2_like_reachable.txt.
 // stride biped identify: fits the three masses of appendix C to the biped's true CoP over walks
 // at some speeds and compares the CoP predictions of the point mass and of the three masses on
-// those and on held-out speeds (walking/three_mass.hpp): identification.md and .json.
+// those and on held-out speeds (walking/three_mass.hpp), then walks each speed again with the
+// three-mass MPC and compares the true CoP margins on the biped: identification.md and .json.
 #include <string>
 #include <vector>
 
@@ -25,7 +26,7 @@ int run_reachable_set(const ReachableSetCommand& command);
 struct IdentifyCommand {
   std::string scenario;                             // default: scenarios/walk_com_polyhedron.yaml
   std::vector<double> fit = {0.2, 0.4};             // forward references of the fitted walks [m/s]
-  std::vector<double> held_out = {0.1, 0.3, 0.5, 0.6};  // and of the held-out ones
+  std::vector<double> held_out = {0.1, 0.3, 0.5, 0.6, 0.7, 0.8};  // and of the held-out ones
   double duration = 10.0;                           // of each walk [s]
   std::string out = "results/identification";
 };

@@ -4,6 +4,9 @@
 //   walking/toes             herdt2010's walk with chapter 3's LTV MPC (issue 16): N = 16, the CoM
 //                            height predefined (redirection speed 0.05 m/s), CoM polyhedra, toes;
 //                            each iteration also walks it with chapter 2's MPC, for ratio_to_lti
+//   walking/three_mass       walk_com_polyhedron (LTV, 10 s at 0.6 m/s) with appendix C's three-mass
+//                            MPC (issue 17); each iteration also walks it with the one-mass LTV
+//                            MPC, for ratio_to_one_mass (target ≤ 1.5)
 // Counters: sample_us = median over the samples of one controller step (QP assembly + solve,
 // thread CPU time),
 // qp_us = median QP solve alone, qp_iterations = mean. At the end: the warm/cold ratios of the
@@ -90,6 +93,27 @@ void toes(benchmark::State& state) {
 }
 BENCHMARK(toes)->Name("walking/toes")->Unit(benchmark::kMillisecond);
 
+double three_mass_ratio = 0.0;
+Medians three_mass_medians[2];  // one mass, three masses
+void three_mass(benchmark::State& state) {
+  const Scenario one = load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/walk_com_polyhedron.yaml");
+  Scenario three = one;
+  three.three_mass.enabled = true;
+  Samples baseline, samples;
+  for (auto _ : state) {
+    baseline.add(simulate_walk(one));
+    samples.add(simulate_walk(three));
+  }
+  three_mass_medians[0] = baseline.medians();
+  three_mass_medians[1] = samples.medians();
+  three_mass_ratio = three_mass_medians[1].sample_us / three_mass_medians[0].sample_us;
+  state.counters["sample_us"] = three_mass_medians[1].sample_us;
+  state.counters["qp_us"] = three_mass_medians[1].qp_us;
+  state.counters["qp_iterations"] = three_mass_medians[1].iterations;
+  state.counters["ratio_to_one_mass"] = three_mass_ratio;
+}
+BENCHMARK(three_mass)->Name("walking/three_mass")->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -108,5 +132,11 @@ int main(int argc, char** argv) {
         "chapter 3 (LTV, CoM polyhedra, toes) vs herdt2010 (LTI), warm, medians per sample: controller step %.1f us vs "
         "%.1f us, QP %.1f us vs %.1f us; measured side by side: %.2fx\n",
         measured[2].sample_us, measured[1].sample_us, measured[2].qp_us, measured[1].qp_us, ltv_ratio);
+  if (three_mass_ratio > 0)
+    std::printf(
+        "three masses (appendix C) vs one mass, LTV, walk_com_polyhedron, medians per sample: controller step %.1f us vs "
+        "%.1f us, QP %.1f us vs %.1f us, QP iterations %.2f vs %.2f; measured side by side: %.2fx (target <= 1.5)\n",
+        three_mass_medians[1].sample_us, three_mass_medians[0].sample_us, three_mass_medians[1].qp_us,
+        three_mass_medians[0].qp_us, three_mass_medians[1].iterations, three_mass_medians[0].iterations, three_mass_ratio);
   return 0;
 }

@@ -20,7 +20,18 @@
 //           the cart-table relation (3.1), z = c − c^z/(c̈^z + g) c̈, linear time-varying
 //           in (x, u) for a predefined c^z(t) (§3.1; (3.1) printed with g < 0)
 //   p8, p9  c^z and c̈^z at k (the CoP z_k of the toe rows), read only with varying_height
-//   p10..   per CoM face j: the secant's widening Δb_j / z⁺_max of (3.17) (lift-off rows; 0 without toes)
+//   p10     λ, the legs' share of the vertical force at k+1 (appendix C, 0 for one mass)
+//   p11,p12 σ, the legs' CoP terms at k+1 that the QP's variables do not carry (world frame)
+//   p13..   per CoM face j: the secant's widening Δb_j / z⁺_max of (3.17) (lift-off rows; 0 without toes)
+//
+// The three-mass CoP (3.34) with a waist particle (the state's c) and two leg particles that
+// follow the feet (walking/walking_mpc.hpp) is, relative to the support foot,
+//   z − f = (1 − λ)(z_w − f) + σ + Σⱼ κⱼ Δfⱼ,
+// z_w the waist's own CoP (3.1), 1 − λ = m_w (c̈_w^z + g) / Σ_k m_k (c̈_k^z + g). The last sum
+// is the swing leg's quintic, linear in the previewed landings (3.49): it reads steps Δfⱼ of
+// other stages, which a stage's constraint cannot, so the controller adds it to the dense QP
+// (Condenser::add_path_control_terms) and to σ where the step is known. λ = σ = 0 is the one
+// point mass of chapter 2.
 //
 // The CoM rows (§3.2, figure 3.1) are written for a stage whose step Δf_k lands a foot: sample k
 // is the touchdown (the double support begins, ⁻DS), sample k + 1 the lift-off of the rear foot
@@ -57,7 +68,7 @@ namespace stride::models {
 struct LipmWalking {
   static constexpr std::string_view name = "lipm_walking";
   static constexpr int max_com_faces = 10;  // faces of the CoM polygons (3.4)
-  static constexpr int nx = 8, nu = 4, np = 10 + max_com_faces;
+  static constexpr int nx = 8, nu = 4, np = 13 + max_com_faces;
   // r = (ċ_{k+1} − ċ_ref [2], jerk_k [2], z_{k+1} − f_{k+1} [2]): (2.26), (2.27), (2.28).
   static constexpr int nr = 6, nr_terminal = 0;
   static constexpr int max_polygon_edges = 8;
@@ -70,7 +81,8 @@ struct LipmWalking {
   /// or c_{k+2}.
   static constexpr int touchdown_row(int instant) { return 4 + 2 * max_polygon_edges + instant * max_com_faces; }
   static constexpr int liftoff_row(int instant) { return touchdown_row(2) + instant * max_com_faces; }
-  static constexpr int toe_parameter = 10;
+  static constexpr int leg_parameter = 10;  // λ, then σ^x, σ^y
+  static constexpr int toe_parameter = 13;
   /// The first of the two capture-point rows: ξ = c + ċ/ω, ω = √(g/h), of x_{k+1} relative to
   /// f_{k+1} in that support's frame. Not in the thesis: the controller bounds it at the last
   /// stage of a preview that ends standing, so that the robot comes to rest where its CoP can
@@ -142,7 +154,7 @@ struct LipmWalking {
       const Next<T> next = next_axis(x + 3 * axis, u[axis], p);
       r[axis] = next.velocity - p[axis];                     // (2.26)
       r[2 + axis] = u[axis];                                 // (2.27)
-      r[4 + axis] = next.cop - (x[6 + axis] + u[2 + axis]);  // (2.28)
+      r[4 + axis] = cop_offset(next, x[6 + axis] + u[2 + axis], p, axis);  // (2.28)
     }
   }
 
@@ -154,7 +166,7 @@ struct LipmWalking {
     const Next<T> next_x = next_axis(x, u[0], p), next_y = next_axis(x + 3, u[1], p);
     const T foot_x = x[6] + u[2], foot_y = x[7] + u[3];  // f_{k+1}
     // CoP of x_{k+1} relative to f_{k+1}, in the frame of that support foot (2.57).
-    const T dx = next_x.cop - foot_x, dy = next_y.cop - foot_y;
+    const T dx = cop_offset(next_x, foot_x, p, 0), dy = cop_offset(next_y, foot_y, p, 1);
     h[0] = p[2] * dx + p[3] * dy;
     h[1] = p[2] * dy - p[3] * dx;
     // Its capture point, in the same frame: with the CoP held at ξ the LIPM comes to rest
@@ -231,6 +243,13 @@ struct LipmWalking {
     n.acceleration = axis[2] + t * jerk;
     n.cop = n.position - height_over_gravity(p) * n.acceleration;
     return n;
+  }
+
+  // z_{k+1} − f_{k+1} along one axis: the one mass's (2.28), or with leg particles the three
+  // masses' (3.34) without the terms in other stages' steps (see the head of this file).
+  template <class T, class Foot>
+  T cop_offset(const Next<T>& next, const Foot& foot, const T* p, int axis) const {
+    return (1.0 - p[leg_parameter]) * (next.cop - foot) + p[leg_parameter + 1 + axis];
   }
 };
 

@@ -45,6 +45,9 @@ inline Point<LipmWalking> random_point(const LipmWalking&, std::mt19937& rng) {
   const double yaw = uniform(rng, -1, 1), previous_yaw = uniform(rng, -1, 1);
   pt.p = {uniform(rng, -1, 1), uniform(rng, -1, 1), std::cos(yaw), std::sin(yaw),
           std::cos(previous_yaw), std::sin(previous_yaw)};
+  pt.p[LipmWalking::leg_parameter] = uniform(rng, 0, 0.3);  // λ, σ of the three-mass CoP
+  pt.p[LipmWalking::leg_parameter + 1] = uniform(rng, -0.05, 0.05);
+  pt.p[LipmWalking::leg_parameter + 2] = uniform(rng, -0.05, 0.05);
   return pt;
 }
 

@@ -197,6 +197,59 @@ TEST(Condensing, StateLeastSquaresAcrossStagesIsTheCostOfTheExpandedStates) {
   }
 }
 
+TEST(Condensing, PathControlTermsAddAnotherStagesControlToARow) {
+  // add_path_control_terms: for any z, each dense row's value (A z minus its bound's shift)
+  // grows by Σ coefficient · Δu_{control stage}[control index] of the controls z expands to —
+  // free ones through A, fixed ones through the bounds; rows without a finite side are absent.
+  std::mt19937 rng(23);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int N = 3 + trial % 5, nx = 2 + trial % 3, nu = 1 + trial % 2, nh = 1 + trial % 3;
+    const RandomOcpQp r = random_ocp_qp(rng, N, nx, nu, nh, 0.3);
+    std::vector<Condenser::ControlTerm> terms;
+    for (int t = 0; t < 6; ++t)
+      terms.push_back({static_cast<int>(rng() % static_cast<unsigned>(N)), static_cast<int>(rng() % static_cast<unsigned>(nh)),
+                       static_cast<int>(rng() % static_cast<unsigned>(N)), static_cast<int>(rng() % static_cast<unsigned>(nu)),
+                       normal(rng)});
+    Condenser plain(N, nx, nu, nh), with(N, nx, nu, nh);
+    plain.condense(r.qp);
+    plain.embed(r.dx0);
+    with.condense(r.qp);
+    with.add_path_control_terms(terms);
+    with.embed(r.dx0);
+    ASSERT_EQ(with.n_rows(), plain.n_rows());
+    const VectorXd z = VectorXd::NullaryExpr(plain.n_free(), [&] { return normal(rng); });
+    qp::QpResult result;
+    result.x = z;
+    VectorXd dw(N * (nx + nu) + nx);
+    plain.expand_primal(result, dw);
+    int row = 0;
+    for (int k = 0; k <= N; ++k) {
+      if (k > 0)
+        for (int i = 0; i < nx; ++i) row += std::isfinite(r.qp[k].lbx(i)) || std::isfinite(r.qp[k].ubx(i));
+      if (k == N) break;
+      for (int i = 0; i < nh; ++i) {
+        if (!std::isfinite(r.qp[k].lg(i)) && !std::isfinite(r.qp[k].ug(i))) continue;
+        double added = 0.0;
+        for (const Condenser::ControlTerm& t : terms)
+          if (t.stage == k && t.index == i) added += t.coefficient * dw(t.control_stage * (nx + nu) + nx + t.control_index);
+        const bool lower = std::isfinite(r.qp[k].lg(i));
+        const auto value = [&](const Condenser& c) {
+          return c.qp().A.row(row).dot(z) - (lower ? c.qp().lbA(row) : c.qp().ubA(row));
+        };
+        EXPECT_NEAR(value(with) - value(plain), added, 1e-9 * (1 + std::abs(added))) << "trial " << trial << " stage " << k;
+        ++row;
+      }
+    }
+    EXPECT_EQ(row, plain.n_rows());
+  }
+  Condenser c(3, 2, 1, 1);
+  EXPECT_THROW(c.add_path_control_terms({}), std::logic_error);
+  std::mt19937 other(1);
+  c.condense(random_ocp_qp(other, 3, 2, 1, 1, 0.0).qp);
+  EXPECT_THROW(c.add_path_control_terms({{0, 0, 3, 0, 1.0}}), std::invalid_argument);
+}
+
 TEST(Condensing, LayoutChangesGiveTheQpOfAFreshCondenser) {
   // A condenser keeps H, the predictions and every row it computed while A, B, Q, S, R, C, D
   // repeat, and numbers the layouts it sees: cycling between two layouts (a row dropped, a

@@ -301,7 +301,7 @@ TEST(ScenarioReferences, ReferenceAtPicksTheSegmentInForce) {
 TEST(ScenarioErrors, UnknownKeysListTheExpectedOnes) {
   expect_error("duration: 10\nrobt: {com_height: 0.8}\n", "2:1: robt: ",
                "unknown key 'robt' (expected one of: name, duration, robot, gait, horizon, "
-               "weights, controller, vertical, reachability, references, pushes)");
+               "weights, controller, vertical, three_mass, reachability, references, pushes)");
   expect_error("robot:\n  com_height: 0.8\n  com_hieght: 0.8\n", "3:3: robot.com_hieght: ",
                "unknown key 'com_hieght' (expected one of: com_height, gravity,");
   expect_error("references:\n  - {start: 0, vz: 1}\n",

@@ -8,6 +8,7 @@
 #include <stride/walking/orientation.hpp>
 #include <stride/walking/percentile.hpp>
 #include <stride/walking/realisability.hpp>
+#include <stride/walking/three_mass_cop.hpp>
 #include <stride/walking/vertical_motion.hpp>
 #include <stride/walking/walking_mpc.hpp>
 
@@ -188,8 +189,10 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
     const Support air = walking ? other(support) : Support::Double;
     FootPose& air_pose = air == Support::Left ? in.left : in.right;
     const int j = gait.sample_in_support();
-    in.foot_in_air =
-        walking && j > 0 ? Eigen::Vector2d(swing.at(t).position.head<2>()) : air_pose.position;
+    const FootState in_air = walking && j > 0 ? swing.at(t) : on_ground(air_pose);
+    in.foot_in_air = in_air.position.head<2>();
+    in.foot_in_air_velocity = in_air.velocity.head<2>();
+    in.foot_in_air_acceleration = in_air.acceleration.head<2>();
 
     const MpcSolution& sol = mpc.step(gait, in);
 
@@ -257,6 +260,18 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
         lifted.toe_rate = -lifted_toe * 30.0 * u * u * (1.0 - u) * (1.0 - u) / relax;
         lifted.toe_acceleration = lifted_toe * 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (relax * relax);
       }
+    }
+    if (scenario.three_mass.enabled) {  // the CoP the MPC constrains: the three masses' (3.34)
+      const ThreeMassSection& m = scenario.three_mass;
+      Particles q;
+      q.position[0] << s.com(0), s.com(3), s.com_height;
+      q.acceleration[0] << s.com(2), s.com(5), s.com_height_acceleration;
+      const FootState* feet[2] = {&s.left, &s.right};
+      for (int leg = 0; leg < 2; ++leg) {
+        q.position[1 + leg] = feet[leg]->position + Eigen::Vector3d(0.0, 0.0, m.leg_height);
+        q.acceleration[1 + leg] = feet[leg]->acceleration;
+      }
+      s.cop = three_mass_cop({m.waist_mass, m.leg_mass, m.leg_mass, m.leg_height}, q, robot.gravity);
     }
     record_realisability(realisability, s, result.metrics);
     result.samples.push_back(s);

@@ -171,6 +171,16 @@ void check_values(const Scenario& s, const KeyLocations& at) {
   }
 
   check_non_negative(at, "vertical.redirection_speed", s.vertical.redirection_speed);
+  if (s.three_mass.enabled) {
+    check_positive(at, "three_mass.waist_mass", s.three_mass.waist_mass);
+    check_non_negative(at, "three_mass.leg_mass", s.three_mass.leg_mass);
+    check_positive(at, "three_mass.leg_height", s.three_mass.leg_height);
+    // The toe rows (3.17) read the rear foot's last CoP; they are written for one mass.
+    if (s.reachability.uses_toes())
+      fail(at, "three_mass",
+           "is not supported with reachability.constraints: com_polyhedron_toes (the toe secant (3.17) reads the "
+           "one-mass CoP); use foot_polygon or com_polyhedron");
+  }
   check_non_negative(at, "weights.velocity", s.weights.velocity);
   check_non_negative(at, "weights.jerk", s.weights.jerk);
   check_non_negative(at, "weights.cop_centring", s.weights.cop_centring);
@@ -415,6 +425,14 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
             s.vertical.enabled = true;
             r.map(v, k, {{"redirection_speed", r.into(s.vertical.redirection_speed)}});
           }},
+         {"three_mass",
+          [&](const YAML::Node& v, const std::string& k) {
+            s.three_mass.enabled = true;
+            r.map(v, k,
+                  {{"waist_mass", r.into(s.three_mass.waist_mass)},
+                   {"leg_mass", r.into(s.three_mass.leg_mass)},
+                   {"leg_height", r.into(s.three_mass.leg_height)}});
+          }},
          {"reachability",
           [&](const YAML::Node& v, const std::string& k) {
             r.map(v, k,
@@ -504,7 +522,7 @@ Scenario load_scenario(const std::filesystem::path& file, const std::vector<Scen
   if (!root.IsNull() && !root.IsMap()) {
     reader.fail("",
                 "expected a map of sections (name, duration, robot, gait, horizon, weights, "
-                "controller, vertical, reachability, references, pushes), got " +
+                "controller, vertical, three_mass, reachability, references, pushes), got " +
                     describe(root));
   }
   try {

@@ -108,6 +108,18 @@ struct VerticalMotion {
   double redirection_speed = 0.0;  // |ċ^z(t_r)| [m/s]
 };
 
+// Appendix C's three-point-mass model (§3.6.2–3.6.4): the CoP constraints (3.50) on the CoP of
+// a waist particle (the state's CoM) and two leg particles that follow the feet's quintics
+// (3.34), (3.39)–(3.49) (walking/walking_mpc.hpp). Absent: chapter 2's one point mass. Only the
+// masses' ratios matter; the defaults are those identified on the shipped biped (`stride biped
+// identify`, the legs' mean).
+struct ThreeMassSection {
+  bool enabled = false;     // a `three_mass:` section is given
+  double waist_mass = 52.8;  // [kg]
+  double leg_mass = 2.6;     // [kg], each leg
+  double leg_height = 0.361;  // of a leg particle above its foot's sole centre [m]
+};
+
 /// How the MPC keeps the legs' geometry feasible (§3.2–3.3; the three schemes of §3.4).
 enum class FeasibilityScheme {
   FootPolygon,        // chapter 2: the landing polygon (2.62) of robot.foot_polygon
@@ -138,6 +150,7 @@ struct Scenario {
   Weights weights;
   ControllerOptions controller;
   VerticalMotion vertical;
+  ThreeMassSection three_mass;
   Reachability reachability;
   std::vector<ReferenceSegment> references = {ReferenceSegment{}};  // sorted, first start 0
   std::vector<Push> pushes;                                         // sorted by time

@@ -1,40 +1,22 @@
 #pragma once
-// The three-point-mass model of appendix C (§3.6.2) and the identification of its masses
-// against the multibody truth (§3.6.3). A waist particle c_w where the one-mass model has the
-// CoM (the waist's point at the fixed CoM offset, so that zero leg masses give back the point
-// mass), and one particle per leg, `leg_height` above its foot's sole centre, moving with the
-// foot (its quintics (3.39)–(3.48)). Its CoP (3.34), with g > 0 ((3.34) is printed with g < 0):
-//   z = Σ_k m_k γ_k / Σ_k m_k (c̈_k^z + g),   γ_k = (c̈_k^z + g) c_k^{x,y} − c_k^z c̈_k^{x,y}.
+// The identification of the three-point-mass model of appendix C (walking/three_mass_cop.hpp)
+// against the multibody truth (§3.6.3), its leg particles moving with the feet of a walk's plan.
 // γ_k is linear in the masses' motions and z Σ f^z linear in the masses, so fitting the masses
 // to the true CoP z_r and vertical force Σ f^z of recorded walks is the linear least-squares
 // problem (3.35)–(3.37), two rows (x, y) per truth sample, solved by its normal equations (3.38).
-#include <array>
 #include <span>
 
 #include <Eigen/Core>
 
 #include <stride/walking/closed_loop.hpp>
 #include <stride/walking/multibody_truth.hpp>
+#include <stride/walking/three_mass_cop.hpp>
 #include <stride/walking/walk_plan.hpp>
 
 namespace stride::walking {
 
-struct ThreeMassModel {
-  double waist_mass = 0.0, left_mass = 0.0, right_mass = 0.0;  // [kg]
-  double leg_height = 0.0;  // of a leg particle above its foot's sole centre [m]
-};
-
-/// The particles' positions and accelerations (waist, left leg, right leg) at a plan point.
-struct Particles {
-  std::array<Eigen::Vector3d, 3> position, acceleration;
-};
+/// The particles (waist, left leg, right leg) at a plan point.
 Particles particles(const PlanPoint& point, double leg_height);
-
-/// γ_k of (3.34) per axis (x, y) for particle k.
-Eigen::Vector2d particle_moment(const Particles& particles, int k, double gravity);
-
-/// The model's CoP (3.34).
-Eigen::Vector2d three_mass_cop(const ThreeMassModel& model, const Particles& particles, double gravity);
 
 /// A walk with its truth (multibody_truth.hpp), `sample_time` its control period.
 struct RecordedWalk {

@@ -44,6 +44,9 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
           models::LipmWalking::nh),
       condenser_(scenario.horizon.samples, models::LipmWalking::nx, models::LipmWalking::nu,
                  models::LipmWalking::nh) {
+  if (scenario.three_mass.enabled && scenario.reachability.uses_toes())
+    throw ScenarioError("three_mass: not supported with reachability.constraints: com_polyhedron_toes (the toe "
+                        "secant (3.17) reads the one-mass CoP)");
   if (scenario.reachability.constraints != FeasibilityScheme::FootPolygon) {
     const std::filesystem::path file = scenario.reachability.reachable_set_file();
     reachable_ = robot::load_reachable_set(file);
@@ -110,6 +113,13 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
   sample_acceleration_.setZero(N_ + 2);
   height_acceleration_.setZero(N_);
   stage_reference_.setZero(2, N_);
+  stage_parameters_.setZero(np, N_);
+  if (scenario.three_mass.enabled) {
+    steps_.assign(static_cast<std::size_t>(N_), Eigen::Vector2d::Zero());
+    step_free_.assign(static_cast<std::size_t>(N_), 0);
+    leg_terms_.resize(static_cast<std::size_t>(N_));
+    leg_couplings_.reserve(static_cast<std::size_t>(8 * N_));
+  }
   u_lower_.setZero(nu);
   u_upper_.setZero(nu);
   h_lower_.setZero(nh);
@@ -197,7 +207,7 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
                                   : in.velocity_reference;
     parameters_.head<10>() << stage_reference_.col(k), std::cos(next_yaw), std::sin(next_yaw), std::cos(yaw),
         std::sin(yaw), sample_height_(k + 1), sample_acceleration_(k + 1), sample_height_(k), sample_acceleration_(k);
-    parameters_.tail<models::LipmWalking::max_com_faces>().setZero();
+    parameters_.tail<models::LipmWalking::np - 10>().setZero();
 
     u_lower_.head<2>().setConstant(-kInf);  // jerks
     u_upper_.head<2>().setConstant(kInf);
@@ -260,12 +270,57 @@ void WalkingMpc::set_stage_data(const GaitSchedule& gait, const MpcMeasurement& 
     if (reachable_ && support != Support::Double &&
         (s.transition == Transition::Landing || s.transition == Transition::Landed))
       set_com_rows(k, support, s.next_support, s.transition == Transition::Landing);
-    transcription_->set_parameters(k, parameters_);
+    stage_parameters_.col(k) = parameters_;
     transcription_->set_constraint_bounds(k, h_lower_, h_upper_);
+    if (!steps_.empty()) {
+      steps_[static_cast<std::size_t>(k)] = shift;
+      step_free_[static_cast<std::size_t>(k)] = free_step;
+    }
     support = s.next_support;
   }
-  transcription_->set_parameters(N_, parameters_);
+  if (scenario_.three_mass.enabled) set_leg_terms(gait, in, f0);
+  for (int k = 0; k < N_; ++k) transcription_->set_parameters(k, stage_parameters_.col(k));
+  transcription_->set_parameters(N_, stage_parameters_.col(N_ - 1));
   transcription_->set_initial_state(x0_);
+}
+
+void WalkingMpc::set_leg_terms(const GaitSchedule& gait, const MpcMeasurement& in, const Eigen::Vector2d& f0) {
+  using M = models::LipmWalking;
+  LegPreviewInput legs;
+  legs.preview = preview_;
+  legs.steps = steps_;
+  legs.step_free = step_free_;
+  legs.current = gait.current_support();
+  legs.sample_in_support = gait.standing() ? 0 : gait.sample_in_support();
+  legs.samples_per_support = gait.samples_per_support();
+  legs.sample_time = scenario_.horizon.sample_time;
+  legs.gravity = scenario_.robot.gravity;
+  if (!gait.standing()) {
+    legs.swing_position = in.foot_in_air - f0;
+    legs.swing_velocity = in.foot_in_air_velocity;
+    legs.swing_acceleration = in.foot_in_air_acceleration;
+    legs.lift_off = (gait.current_support() == Support::Left ? in.right : in.left).position - f0;
+  }
+  legs.waist_height_acceleration = std::span<const double>(sample_acceleration_.data() + 1, static_cast<std::size_t>(N_));
+  preview_leg_cop_terms(scenario_.three_mass, legs, leg_terms_);
+  // λ, σ into the stages' parameters; the couplings κ Δf_j into the CoP rows (2.57) of stage k,
+  // turned into its support's frame: h0 = c dx + s dy, h1 = c dy − s dx.
+  leg_couplings_.clear();
+  for (int k = 0; k < N_; ++k) {
+    const LegCopTerms& t = leg_terms_[static_cast<std::size_t>(k)];
+    auto p = stage_parameters_.col(k);
+    p(M::leg_parameter) = t.leg_share;
+    p.segment<2>(M::leg_parameter + 1) = t.constant;
+    const double c = p(2), s = p(3);
+    for (const StepCoupling& step : t.steps) {
+      if (step.stage < 0) continue;
+      const double kappa = step.coefficient;
+      leg_couplings_.push_back({k, 0, step.stage, 2, c * kappa});
+      leg_couplings_.push_back({k, 0, step.stage, 3, s * kappa});
+      leg_couplings_.push_back({k, 1, step.stage, 2, -s * kappa});
+      leg_couplings_.push_back({k, 1, step.stage, 3, c * kappa});
+    }
+  }
 }
 
 void WalkingMpc::tightest_offsets(Support side, bool on_toe, double low, double high) {
@@ -327,6 +382,7 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
   // The model is linear: its QP at w = 0 is the OCP itself, and one solve is exact.
   transcription_->linearize(w_, ocp::HessianKind::GaussNewton, nullptr, qp_);
   condenser_.condense(qp_);
+  if (scenario_.three_mass.enabled) condenser_.add_path_control_terms(leg_couplings_);
   if (!mean_velocity_terms_.empty()) {
     for (int r = 0; r < mean_velocity_target_.size(); r += 2) {  // window ending at r / 2 + 1
       const int stage = r / 2, end = stage + 1;

@@ -21,6 +21,7 @@
 #include <stride/solvers/qp/soft_constraints.hpp>
 #include <stride/walking/gait_schedule.hpp>
 #include <stride/walking/scenario.hpp>
+#include <stride/walking/three_mass_preview.hpp>
 
 namespace stride::walking {
 
@@ -37,6 +38,9 @@ struct MpcMeasurement {
   Eigen::Matrix<double, 6, 1> com = Eigen::Matrix<double, 6, 1>::Zero();  // (c, ċ, c̈) per axis
   FootPose left, right;  // on the ground; the foot in the air: where it lifted off
   Eigen::Vector2d foot_in_air = Eigen::Vector2d::Zero();         // its position now, for (2.25)
+  // Its velocity and acceleration now: read with the scenario's `three_mass` section, whose
+  // swing leg follows the foot's quintic from this state (walking/three_mass_preview.hpp).
+  Eigen::Vector2d foot_in_air_velocity = Eigen::Vector2d::Zero(), foot_in_air_acceleration = Eigen::Vector2d::Zero();
   Eigen::Vector2d velocity_reference = Eigen::Vector2d::Zero();  // trunk frame [m/s]
   double yaw_rate_reference = 0.0;  // [rad/s]; the gait keeps stepping while it is non-zero
   // The yaw plan (orientation.hpp) over the preview, per stage k = 0..N−1: the trunk's and the
@@ -89,6 +93,8 @@ class WalkingMpc {
   /// The toe joint's distance ahead of the sole centre and the CoP's largest z⁺ beyond it (3.12) [m].
   double toe_joint() const { return toe_joint_; }
   double max_cop_beyond_toe() const { return max_cop_beyond_toe_; }
+  /// With the scenario's `three_mass` section: the legs' CoP terms of the last QP's stages.
+  const std::vector<LegCopTerms>& leg_cop_terms() const { return leg_terms_; }
   /// The planned trajectory of the last solve, multiple-shooting layout [N(nx+nu)+nx].
   const Eigen::VectorXd& plan() const { return plan_; }
 
@@ -105,6 +111,8 @@ class WalkingMpc {
   SizedSolver& solver_for(int layout, int n, int m);
   solvers::qp::SoftConstraintQpSolver* soft_solver(SizedSolver& s);
   void set_stage_data(const GaitSchedule& gait, const MpcMeasurement& measurement);
+  // λ, σ and the couplings of the three-mass CoP (3.34) per stage (three_mass_preview.hpp).
+  void set_leg_terms(const GaitSchedule& gait, const MpcMeasurement& measurement, const Eigen::Vector2d& f0);
   // The CoM rows (3.8), (3.9), (3.17) of stage k, which lands `landing` after `rear` supported
   // (the touchdown rows only if `touchdown_rows`).
   void set_com_rows(int k, Support rear, Support landing, bool touchdown_rows);
@@ -138,6 +146,13 @@ class WalkingMpc {
   int mean_velocity_lag_ = 0;
   double two_steps_ = 0.0;            // 2 τ_step [s]
   Eigen::Matrix2Xd stage_reference_;  // ċ_ref of stage k in the world frame [2 × N]
+  Eigen::MatrixXd stage_parameters_;  // p of stage k [np × N]
+  // The three-mass CoP (appendix C): the steps the gait fixes and which are free, per stage; the
+  // legs' terms; their couplings to free steps as terms of the dense QP's CoP rows (3.50).
+  std::vector<Eigen::Vector2d> steps_;
+  std::vector<char> step_free_;
+  std::vector<LegCopTerms> leg_terms_;
+  std::vector<solvers::Condenser::ControlTerm> leg_couplings_;
   MpcSolution solution_;
 };
 

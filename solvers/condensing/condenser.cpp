@@ -50,6 +50,8 @@ Condenser::Condenser(int horizon, int nx, int nu, int nh) : N_(horizon), nx_(nx)
   bank_A_.setZero(static_cast<Eigen::Index>(max_rows), nU);
   bank_Ax0_.setZero(static_cast<Eigen::Index>(max_rows), nx_);
   bank_valid_.assign(max_rows, 0);
+  row_position_.assign(max_rows, -1);
+  free_position_.assign(static_cast<std::size_t>(nU), -1);
   layouts_.reserve(kMaxLayouts);
   parked_.reserve(kMaxLayouts);
 }
@@ -494,6 +496,32 @@ void Condenser::add_state_least_squares(const std::vector<StateTerm>& terms, con
   reduced_.H.noalias() += weight * ls_J_.transpose() * ls_J_;
   gr_.noalias() += weight * ls_J_.transpose() * ls_r_;
   Grx0_.noalias() += weight * ls_J_.transpose() * ls_Jx0_;
+}
+
+void Condenser::add_path_control_terms(const std::vector<ControlTerm>& terms) {
+  if (!source_) throw std::logic_error("Condenser::add_path_control_terms before condense");
+  std::fill(row_position_.begin(), row_position_.end(), -1);
+  for (std::size_t c = 0; c < rows_.size(); ++c) row_position_[row_key(rows_[c])] = static_cast<int>(c);
+  std::fill(free_position_.begin(), free_position_.end(), -1);
+  for (std::size_t a = 0; a < free_.size(); ++a) free_position_[static_cast<std::size_t>(free_[a])] = static_cast<int>(a);
+  for (const ControlTerm& t : terms) {
+    if (t.stage < 0 || t.stage >= N_ || t.index < 0 || t.index >= nh_ || t.control_stage < 0 ||
+        t.control_stage >= N_ || t.control_index < 0 || t.control_index >= nu_)
+      throw std::invalid_argument("Condenser::add_path_control_terms: term (stage " + std::to_string(t.stage) +
+                                  ", row " + std::to_string(t.index) + ", control stage " +
+                                  std::to_string(t.control_stage) + ", control " + std::to_string(t.control_index) +
+                                  ") is out of range");
+    const int row = row_position_[row_key({t.stage, t.index, true})];
+    if (row < 0) continue;  // no finite bound: not a row of the dense QP
+    const int control = t.control_stage * nu_ + t.control_index;
+    const int free = free_position_[static_cast<std::size_t>(control)];
+    if (free >= 0) {
+      reduced_.A(row, free) += t.coefficient;
+    } else {  // fixed: U = u_fixed there
+      lbAr_(row) -= t.coefficient * u_fixed_(control);
+      ubAr_(row) -= t.coefficient * u_fixed_(control);
+    }
+  }
 }
 
 void Condenser::embed(const Eigen::Ref<const VectorXd>& dx0) {

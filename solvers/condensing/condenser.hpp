@@ -51,6 +51,20 @@ class Condenser {
   /// (2.55). Call after condense and before embed; undone by the next condense.
   void add_state_least_squares(const std::vector<StateTerm>& terms, const Eigen::VectorXd& target,
                                double weight);
+  /// One term of a path constraint that reads a control of another stage: the row `index` of
+  /// stage `stage`'s path constraints gains coefficient · Δu_{control_stage}[control_index].
+  /// Multiple shooting writes stage k's constraints on (x_k, u_k) only; a constraint that
+  /// reads a later decision (the three-mass CoP (3.50) reads the swing leg's previewed
+  /// landing, (3.49)) is added to the dense QP this way.
+  struct ControlTerm {
+    int stage, index;
+    int control_stage, control_index;
+    double coefficient;
+  };
+  /// Adds the terms to the dense QP's rows: a free control's into A, a fixed one's into the
+  /// bounds; a term on a row without a finite bound is dropped. Call after condense and before
+  /// embed; undone by the next condense. expand_dual does not see them.
+  void add_path_control_terms(const std::vector<ControlTerm>& terms);
   /// Adds δ to the diagonal of the QP's Hessian (regularisation of an indefinite exact
   /// Hessian); undone by the next condense.
   void add_to_hessian_diagonal(double delta) { reduced_.H.diagonal().array() += delta; }
@@ -180,6 +194,7 @@ class Condenser {
   mutable Eigen::VectorXd lambda_next_;       // scratch [nx]
   Eigen::MatrixXd ls_J_, ls_Jx0_;             // add_state_least_squares: ∂r/∂z, ∂r/∂Δx_0
   Eigen::VectorXd ls_r_;                      // its residual at z = 0, Δx_0 = 0
+  std::vector<int> row_position_, free_position_;  // add_path_control_terms: row key / control → position, or −1
 };
 
 }  // namespace stride::solvers

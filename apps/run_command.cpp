@@ -1,6 +1,8 @@
 #include <stride/apps/run_command.hpp>
 
+#include <algorithm>
 #include <cstdlib>
+#include <iterator>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -42,10 +44,6 @@ int run_3d(const RunCommand& command) {
       throw walking3d::ScenarioError(command.scenario +
                                      ": --push-envelope is for the chapter-2 walking scenarios; a 3D scenario "
                                      "(a `model:` key) has no pushes");
-    if (command.multibody)
-      throw walking3d::ScenarioError(command.scenario +
-                                     ": --multibody is for the 2D walking scenarios; the 3D scenarios' robot (l0 = "
-                                     "robot.leg_length) is not the biped's");
     scenario = walking3d::load_scenario3d(command.scenario);
     if (!command.solver.empty()) {
       const auto solver = solvers::parse_mpc_solver(command.solver);
@@ -58,6 +56,17 @@ int run_3d(const RunCommand& command) {
       if (scenario.solver.solver == solvers::MpcSolver::Rti && command.sqp_iterations == 0)
         throw walking3d::ScenarioError("--sqp-iterations: rti needs at least 1 iteration per sample");
       scenario.solver.iterations = command.sqp_iterations;
+    }
+    if (!command.model.empty()) {
+      constexpr walking3d::ContactModel models[] = {
+          walking3d::ContactModel::VerticalForces, walking3d::ContactModel::ForceEdges,
+          walking3d::ContactModel::Accelerations, walking3d::ContactModel::MultiParticle};
+      const auto known = std::find_if(std::begin(models), std::end(models),
+                                      [&](walking3d::ContactModel m) { return walking3d::model_name(m) == command.model; });
+      if (known == std::end(models))
+        throw walking3d::ScenarioError("--model: expected point_mass_3d, contact_force_edges, point_mass_acceleration_3d "
+                                       "or multi_particle, got '" + command.model + "'");
+      scenario.model = *known;
     }
     if (!command.integrator.empty()) {
       if (command.integrator != "erk" && command.integrator != "cvodes")
@@ -83,14 +92,28 @@ int run_3d(const RunCommand& command) {
     result = walking3d::simulate_3d(scenario, options);
   }
   trajectory.close();
-  walking3d::write_summary(dir, scenario, result);
+  std::optional<walking3d::Truth3d> truth;
+  if (command.multibody && result.rows.size() >= 2) {
+    truth = walking3d::multibody_truth_3d(scenario, result);
+    walking::write_truth_csv(dir / "multibody.csv", truth->truth);
+  }
+  walking3d::write_summary(dir, scenario, result, truth ? &truth->summary : nullptr);
   const walking3d::RunStatistics st = walking3d::statistics(result);
   std::cout << "stride run: " << scenario.name << " (" << solvers::to_string(scenario.solver.solver) << ", "
             << scenario.solver.integrator << "): " << result.samples << " samples, " << result.end_status
             << ", CoM rise " << st.com_rise * 1e3 << " mm, max vertical GRF " << st.max_grf_z
             << " N, min contact force " << st.min_contact_force << " N, failed samples " << result.failed_samples
             << ", solve median " << st.solve_us_median << " us (p95 " << st.solve_us_p95 << ")\n";
-  std::cout << "  wrote " << (dir / "trajectory.csv").string() << ", " << (dir / "summary.json").string() << '\n';
+  if (truth) {
+    const walking3d::Truth3dSummary& t = truth->summary;
+    std::cout << "  multibody: force error mean " << t.force_error_mean << " N (max " << t.force_error_max
+              << "), model CoP error mean " << t.cop_error_mean * 1e3 << " mm (max " << t.cop_error_max * 1e3
+              << "), legs out of reach in " << t.truth.unreachable_samples << " of " << t.truth.samples
+              << " samples, unsupported " << t.truth.unsupported_samples << ", true CoP margin "
+              << t.truth.min_margin * 1e3 << " mm\n";
+  }
+  std::cout << "  wrote " << (dir / "trajectory.csv").string() << ", " << (dir / "summary.json").string()
+            << (truth ? ", " + (dir / "multibody.csv").string() : std::string()) << '\n';
   if (result.failed_samples > 0)
     std::cerr << "stride run: " << scenario.name << ": warning: " << result.failed_samples << " of " << result.samples
               << " samples failed (the previous plan, shifted, was applied); first at t = " << result.first_failure_time
@@ -106,9 +129,9 @@ int run_3d(const RunCommand& command) {
 }
 
 int run_2d(const RunCommand& command) {
-  if (!command.solver.empty() || !command.integrator.empty() || command.sqp_iterations >= 0) {
+  if (!command.solver.empty() || !command.integrator.empty() || !command.model.empty() || command.sqp_iterations >= 0) {
     std::cerr << "stride run: " << command.scenario
-              << ": --solver, --sqp-iterations and --integrator are for 3D scenarios (a `model:` key); this "
+              << ": --solver, --sqp-iterations, --integrator and --model are for 3D scenarios (a `model:` key); this "
                  "linear walking MPC solves its QPs exactly\n";
     return 2;
   }

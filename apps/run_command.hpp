@@ -4,9 +4,10 @@
 //
 //   stride run SCENARIO.yaml [--out DIR] [--no-plots] [--push-envelope]
 //   stride run 3D_SCENARIO.yaml [--out DIR] [--no-plots] [--solver ipopt|sqp|rti]
-//                               [--sqp-iterations K] [--integrator erk|cvodes]
+//                               [--sqp-iterations K] [--integrator erk|cvodes] [--model NAME]
+//                               [--multibody]
 //
-// 3D: the options override the scenario's solver section; writes DIR/trajectory.csv,
+// 3D: the options override the scenario's solver section and model; writes DIR/trajectory.csv,
 // DIR/summary.json and DIR/com_height.png, DIR/grf.png (tools/plot_stairs.py; grf.png overlays
 // the runs with and without compliance found in DIR's parent).
 //
@@ -24,9 +25,9 @@ struct RunCommand {
   std::string out;
   bool plots = true;
   bool push_envelope = false;  // bisection on the first push, then the run just below it
-  bool multibody = false;      // 2D: also the walk's multibody truth (multibody.csv, summary)
+  bool multibody = false;      // also the walk's multibody truth (multibody.csv, summary)
   // 3D scenarios only; empty / negative: the scenario's value.
-  std::string solver, integrator;
+  std::string solver, integrator, model;
   int sqp_iterations = -1;
 };
 

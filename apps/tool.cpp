@@ -112,8 +112,11 @@ int run_tool(int argc, char** argv) {
   run->add_flag("--push-envelope", rc.push_envelope,
                 "find the largest first push survived (bisection), then run with it");
   run->add_flag("--multibody", rc.multibody,
-                "2D scenarios: also replay the walk on the MuJoCo biped (multibody.csv: true CoP, wrench, torques; "
-                "summary.json: multibody)");
+                "also replay the walk on the MuJoCo biped (multibody.csv: true CoP, wrench, torques; summary.json: "
+                "multibody); 3D: a biped-sized scenario such as stairs_biped.yaml");
+  run->add_option("--model", rc.model,
+                  "3D scenarios: point_mass_3d, contact_force_edges, point_mass_acceleration_3d or multi_particle "
+                  "(default: the scenario's)");
   run->add_option("--solver", rc.solver, "3D scenarios: ipopt, sqp or rti (default: the scenario's)");
   run->add_option("--sqp-iterations", rc.sqp_iterations,
                   "3D scenarios: SQP iterations per sample (sqp: 0 = to convergence; rti: >= 1)")

@@ -221,7 +221,7 @@ add_test(NAME cli.run_3d_iterations_with_ipopt
   COMMAND ${expect} 2 "--sqp-iterations: needs --solver sqp or rti"
           $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --solver ipopt --sqp-iterations 2 --no-plots)
 add_test(NAME cli.run_2d_rejects_solver_option
-  COMMAND ${expect} 2 "--solver, --sqp-iterations and --integrator are for 3D scenarios"
+  COMMAND ${expect} 2 "--solver, --sqp-iterations, --integrator and --model are for 3D scenarios"
           $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/herdt2010.yaml --solver ipopt --no-plots)
 add_test(NAME cli.run_3d_solver_failure_mid_run
   COMMAND ${expect} 1 "warning: 10 of 49 samples failed .*first at t = 3\\.9 s: SQP: 3 iterations"
@@ -450,12 +450,17 @@ add_test(NAME cli.biped_identify_no_reference_segment
           --duration 2 --out ${CMAKE_CURRENT_BINARY_DIR}/identify-bad)
 
 # stride run --multibody (issue 17): the walk replayed on the biped, multibody.csv and the
-# summary's multibody section written; refused for 3D scenarios.
+# summary's multibody section written; for a 3D run of the biped's size, the model's force and
+# CoP against the biped's.
 add_test(NAME cli.run_multibody
   COMMAND ${expect} --whole 0 "multibody: \\(3.24\\) [0-9.e+]+ N²m²s, \\(3.25\\) [0-9.e+]+ J.*wrote .*multibody.csv"
           $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/herdt2010.yaml --multibody --no-plots
           --out ${CMAKE_CURRENT_BINARY_DIR}/run-multibody)
-add_test(NAME cli.run_multibody_3d_refused
-  COMMAND ${expect} 2 "--multibody is for the 2D walking scenarios"
-          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --multibody --no-plots
+add_test(NAME cli.run_multibody_3d
+  COMMAND ${expect} --whole 0 "multibody: force error mean [0-9.e+]+ N .*legs out of reach in 0 of [0-9]+ samples.*wrote .*multibody.csv"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs_biped.yaml --multibody --no-plots
           --out ${CMAKE_CURRENT_BINARY_DIR}/run-multibody-3d)
+add_test(NAME cli.run_bad_3d_model
+  COMMAND ${expect} 2 "--model: expected point_mass_3d, contact_force_edges, point_mass_acceleration_3d or multi_particle, got 'pointmass'"
+          $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --model pointmass --no-plots
+          --out ${CMAKE_CURRENT_BINARY_DIR}/run-bad-3d-model)

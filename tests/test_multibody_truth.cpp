@@ -320,8 +320,11 @@ TEST(MultibodyTruth, SettingsThatDoNotFitTheWalkAreNamed) {
   WalkResult one = walk;
   one.samples.resize(1);
   EXPECT_NE(message(one, {}).find("at least two samples"), std::string::npos) << message(one, {});
-  WalkResult flying = walk;  // both feet in the air
-  for (WalkSample& s : flying.samples) s.left.position.z() = s.right.position.z() = 0.1;
+  WalkResult flying = walk;  // both feet in the air, moving
+  for (WalkSample& s : flying.samples) {
+    s.left.position.z() = s.right.position.z() = 0.1;
+    s.left.velocity.x() = s.right.velocity.x() = 0.1;
+  }
   EXPECT_NE(message(flying, {}).find("no foot is on the ground at t = 0.005"), std::string::npos) << message(flying, {});
 }
 

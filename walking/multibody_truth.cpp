@@ -88,7 +88,8 @@ MultibodyTruth multibody_truth(const WalkResult& walk, double control_sample_tim
     }
     s.com_plan = p.com;
     const double lift = 1.0 / (p.com_acceleration.z() + gravity);
-    s.cop_plan = p.com.head<2>() - p.com.z() * lift * p.com_acceleration.head<2>();
+    const double surface = p.left_on_ground ? p.left.position.z() : p.right.position.z();  // under the support
+    s.cop_plan = p.com.head<2>() - (p.com.z() - surface) * lift * p.com_acceleration.head<2>();
     s.contacts = {contact_of(p.left_on_ground, p.left), contact_of(p.right_on_ground, p.right)};
     ++sum.samples;
     if (!s.reachable) {

@@ -16,7 +16,8 @@
 //      z^y = Σ_k [m_k (c̈_k^z + g) c_k^y − m_k c_k^z c̈_k^y + L̇_k^x] / Σ_k m_k (c̈_k^z + g),
 //    with g > 0 and L̇_k = I_k ω̇_k + ω_k × I_k ω_k (world frame); (3.32) prints both moment
 //    terms with +, and drops the gyroscopic one under its symmetric-body assumption;
-//  - the point mass's CoP z = c − c^z c̈ / (c̈^z + g) (3.1), the plan's own prediction.
+//  - the point mass's CoP z = c − (c^z − s) c̈ / (c̈^z + g) (3.1), the plan's own prediction, s the height of
+//    the support's surface (0 on flat ground).
 // The energy criteria of §3.4 integrate over the walk by the midpoint rule:
 //   (3.24) ∫ Σ_j τ_j² dt,  (3.25) ∫ Σ_j |τ_j q̇_j| dt, j over the 14 actuated joints.
 #include <array>

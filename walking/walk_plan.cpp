@@ -49,8 +49,11 @@ struct Hermite {
   }
 };
 
-bool resting_on_ground(const FootState& f) {
-  return f.position.z() == 0.0 && f.velocity.isZero(0.0) && f.acceleration.isZero(0.0);
+// On the ground under it (flat or a stair's surface) over the interval: at rest, and in the same
+// place, at both its ends.
+bool resting_on_ground(const FootState& a, const FootState& b) {
+  return a.velocity.isZero(0.0) && a.acceleration.isZero(0.0) && b.velocity.isZero(0.0) &&
+         b.acceleration.isZero(0.0) && a.position == b.position;
 }
 
 FootState interpolate(const Hermite& H, const FootState& a, const FootState& b) {
@@ -95,8 +98,8 @@ PlanPoint WalkPlan::at(double t) const {
           b.trunk_yaw_acceleration, p.trunk_yaw, p.trunk_yaw_rate, p.trunk_yaw_acceleration);
   p.left = interpolate(H, a.left, b.left);
   p.right = interpolate(H, a.right, b.right);
-  p.left_on_ground = resting_on_ground(a.left) && resting_on_ground(b.left);
-  p.right_on_ground = resting_on_ground(a.right) && resting_on_ground(b.right);
+  p.left_on_ground = resting_on_ground(a.left, b.left);
+  p.right_on_ground = resting_on_ground(a.right, b.right);
   return p;
 }
 

@@ -10,8 +10,9 @@
 // values along a smooth step; a lifted foot's follows the closed loop's quintic back to flat. A
 // push's velocity jump spreads over its sample interval.
 //
-// A foot is on the ground over a sample interval when it rests on the ground (height, velocity
-// and acceleration zero) at both its samples.
+// A foot is on the ground over a sample interval when it rests (velocity and acceleration zero)
+// in the same place at both its samples: on the ground under it, flat or a stair's surface (3D
+// runs).
 #include <vector>
 
 #include <Eigen/Core>

@@ -16,7 +16,8 @@
 namespace stride::walking3d {
 
 struct LegParticle {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero(), acceleration = Eigen::Vector3d::Zero();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero(),
+                  acceleration = Eigen::Vector3d::Zero();
 };
 
 /// The stance leg's particle (0) and the swing leg's (1) at time t ≥ 0.

@@ -9,6 +9,7 @@
 
 #include <stride/platform/build_record.hpp>
 #include <stride/walking/percentile.hpp>
+#include <stride/walking/truth_output.hpp>
 
 namespace stride::walking3d {
 
@@ -66,7 +67,8 @@ void write_row(walking::CsvFile& trajectory, const TrajectoryRow& row) {
   trajectory.end_row();
 }
 
-void write_summary(const std::filesystem::path& dir, const Scenario3d& s, const RunResult3d& r) {
+void write_summary(const std::filesystem::path& dir, const Scenario3d& s, const RunResult3d& r,
+                   const Truth3dSummary* truth) {
   const RunStatistics st = statistics(r);
   nlohmann::json heights = nlohmann::json::array();
   for (int i = 0; i < s.gait.steps; ++i) heights.push_back(s.footstep(i).z());
@@ -99,6 +101,15 @@ void write_summary(const std::filesystem::path& dir, const Scenario3d& s, const 
       {"min_contact_force_N", st.min_contact_force},
       {"com_rise_m", st.com_rise},
       {"solve_us", {{"median", st.solve_us_median}, {"p95", st.solve_us_p95}, {"max", st.solve_us_max}}}};
+  if (truth) {
+    nlohmann::json t = walking::truth_summary_json(truth->truth);
+    t["compared_samples"] = truth->compared;
+    t["force_error_mean_N"] = truth->force_error_mean;
+    t["force_error_max_N"] = truth->force_error_max;
+    t["model_cop_error_mean_m"] = truth->cop_error_mean;
+    t["model_cop_error_max_m"] = truth->cop_error_max;
+    summary["multibody"] = t;
+  }
   platform::record_build(summary);
   std::ofstream out = open(dir / "summary.json");
   out << summary.dump(2) << '\n';

@@ -7,6 +7,7 @@
 #include <stride/walking/csv_file.hpp>
 
 #include <stride/walking3d/closed_loop.hpp>
+#include <stride/walking3d/multibody_truth_3d.hpp>
 
 namespace stride::walking3d {
 
@@ -24,7 +25,9 @@ RunStatistics statistics(const RunResult3d& result);
 walking::CsvFile open_trajectory(const std::filesystem::path& file);
 void write_row(walking::CsvFile& trajectory, const TrajectoryRow& row);
 
-/// Writes DIR/summary.json (DIR must exist). Throws std::runtime_error if it cannot be written.
-void write_summary(const std::filesystem::path& dir, const Scenario3d& scenario, const RunResult3d& result);
+/// Writes DIR/summary.json (DIR must exist), with a `multibody` section if `truth` is given.
+/// Throws std::runtime_error if it cannot be written.
+void write_summary(const std::filesystem::path& dir, const Scenario3d& scenario, const RunResult3d& result,
+                   const Truth3dSummary* truth = nullptr);
 
 }  // namespace stride::walking3d

@@ -5,10 +5,14 @@
 
 namespace stride::walking3d {
 
+double footstep_phase(const Scenario3d& s, double t) {
+  const double phase = t / s.gait.single_support;
+  return std::abs(phase - std::round(phase)) < 1e-9 ? std::round(phase) : phase;
+}
+
 std::array<LegParticle, 2> leg_particles(const Scenario3d& s, double t) {
   const double T = s.gait.single_support;
-  // The phase, snapped to the footstep boundaries it is within rounding of: there both feet rest.
-  const double phase = std::abs(t / T - std::round(t / T)) < 1e-9 ? std::round(t / T) : t / T;
+  const double phase = footstep_phase(s, t);
   const int i = std::clamp(static_cast<int>(std::floor(phase)), 0, s.gait.steps - 1);
   const double sigma = std::clamp(phase - i, 0.0, 1.0);
   const double s2 = sigma * sigma, s3 = s2 * sigma, rest = 1.0 - sigma;

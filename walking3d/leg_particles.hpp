@@ -20,6 +20,10 @@ struct LegParticle {
                   acceleration = Eigen::Vector3d::Zero();
 };
 
+/// t / single_support, snapped to the footstep switch it is within rounding of (there both feet
+/// rest): footstep i supports phases [i, i + 1).
+double footstep_phase(const Scenario3d& scenario, double t);
+
 /// The stance leg's particle (0) and the swing leg's (1) at time t ≥ 0.
 std::array<LegParticle, 2> leg_particles(const Scenario3d& scenario, double t);
 

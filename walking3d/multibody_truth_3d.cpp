@@ -30,10 +30,7 @@ walking::WalkResult walk_of_run(const Scenario3d& s, const RunResult3d& run) {
     walking::WalkSample w;
     w.t = row.t;
     const std::array<LegParticle, 2> legs = leg_particles(s, row.t);
-    const double phase = row.t / s.gait.single_support;  // as leg_particles snaps it
-    const int footstep = std::clamp(
-        static_cast<int>(std::floor(std::abs(phase - std::round(phase)) < 1e-9 ? std::round(phase) : phase)), 0,
-        s.gait.steps - 1);
+    const int footstep = std::clamp(static_cast<int>(std::floor(footstep_phase(s, row.t))), 0, s.gait.steps - 1);
     const bool left_stance = (footstep % 2 == 0) == s.gait.first_support_left;
     w.support = left_stance ? walking::Support::Left : walking::Support::Right;
     (left_stance ? w.left : w.right) = foot_of(legs[0], s.robot.leg_particle_height);

@@ -148,11 +148,8 @@ int run_identify(const IdentifyCommand& c) {
      << "| reference [m/s] | one mass: true CoP margin [mm], unsupported | three masses: true CoP margin [mm], "
         "unsupported |\n|---|---|---|\n";
   nlohmann::json closed_loop = nlohmann::json::array();
-  const bool toes = scenario.reachability.uses_toes();  // the three-mass MPC has no toe rows (3.17)
-  if (toes) md << "| (none: the three-mass MPC does not run com_polyhedron_toes) | | |\n";
-  Progress loop_progress("stride biped identify: three-mass closed loops", toes ? 0.0 : static_cast<double>(runs.size()),
-                         " walks");
-  for (std::size_t i = 0; i < runs.size() && !toes; ++i) {
+  Progress loop_progress("stride biped identify: three-mass closed loops", static_cast<double>(runs.size()), " walks");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
     const IdentificationRun& r = runs[i];
     std::vector<walking::ScenarioOverride> overrides = base;
     overrides.push_back({"references[1].vx", format("%.6g", r.speed)});

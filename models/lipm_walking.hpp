@@ -22,7 +22,8 @@
 //   p8, p9  c^z and c̈^z at k (the CoP z_k of the toe rows), read only with varying_height
 //   p10     λ, the legs' share of the vertical force at k+1 (appendix C, 0 for one mass)
 //   p11,p12 σ, the legs' CoP terms at k+1 that the QP's variables do not carry (world frame)
-//   p13..   per CoM face j: the secant's widening Δb_j / z⁺_max of (3.17) (lift-off rows; 0 without toes)
+//   p13..15 λ, σ at k (the CoP z_k of the toe rows)
+//   p16..   per CoM face j: the secant's widening Δb_j / z⁺_max of (3.17) (lift-off rows; 0 without toes)
 //
 // The three-mass CoP (3.34) with a waist particle (the state's c) and two leg particles that
 // follow the feet (walking/walking_mpc.hpp) is, relative to the support foot,
@@ -30,8 +31,8 @@
 // z_w the waist's own CoP (3.1), 1 − λ = m_w (c̈_w^z + g) / Σ_k m_k (c̈_k^z + g). The last sum
 // is the swing leg's quintic, linear in the previewed landings (3.49): it reads steps Δfⱼ of
 // other stages, which a stage's constraint cannot, so the controller adds it to the dense QP
-// (Condenser::add_path_control_terms) and to σ where the step is known. λ = σ = 0 is the one
-// point mass of chapter 2.
+// (Condenser::add_path_control_terms) and to σ where the step is known. The toe rows' z_k is
+// the same CoP at k (p13..15). λ = σ = 0 is the one point mass of chapter 2.
 //
 // The CoM rows (§3.2, figure 3.1) are written for a stage whose step Δf_k lands a foot: sample k
 // is the touchdown (the double support begins, ⁻DS), sample k + 1 the lift-off of the rear foot
@@ -68,7 +69,7 @@ namespace stride::models {
 struct LipmWalking {
   static constexpr std::string_view name = "lipm_walking";
   static constexpr int max_com_faces = 10;  // faces of the CoM polygons (3.4)
-  static constexpr int nx = 8, nu = 4, np = 13 + max_com_faces;
+  static constexpr int nx = 8, nu = 4, np = 16 + max_com_faces;
   // r = (ċ_{k+1} − ċ_ref [2], jerk_k [2], z_{k+1} − f_{k+1} [2]): (2.26), (2.27), (2.28).
   static constexpr int nr = 6, nr_terminal = 0;
   static constexpr int max_polygon_edges = 8;
@@ -81,8 +82,9 @@ struct LipmWalking {
   /// or c_{k+2}.
   static constexpr int touchdown_row(int instant) { return 4 + 2 * max_polygon_edges + instant * max_com_faces; }
   static constexpr int liftoff_row(int instant) { return touchdown_row(2) + instant * max_com_faces; }
-  static constexpr int leg_parameter = 10;  // λ, then σ^x, σ^y
-  static constexpr int toe_parameter = 13;
+  static constexpr int leg_parameter = 10;      // λ, then σ^x, σ^y at k + 1
+  static constexpr int leg_now_parameter = 13;  // the same at k
+  static constexpr int toe_parameter = 16;
   /// The first of the two capture-point rows: ξ = c + ċ/ω, ω = √(g/h), of x_{k+1} relative to
   /// f_{k+1} in that support's frame. Not in the thesis: the controller bounds it at the last
   /// stage of a preview that ends standing, so that the robot comes to rest where its CoP can
@@ -191,7 +193,9 @@ struct LipmWalking {
     const T com_y[4] = {x[3], x[3] - t * x[4] + t2 * x[5], next_y.position,
                         next_y.position + t * next_y.velocity + t2 * next_y.acceleration};
     const T hog = height_over_gravity_now(p);  // z_k − f_k, along the rear foot
-    const T cop_x = x[0] - hog * x[2] - x[6], cop_y = x[3] - hog * x[5] - x[7];
+    const T share = 1.0 - p[leg_now_parameter];
+    const T cop_x = share * (x[0] - hog * x[2] - x[6]) + p[leg_now_parameter + 1];
+    const T cop_y = share * (x[3] - hog * x[5] - x[7]) + p[leg_now_parameter + 2];
     const T cop_along = p[4] * cop_x + p[5] * cop_y;
     for (int instant = 0; instant < 2; ++instant) {
       const T ex = com_x[instant] - foot_x, ey = com_y[instant] - foot_y;  // c − f_{k+1}

@@ -35,25 +35,33 @@ double row_value(const solvers::qp::QpProblem& qp, int row, const VectorXd& z, d
 // CoP rows (2.57) equal (3.34) of the particles simulated from the plan that point expands to —
 // the waist from the plan's states, the stance leg at rest above its foot, the swing leg on
 // SwingFootTrajectory replanned from its measured state to the plan's landing (as the closed
-// loop flies it), later swings from rest to rest between the plan's supports.
-TEST(ThreeMassMpc, TheCoPRowsAreTheThreeMassesOfThePlannedParticles) {
+// loop flies it), later swings from rest to rest between the plan's supports. With toes, the
+// lift-off rows (3.17) read the same CoP one sample earlier; their bounds are those of the
+// one-mass MPC (the masses do not move them), whose rows are linear without a constant.
+void check_cop_rows(FeasibilityScheme scheme) {
   Scenario scenario;
+  scenario.reachability.constraints = scheme;
   scenario.three_mass = {true, 40.0, 9.0, 0.35};  // heavy legs: their share is large here
+  Scenario one_mass = scenario;
+  one_mass.three_mass.enabled = false;
   const int N = scenario.horizon.samples, P = 8;
   const double T = scenario.horizon.sample_time, g = scenario.robot.gravity;
   const ThreeMassModel model{40.0, 9.0, 9.0, 0.35};
-  constexpr int nx = models::LipmWalking::nx, nu = models::LipmWalking::nu, nz = nx + nu;
+  using M = models::LipmWalking;
+  constexpr int nx = M::nx, nu = M::nu, nz = nx + nu;
   const Robot& robot = scenario.robot;  // the CoP rectangle (2.57) of one sole
   const double half[2] = {0.5 * robot.sole_length - robot.cop_margin, 0.5 * robot.sole_width - robot.cop_margin};
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
+  int toe_rows = 0;
   for (int j = 0; j < P - 1; ++j) {
     GaitSchedule gait(P, Support::Left, 1);
     gait.advance(false);
     for (int i = 0; i < j; ++i) gait.advance(false);
     ASSERT_EQ(gait.sample_in_support(), j);
     MpcMeasurement in;
-    for (int i = 0; i < 6; ++i) in.com(i) = 0.1 * u(rng);
+    for (int i = 0; i < 6; ++i) in.com(i) = 0.05 * u(rng);
+    in.com(0) += 0.1;
     in.com(1) += 0.4;
     in.left.position = {0.2, 0.1};
     in.right.position = {0.0, -0.1};  // where the swing foot lifted off
@@ -75,9 +83,10 @@ TEST(ThreeMassMpc, TheCoPRowsAreTheThreeMassesOfThePlannedParticles) {
       in.com_height_acceleration(k) = 0.8 * std::cos(0.9 * (k + 1));
     }
     in.com_height_now = 0.8;
-    in.com_height_acceleration_now = 0.8;
-    WalkingMpc mpc(scenario, true);
+    in.com_height_acceleration_now = 0.3;
+    WalkingMpc mpc(scenario, true), twin(one_mass, true);
     mpc.step(gait, in);
+    twin.step(gait, in);
     const solvers::qp::QpProblem& qp = mpc.condenser().qp();
     const ocp::OcpQp& structured = mpc.structured_qp();
 
@@ -97,53 +106,73 @@ TEST(ThreeMassMpc, TheCoPRowsAreTheThreeMassesOfThePlannedParticles) {
       began[k + 1] = change ? k : began[k];
       index[k + 1] = change ? 0 : index[k] + 1;
     }
-    int row = 0;
-    for (int k = 0; k <= N; ++k) {
-      if (k > 0)
-        for (int i = 0; i < nx; ++i) row += std::isfinite(structured[k].lbx(i)) || std::isfinite(structured[k].ubx(i));
-      if (k == N) break;
-      const int cop_row = row;
-      for (int i = 0; i < models::LipmWalking::nh; ++i)
-        row += std::isfinite(structured[k].lg(i)) || std::isfinite(structured[k].ug(i));
-      const int i = k + 1;  // the sample this stage's CoP rows constrain
+    // z − f of the simulated particles at samples 0..N.
+    std::vector<Vector2d> cop(N + 1);
+    for (int i = 0; i <= N; ++i) {
       const Vector2d f = state(i).segment<2>(6);
-      // The swing foot's trajectory over its support.
-      SwingFootTrajectory swing;
+      SwingFootTrajectory swing;  // the swing foot's trajectory over its support
       double t_swing;
+      int end = i;
+      while (end < N && preview[static_cast<std::size_t>(end)].transition == Transition::None) ++end;
       if (began[i] < 0) {
         swing = air;
-        int end = k;
-        while (end < N && preview[static_cast<std::size_t>(end)].transition == Transition::None) ++end;
         ASSERT_LT(end, N);
         swing.replan(0.0, f + step(end), 0.0, (P - 1 - j) * T);
         t_swing = i * T;
       } else {
         const int b = began[i];
-        const Vector2d from = f - step(b);
-        int end = i;
-        while (end < N && preview[static_cast<std::size_t>(end)].transition == Transition::None) ++end;
         const Vector2d to = end < N ? Vector2d(f + step(end)) : Vector2d(f + step(b));  // beyond: as the step before
         FootState rest;
-        rest.position << from, 0.0;
+        rest.position << f - step(b), 0.0;
         swing.start(rest, 0.0, to, 0.0, (P - 1) * T);
         t_swing = index[i] * T;
       }
       Particles q;
-      q.position[0] << state(i)(0), state(i)(3), in.com_height(k);
-      q.acceleration[0] << state(i)(2), state(i)(5), in.com_height_acceleration(k);
+      q.position[0] << state(i)(0), state(i)(3), i == 0 ? in.com_height_now : in.com_height(i - 1);
+      q.acceleration[0] << state(i)(2), state(i)(5), i == 0 ? in.com_height_acceleration_now : in.com_height_acceleration(i - 1);
       const FootState s = swing.at(t_swing);
-      const int swing_leg = preview[static_cast<std::size_t>(k)].next_support == Support::Left ? 2 : 1;
+      const bool left_support = (i == 0 ? gait.current_support() : preview[static_cast<std::size_t>(i - 1)].next_support) == Support::Left;
+      const int swing_leg = left_support ? 2 : 1;
       q.position[static_cast<std::size_t>(swing_leg)] = s.position + Vector3d(0, 0, model.leg_height);
       q.acceleration[static_cast<std::size_t>(swing_leg)] = s.acceleration;
       q.position[static_cast<std::size_t>(3 - swing_leg)] << f, model.leg_height;
       q.acceleration[static_cast<std::size_t>(3 - swing_leg)].setZero();
-      const Vector2d expected = three_mass_cop(model, q, g) - f;  // yaw 0: the support frame is the world's
-      for (int axis = 0; axis < 2; ++axis)
-        EXPECT_NEAR(row_value(qp, cop_row + axis, point.x, -half[axis]), expected(axis), 1e-9)
-            << "j " << j << " stage " << k << " axis " << axis;
+      cop[static_cast<std::size_t>(i)] = three_mass_cop(model, q, g) - f;  // yaw 0: the world frame
+    }
+
+    int row = 0;
+    for (int k = 0; k <= N; ++k) {
+      if (k > 0)
+        for (int i = 0; i < nx; ++i) row += std::isfinite(structured[k].lbx(i)) || std::isfinite(structured[k].ubx(i));
+      if (k == N) break;
+      for (int i = 0; i < M::nh; ++i) {
+        if (!std::isfinite(structured[k].lg(i)) && !std::isfinite(structured[k].ug(i))) continue;
+        if (i < 2) {  // the CoP rows of sample k + 1
+          EXPECT_NEAR(row_value(qp, row, point.x, -half[i]), cop[static_cast<std::size_t>(k + 1)](i), 1e-9)
+              << "j " << j << " stage " << k << " axis " << i;
+        } else if (i >= M::liftoff_row(0) && i < M::liftoff_row(1)) {  // (3.17) at c_{k+1}, z_k
+          const int face = i - M::liftoff_row(0);
+          const double toe = mpc.stage_parameters()(M::toe_parameter + face, k);
+          const auto& n = mpc.model().com_normals[static_cast<std::size_t>(face)];
+          const Vector2d c = Vector2d(state(k + 1)(0), state(k + 1)(3)) - state(k).segment<2>(6);
+          const double expected = n[0] * c.x() + n[1] * c.y() - toe * cop[static_cast<std::size_t>(k)].x();
+          const double bound = twin.structured_qp()[k].ug(i);  // the one mass's rows have no constant
+          EXPECT_NEAR(qp.A.row(row).dot(point.x) + bound - qp.ubA(row), expected, 1e-9)
+              << "j " << j << " stage " << k << " face " << face;
+          toe_rows += toe != 0.0;
+        }
+        ++row;
+      }
     }
   }
+  if (scheme == FeasibilityScheme::ComPolyhedronToes) {
+    EXPECT_GT(toe_rows, 0) << "the toe rows must be tested";
+  }
 }
+
+TEST(ThreeMassMpc, TheCoPRowsAreTheThreeMassesOfThePlannedParticles) { check_cop_rows(FeasibilityScheme::FootPolygon); }
+
+TEST(ThreeMassMpc, TheToeRowsReadTheThreeMassesCoPOfTheRearFoot) { check_cop_rows(FeasibilityScheme::ComPolyhedronToes); }
 
 Scenario walk(double speed, bool three_masses, double leg_mass = 2.6) {
   Scenario s = load_scenario(std::string(STRIDE_SOURCE_DIR) + "/scenarios/walk_com_polyhedron.yaml");
@@ -193,8 +222,6 @@ TEST(ThreeMassMpc, BadThreeMassSectionsAreNamed) {
   EXPECT_NE(error_of("three_mass: {leg_mass: -1}\n").find("three_mass.leg_mass"), std::string::npos);
   EXPECT_NE(error_of("three_mass: {waist_mass: 0}\n").find("three_mass.waist_mass"), std::string::npos);
   EXPECT_NE(error_of("three_mass: {leg_mas: 2}\n").find("leg_mas"), std::string::npos);
-  EXPECT_NE(error_of("three_mass: {}\nreachability: {constraints: com_polyhedron_toes}\n").find("com_polyhedron_toes"),
-            std::string::npos);
 }
 
 }  // namespace

@@ -175,11 +175,6 @@ void check_values(const Scenario& s, const KeyLocations& at) {
     check_positive(at, "three_mass.waist_mass", s.three_mass.waist_mass);
     check_non_negative(at, "three_mass.leg_mass", s.three_mass.leg_mass);
     check_positive(at, "three_mass.leg_height", s.three_mass.leg_height);
-    // The toe rows (3.17) read the rear foot's last CoP; they are written for one mass.
-    if (s.reachability.uses_toes())
-      fail(at, "three_mass",
-           "is not supported with reachability.constraints: com_polyhedron_toes (the toe secant (3.17) reads the "
-           "one-mass CoP); use foot_polygon or com_polyhedron");
   }
   check_non_negative(at, "weights.velocity", s.weights.velocity);
   check_non_negative(at, "weights.jerk", s.weights.jerk);

@@ -24,7 +24,8 @@ SwingFootTrajectory quintic(const Eigen::Vector2d& position, const Eigen::Vector
 
 }  // namespace
 
-void preview_leg_cop_terms(const ThreeMassSection& m, const LegPreviewInput& in, std::span<LegCopTerms> out) {
+void preview_leg_cop_terms(const ThreeMassSection& m, const LegPreviewInput& in, std::span<LegCopTerms> out,
+                           LegCopTerms& now) {
   const int N = static_cast<int>(in.preview.size());
   if (static_cast<int>(out.size()) != N || static_cast<int>(in.steps.size()) != N ||
       static_cast<int>(in.step_free.size()) != N || static_cast<int>(in.waist_height_acceleration.size()) != N)
@@ -64,6 +65,19 @@ void preview_leg_cop_terms(const ThreeMassSection& m, const LegPreviewInput& in,
     const Transition t = in.preview[static_cast<std::size_t>(stage)].transition;
     return t == Transition::StartWalking || t == Transition::StopWalking ? 2.0 : 1.0;
   };
+
+  // Sample 0: the swing foot as measured.
+  now = LegCopTerms{};
+  const double waist_now = m.waist_mass * (g + in.waist_height_acceleration_now);
+  if (in.current == Support::Double) {
+    now.leg_share = 1.0 - waist_now / (waist_now + 2.0 * m.leg_mass * g);
+  } else {
+    const FootState lifted = swing.at(in.sample_in_support * T);
+    const double height = lifted.position.z() + m.leg_height, vertical = lifted.acceleration.z() + g;
+    const double total = waist_now + m.leg_mass * g + m.leg_mass * vertical;
+    now.leg_share = 1.0 - waist_now / total;
+    now.constant = m.leg_mass / total * (vertical * in.swing_position - height * in.swing_acceleration);
+  }
 
   Support support = in.current;
   int j = in.sample_in_support, start = -1;  // sample i's index in its support, the stage that began it (−1: now)

@@ -46,11 +46,14 @@ struct LegPreviewInput {
   // velocity, acceleration, and where it lifted off.
   Eigen::Vector2d swing_position = Eigen::Vector2d::Zero(), swing_velocity = Eigen::Vector2d::Zero(),
                   swing_acceleration = Eigen::Vector2d::Zero(), lift_off = Eigen::Vector2d::Zero();
-  // The waist's c̈^z at samples 1..N.
+  // The waist's c̈^z at samples 1..N, and now.
   std::span<const double> waist_height_acceleration;
+  double waist_height_acceleration_now = 0.0;
 };
 
-/// Fills out[k] for the samples k + 1, k = 0..N−1 (out.size() = N = preview.size()).
-void preview_leg_cop_terms(const ThreeMassSection& masses, const LegPreviewInput& in, std::span<LegCopTerms> out);
+/// Fills out[k] for the samples k + 1, k = 0..N−1 (out.size() = N = preview.size()), and `now`
+/// for sample 0 (all measured: no coupling).
+void preview_leg_cop_terms(const ThreeMassSection& masses, const LegPreviewInput& in, std::span<LegCopTerms> out,
+                           LegCopTerms& now);
 
 }  // namespace stride::walking

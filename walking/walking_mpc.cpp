@@ -44,9 +44,6 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
           models::LipmWalking::nh),
       condenser_(scenario.horizon.samples, models::LipmWalking::nx, models::LipmWalking::nu,
                  models::LipmWalking::nh) {
-  if (scenario.three_mass.enabled && scenario.reachability.uses_toes())
-    throw ScenarioError("three_mass: not supported with reachability.constraints: com_polyhedron_toes (the toe "
-                        "secant (3.17) reads the one-mass CoP)");
   if (scenario.reachability.constraints != FeasibilityScheme::FootPolygon) {
     const std::filesystem::path file = scenario.reachability.reachable_set_file();
     reachable_ = robot::load_reachable_set(file);
@@ -118,7 +115,7 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
     steps_.assign(static_cast<std::size_t>(N_), Eigen::Vector2d::Zero());
     step_free_.assign(static_cast<std::size_t>(N_), 0);
     leg_terms_.resize(static_cast<std::size_t>(N_));
-    leg_couplings_.reserve(static_cast<std::size_t>(8 * N_));
+    leg_couplings_.reserve(static_cast<std::size_t>((8 + 8 * models::LipmWalking::max_com_faces) * N_));
   }
   u_lower_.setZero(nu);
   u_upper_.setZero(nu);
@@ -302,15 +299,21 @@ void WalkingMpc::set_leg_terms(const GaitSchedule& gait, const MpcMeasurement& i
     legs.lift_off = (gait.current_support() == Support::Left ? in.right : in.left).position - f0;
   }
   legs.waist_height_acceleration = std::span<const double>(sample_acceleration_.data() + 1, static_cast<std::size_t>(N_));
-  preview_leg_cop_terms(scenario_.three_mass, legs, leg_terms_);
-  // λ, σ into the stages' parameters; the couplings κ Δf_j into the CoP rows (2.57) of stage k,
-  // turned into its support's frame: h0 = c dx + s dy, h1 = c dy − s dx.
+  legs.waist_height_acceleration_now = sample_acceleration_(0);
+  preview_leg_cop_terms(scenario_.three_mass, legs, leg_terms_, leg_terms_now_);
+  // λ, σ into the stages' parameters: of sample k + 1 for the CoP rows (2.57), of sample k for
+  // the toe rows (3.17). The couplings κ Δf_j into the CoP rows of stage k, turned into its
+  // support's frame (h0 = c dx + s dy, h1 = c dy − s dx), and into its toe rows along the rear
+  // foot (−(Δb_j / z⁺_max) (c' dx + s' dy), c', s' of the yaw at k).
   leg_couplings_.clear();
   for (int k = 0; k < N_; ++k) {
     const LegCopTerms& t = leg_terms_[static_cast<std::size_t>(k)];
+    const LegCopTerms& before = k > 0 ? leg_terms_[static_cast<std::size_t>(k - 1)] : leg_terms_now_;
     auto p = stage_parameters_.col(k);
     p(M::leg_parameter) = t.leg_share;
     p.segment<2>(M::leg_parameter + 1) = t.constant;
+    p(M::leg_now_parameter) = before.leg_share;
+    p.segment<2>(M::leg_now_parameter + 1) = before.constant;
     const double c = p(2), s = p(3);
     for (const StepCoupling& step : t.steps) {
       if (step.stage < 0) continue;
@@ -319,6 +322,18 @@ void WalkingMpc::set_leg_terms(const GaitSchedule& gait, const MpcMeasurement& i
       leg_couplings_.push_back({k, 0, step.stage, 3, s * kappa});
       leg_couplings_.push_back({k, 1, step.stage, 2, -s * kappa});
       leg_couplings_.push_back({k, 1, step.stage, 3, c * kappa});
+    }
+    for (int j = 0; j < M::max_com_faces; ++j) {
+      const double toe = p(M::toe_parameter + j);
+      if (toe == 0.0) continue;
+      for (const StepCoupling& step : before.steps) {
+        if (step.stage < 0) continue;
+        const double kappa = -toe * step.coefficient;
+        for (int instant = 0; instant < 2; ++instant) {
+          leg_couplings_.push_back({k, M::liftoff_row(instant) + j, step.stage, 2, p(4) * kappa});
+          leg_couplings_.push_back({k, M::liftoff_row(instant) + j, step.stage, 3, p(5) * kappa});
+        }
+      }
     }
   }
 }

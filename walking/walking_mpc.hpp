@@ -95,6 +95,8 @@ class WalkingMpc {
   double max_cop_beyond_toe() const { return max_cop_beyond_toe_; }
   /// With the scenario's `three_mass` section: the legs' CoP terms of the last QP's stages.
   const std::vector<LegCopTerms>& leg_cop_terms() const { return leg_terms_; }
+  /// The parameters of the last QP's stages [np × N].
+  const Eigen::MatrixXd& stage_parameters() const { return stage_parameters_; }
   /// The planned trajectory of the last solve, multiple-shooting layout [N(nx+nu)+nx].
   const Eigen::VectorXd& plan() const { return plan_; }
 
@@ -152,6 +154,7 @@ class WalkingMpc {
   std::vector<Eigen::Vector2d> steps_;
   std::vector<char> step_free_;
   std::vector<LegCopTerms> leg_terms_;
+  LegCopTerms leg_terms_now_;  // of sample 0
   std::vector<solvers::Condenser::ControlTerm> leg_couplings_;
   MpcSolution solution_;
 };

@@ -13,7 +13,7 @@ target_link_libraries(stride_solvers PRIVATE nlohmann_json::nlohmann_json)
 # that only ipopt/ipopt_solver.cpp sees Ipopt's headers.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-target_sources(stride_solvers PRIVATE ipopt/ipopt_solver.cpp ipopt/qp_nlp.cpp)
+target_sources(stride_solvers PRIVATE nlp_data.cpp ipopt/ipopt_solver.cpp ipopt/qp_nlp.cpp)
 target_link_libraries(stride_solvers PRIVATE PkgConfig::IPOPT)
 # ipopt/ipopt_options_file.*: Ipopt options from YAML (Debian's libyaml-cpp-dev).
 find_package(yaml-cpp REQUIRED)
@@ -24,3 +24,12 @@ target_link_libraries(stride_solvers PRIVATE yaml-cpp)
 add_library(stride_sqp STATIC condensing/condenser.cpp sqp/sqp_step.cpp sqp/sqp_solver.cpp
   sqp/real_time_iteration.cpp mpc_controller.cpp)
 target_link_libraries(stride_sqp PUBLIC stride_solvers stride_transcription)
+
+# nlopt/: the NLopt NLP backend (NloptSolver: SLSQP, MMA, CCSAQ). Debian's libnlopt-cxx-dev has
+# two CMake packages; only the one under cmake/nlopt_cxx gives NLopt::nlopt_cxx.
+find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+if(NOT TARGET NLopt::nlopt_cxx)
+  message(FATAL_ERROR "found ${NLopt_DIR}, not nlopt_cxx: delete NLopt_DIR from the cache")
+endif()
+target_sources(stride_solvers PRIVATE nlopt/nlopt_solver.cpp)
+target_link_libraries(stride_solvers PRIVATE NLopt::nlopt_cxx)

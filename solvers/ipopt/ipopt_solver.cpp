@@ -1,4 +1,5 @@
 #include <stride/solvers/ipopt/ipopt_solver.hpp>
+#include <stride/solvers/nlp_data.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -33,12 +34,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kWarmStartOption = "warm_start_init_point";
 constexpr const char* kHessianOption = "hessian_approximation";
 constexpr std::size_t kMaxCapturedText = 4000;  // characters of Ipopt's error output kept
-
-std::string number_text(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
 
 std::string value_text(const IpoptOptions::Value& value) {
   if (const int* i = std::get_if<int>(&value)) return std::to_string(*i);
@@ -79,24 +74,17 @@ class ErrorJournal final : public Ipopt::Journal {
 };
 
 // The problem data read from the Nlp once per solve and checked before Ipopt sees it.
-struct ProblemData {
-  int n = 0, m = 0;
-  Eigen::VectorXd w_lower, w_upper, g_lower, g_upper, w_start;
-  const ocp::Triplets* jacobian = nullptr;
-  const ocp::Triplets* hessian = nullptr;  // null unless the exact Hessian is used
-};
-
 // The TNLP Ipopt calls: forwards to the Nlp, turns exceptions into failed evaluations (the first
 // one is kept for the message) and keeps what finalize_solution hands back.
 class NlpAdapter final : public Ipopt::TNLP {
  public:
   // Keeps its own copies: Ipopt holds on to the last TNLP after the solve (for ReOptimizeTNLP).
-  NlpAdapter(ocp::Nlp& nlp, ProblemData data, const NlpWarmStart* warm)
+  NlpAdapter(ocp::Nlp& nlp, NlpData data, const NlpWarmStart* warm)
       : nlp_(nlp),
         data_(std::move(data)),
         warm_(warm ? std::optional<NlpWarmStart>(*warm) : std::nullopt) {}
 
-  const ProblemData& data() const { return data_; }
+  const NlpData& data() const { return data_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -211,7 +199,7 @@ class NlpAdapter final : public Ipopt::TNLP {
   }
 
   ocp::Nlp& nlp_;
-  const ProblemData data_;
+  const NlpData data_;
   const std::optional<NlpWarmStart> warm_;
 };
 
@@ -284,48 +272,6 @@ std::string trimmed(std::string text) {
   return text.substr(start);
 }
 
-// Empty if fine, else what is wrong with the Nlp's data.
-std::string check_problem(const ProblemData& d, const ocp::Triplets& jacobian,
-                          const ocp::Triplets* hessian) {
-  for (int i = 0; i < d.n; ++i) {
-    if (std::isnan(d.w_lower(i)) || std::isnan(d.w_upper(i)) || d.w_lower(i) > d.w_upper(i))
-      return "variable bounds of w[" + std::to_string(i) + "]: [" + number_text(d.w_lower(i)) +
-             ", " + number_text(d.w_upper(i)) + "] (needs lower <= upper, no NaN)";
-  }
-  for (int k = 0; k < d.m; ++k) {
-    if (std::isnan(d.g_lower(k)) || std::isnan(d.g_upper(k)) || d.g_lower(k) > d.g_upper(k))
-      return "constraint bounds of g[" + std::to_string(k) + "]: [" + number_text(d.g_lower(k)) +
-             ", " + number_text(d.g_upper(k)) + "] (needs lower <= upper, no NaN)";
-  }
-  for (int i = 0; i < d.n; ++i) {
-    if (!std::isfinite(d.w_start(i)))
-      return "initial guess w[" + std::to_string(i) + "] = " + number_text(d.w_start(i)) +
-             " is not finite";
-  }
-  const auto check_pattern = [](const char* what, const ocp::Triplets& t, int rows, int cols,
-                                bool lower) -> std::string {
-    if (t.rows.size() != t.cols.size())
-      return std::string(what) + ": " + std::to_string(t.rows.size()) + " row indices but " +
-             std::to_string(t.cols.size()) + " column indices";
-    for (int e = 0; e < t.size(); ++e) {
-      const int r = t.rows[static_cast<std::size_t>(e)], c = t.cols[static_cast<std::size_t>(e)];
-      if (r < 0 || r >= rows || c < 0 || c >= cols)
-        return std::string(what) + ": entry " + std::to_string(e) + " at (" + std::to_string(r) +
-               ", " + std::to_string(c) + ") is outside " + std::to_string(rows) + " × " +
-               std::to_string(cols);
-      if (lower && r < c)
-        return std::string(what) + ": entry " + std::to_string(e) + " at (" + std::to_string(r) +
-               ", " + std::to_string(c) +
-               ") is above the diagonal (the lower triangle is needed: row >= col)";
-    }
-    return {};
-  };
-  if (std::string e = check_pattern("jacobian_pattern", jacobian, d.m, d.n, false); !e.empty())
-    return e;
-  if (hessian) return check_pattern("hessian_pattern", *hessian, d.n, d.n, true);
-  return {};
-}
-
 std::string check_warm_start(const NlpWarmStart& warm, int n, int m) {
   const auto check = [](const char* field, const Eigen::VectorXd& v, int size,
                         const char* what) -> std::string {
@@ -346,57 +292,6 @@ std::string check_warm_start(const NlpWarmStart& warm, int n, int m) {
     if (!e.empty()) return e;
   }
   return {};
-}
-
-// Multiplier of one side of a bound times its distance; a multiplier on a missing side counts
-// as itself (it should be zero).
-double complementarity(double multiplier, double distance) {
-  if (!(multiplier > 0.0)) return 0.0;
-  return std::isfinite(distance) ? multiplier * std::abs(distance) : multiplier;
-}
-
-// Sets primal/dual infeasibility and kkt_inf of `r` at r.w (unscaled, by the definitions of
-// nlp_result.hpp), and the bound multipliers of fixed variables from the stationarity residual.
-// Leaves them NaN if an evaluation throws.
-void compute_residuals(ocp::Nlp& nlp, const ProblemData& d, NlpResult& r) {
-  Eigen::VectorXd gradient(d.n), g(d.m), jacobian(d.jacobian->size());
-  try {
-    nlp.objective_gradient(r.w.data(), gradient.data());
-    nlp.constraints(r.w.data(), g.data());
-    nlp.jacobian_values(r.w.data(), jacobian.data());
-  } catch (...) {
-    return;
-  }
-  Eigen::VectorXd stationarity = gradient;  // ∇f + ∂gᵀλ
-  for (int e = 0; e < d.jacobian->size(); ++e) {
-    const auto index = static_cast<std::size_t>(e);
-    stationarity(d.jacobian->cols[index]) += jacobian(e) * r.lambda(d.jacobian->rows[index]);
-  }
-  for (int i = 0; i < d.n; ++i) {
-    if (d.w_lower(i) == d.w_upper(i)) {
-      r.z_lower(i) = std::max(stationarity(i), 0.0);
-      r.z_upper(i) = std::max(-stationarity(i), 0.0);
-    }
-  }
-  r.dual_infeasibility =
-      d.n > 0 ? (stationarity - r.z_lower + r.z_upper).lpNorm<Eigen::Infinity>() : 0.0;
-
-  double primal = 0.0, compl_max = 0.0;
-  for (int i = 0; i < d.n; ++i) {
-    primal = std::max({primal, d.w_lower(i) - r.w(i), r.w(i) - d.w_upper(i)});
-    if (d.w_lower(i) == d.w_upper(i)) continue;
-    compl_max = std::max({compl_max, complementarity(r.z_lower(i), r.w(i) - d.w_lower(i)),
-                          complementarity(r.z_upper(i), d.w_upper(i) - r.w(i))});
-  }
-  for (int k = 0; k < d.m; ++k) {
-    primal = std::max({primal, d.g_lower(k) - g(k), g(k) - d.g_upper(k)});
-    if (d.g_lower(k) == d.g_upper(k)) continue;
-    // Ipopt's sign: λ < 0 at an active lower side, λ > 0 at an active upper side.
-    compl_max = std::max({compl_max, complementarity(-r.lambda(k), g(k) - d.g_lower(k)),
-                          complementarity(r.lambda(k), d.g_upper(k) - g(k))});
-  }
-  r.primal_infeasibility = primal;
-  r.kkt_inf = std::max({primal, r.dual_infeasibility, compl_max});
 }
 
 }  // namespace
@@ -579,27 +474,14 @@ NlpResult IpoptSolver::solve(ocp::Nlp& nlp, const NlpWarmStart* warm) {
     return finish();
   };
 
-  ProblemData data;
+  NlpData data;
   try {
     prefix = "Ipopt on " + nlp.name();
-    data.n = nlp.n_variables();
-    data.m = nlp.n_constraints();
-    if (data.n < 0 || data.m < 0)
-      return invalid("n_variables() = " + std::to_string(data.n) +
-                     ", n_constraints() = " + std::to_string(data.m));
+    if (std::string why = read_nlp_data(nlp, data); !why.empty()) return invalid(why);
     result.w.setZero(data.n);
     result.z_lower.setZero(data.n);
     result.z_upper.setZero(data.n);
     result.lambda.setZero(data.m);
-    data.w_lower.resize(data.n);
-    data.w_upper.resize(data.n);
-    data.g_lower.resize(data.m);
-    data.g_upper.resize(data.m);
-    data.w_start.resize(data.n);
-    nlp.variable_bounds(data.w_lower.data(), data.w_upper.data());
-    nlp.constraint_bounds(data.g_lower.data(), data.g_upper.data());
-    nlp.initial_guess(data.w_start.data());
-    data.jacobian = &nlp.jacobian_pattern();
   } catch (const std::exception& e) {
     return invalid(std::string("reading the problem data threw: ") + e.what());
   }
@@ -613,7 +495,7 @@ NlpResult IpoptSolver::solve(ocp::Nlp& nlp, const NlpWarmStart* warm) {
   if (std::string e = application.apply(options_, nlp.has_hessian(), warm != nullptr); !e.empty())
     return invalid(e, "Invalid_Option");
   if (application.exact_hessian()) data.hessian = &nlp.hessian_pattern();
-  if (std::string e = check_problem(data, *data.jacobian, data.hessian); !e.empty())
+  if (std::string e = check_nlp_data(data); !e.empty())
     return invalid(e);
 
   Ipopt::ApplicationReturnStatus status = application.app->Initialize("");  // "": read no ipopt.opt
@@ -630,7 +512,7 @@ NlpResult IpoptSolver::solve(ocp::Nlp& nlp, const NlpWarmStart* warm) {
     result.z_upper = adapter->z_upper;
     result.lambda = adapter->lambda;
     result.objective = adapter->objective;
-    compute_residuals(nlp, adapter->data(), result);
+    compute_kkt_residuals(nlp, adapter->data(), result);
   }
   if (result.status != SolveStatus::Solved) {
     std::string message = prefix + ": " + info.message + " (" + info.name + ")";

@@ -21,6 +21,7 @@
 #include <stride/platform/output_folder.hpp>
 #include <stride/solvers/ipopt/ipopt_options_file.hpp>
 #include <stride/solvers/ipopt/ipopt_solver.hpp>
+#include <stride/solvers/nlopt/nlopt_solver.hpp>
 #include <stride/solvers/mpc_controller.hpp>
 #include <stride/solvers/qp/qp_file.hpp>
 #include <stride/solvers/sqp/real_time_iteration.hpp>
@@ -117,10 +118,25 @@ solvers::IpoptOptions ipopt_options(const SolveCommand& c) {
   return ipopt;
 }
 
+// The NLopt options of the command line (usage errors before anything is built).
+solvers::NloptOptions nlopt_options(const SolveCommand& c) {
+  solvers::NloptOptions nlopt;
+  if (c.max_iterations >= 0) nlopt.max_evaluations = c.max_iterations;
+  for (const std::string& option : c.nlopt_options) {
+    const std::size_t eq = option.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == option.size())
+      throw std::invalid_argument("--nlopt '" + option + "': expected NAME=VALUE");
+    nlopt.set(option.substr(0, eq), std::string_view(option).substr(eq + 1));
+  }
+  return nlopt;
+}
+
 // One solver behind a common face: an open-loop solve, or the closed loop's MPC controller.
 class Runner {
  public:
-  Runner(const SolveCommand& c, transcription::MultipleShooting& nlp, const solvers::IpoptOptions& ipopt) : c_(c), nlp_(nlp) {
+  Runner(const SolveCommand& c, transcription::MultipleShooting& nlp, const solvers::IpoptOptions& ipopt,
+         const solvers::NloptOptions& nlopt)
+      : c_(c), nlp_(nlp) {
     const ocp::HessianKind hessian = c.hessian == "exact" ? ocp::HessianKind::Exact : ocp::HessianKind::GaussNewton;
     solvers::SqpOptions sqp;
     sqp.step.hessian = hessian;
@@ -139,6 +155,8 @@ class Runner {
       // Ipopt has no Gauss-Newton mode: its exact Hessian when the integrator provides second
       // derivatives (erk), else limited memory (cvodes).
       ipopt_ = std::make_unique<solvers::IpoptSolver>(ipopt);
+    } else if (c.solver == "nlopt") {
+      nlopt_ = std::make_unique<solvers::NloptSolver>(nlopt);
     } else if (c.solver == "sqp") {
       sqp_ = std::make_unique<solvers::SqpSolver>(nlp, sqp);
       observe(sqp_->step());
@@ -153,6 +171,7 @@ class Runner {
   // Open loop: one solve.
   solvers::NlpResult solve_open_loop() {
     if (ipopt_) return ipopt_->solve(nlp_);
+    if (nlopt_) return nlopt_->solve(nlp_);
     if (sqp_) return sqp_->solve();
     return rti_open_loop();
   }
@@ -230,6 +249,7 @@ class Runner {
   const SolveCommand& c_;
   transcription::MultipleShooting& nlp_;
   std::unique_ptr<solvers::IpoptSolver> ipopt_;
+  std::unique_ptr<solvers::NloptSolver> nlopt_;
   std::unique_ptr<solvers::SqpSolver> sqp_;
   std::unique_ptr<solvers::RealTimeIteration> rti_;
   std::optional<solvers::MpcController> mpc_;
@@ -258,7 +278,7 @@ int run_solve(const SolveCommand& c) {
     return 0;
   }
   if (c.problem.empty()) throw std::invalid_argument("solve: give a PROBLEM (see stride solve --list)");
-  check_choice("--solver", c.solver, {"ipopt", "sqp", "rti"});
+  check_choice("--solver", c.solver, {"ipopt", "sqp", "rti", "nlopt"});
   check_choice("--integrator", c.integrator, {"erk", "cvodes"});
   check_choice("--hessian", c.hessian, {"gauss-newton", "exact"});
   check_choice("--backend", c.backend, {"jit", "interpreter"});
@@ -272,8 +292,15 @@ int run_solve(const SolveCommand& c) {
                                 "limited memory (cvodes)");
   if ((!c.ipopt_options.empty() || !c.ipopt_file.empty()) && c.solver != "ipopt")
     throw std::invalid_argument("--ipopt and --ipopt-file options need --solver ipopt");
-  if (!c.dump_qps.empty() && c.solver == "ipopt")
-    throw std::invalid_argument("--dump-qps: ipopt solves no QPs; use --solver sqp or rti");
+  if (!c.dump_qps.empty() && (c.solver == "ipopt" || c.solver == "nlopt"))
+    throw std::invalid_argument("--dump-qps: " + c.solver + " solves no QPs of stride's; use --solver sqp or rti");
+  if (c.solver == "nlopt" && c.closed_loop > 0)
+    throw std::invalid_argument("--closed-loop: nlopt solves open loop only (its dense SLSQP is a reference for small "
+                                "problems); use ipopt, sqp or rti");
+  if (c.hessian_given && c.solver == "nlopt")
+    throw std::invalid_argument("--hessian: applies to sqp and rti; nlopt's SLSQP builds its own BFGS Hessian");
+  if (!c.nlopt_options.empty() && c.solver != "nlopt")
+    throw std::invalid_argument("--nlopt options need --solver nlopt");
 
   catalogue::StandardProblemOptions po;
   po.integrator = c.integrator;
@@ -283,13 +310,14 @@ int run_solve(const SolveCommand& c) {
   if (std::none_of(known.begin(), known.end(), [&](const auto& info) { return info.name == c.problem; }))
     (void)catalogue::make_standard_problem(c.problem, po);  // throws, naming the known problems
   const solvers::IpoptOptions ipopt = ipopt_options(c);
+  const solvers::NloptOptions nlopt = nlopt_options(c);
   const fs::path out = c.out.empty() ? fs::path("results") / ("solve_" + c.problem) : fs::path(c.out);
   platform::prepare_output_folder(out);
 
   const platform::Stopwatch setup;  // the problem's functions: traced, JIT-compiled or loaded
   catalogue::StandardProblem p = catalogue::make_standard_problem(c.problem, po);
   transcription::MultipleShooting& nlp = *p.nlp;
-  Runner runner(c, nlp, ipopt);
+  Runner runner(c, nlp, ipopt, nlopt);
   json summary = {{"problem", p.name}, {"description", p.description}, {"solver", c.solver},
                   {"integrator", c.integrator}, {"hessian", c.hessian},
                   {"n_variables", nlp.n_variables()}, {"n_constraints", nlp.n_constraints()},

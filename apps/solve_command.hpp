@@ -35,6 +35,7 @@ struct SolveCommand {
   std::string dump_qps;
   std::string ipopt_file;                  // YAML NAME: VALUE (ipopt_options_file.hpp), read first
   std::vector<std::string> ipopt_options;  // NAME=VALUE, e.g. mu_strategy=adaptive; after the file
+  std::vector<std::string> nlopt_options;  // NAME=VALUE of solvers/nlopt/nlopt_solver.hpp, e.g. ftol_rel=1e-10
   std::string out;
   bool verbose = false;
 };

@@ -3,7 +3,7 @@
 //   stride codegen --model NAME [--model NAME...] --out DIR
 //   stride codegen --all --out DIR
 //   stride qp solve FILE... [--warm-sequence] [--out DIR]
-//   stride solve --list | PROBLEM [--solver ipopt|sqp|rti] [--integrator erk|cvodes] [...]
+//   stride solve --list | PROBLEM [--solver ipopt|sqp|rti|nlopt] [--integrator erk|cvodes] [...]
 //   stride run SCENARIO.yaml [--out DIR] [--no-plots] [--push-envelope] [--multibody]
 //   stride run 3D_SCENARIO.yaml [--solver ipopt|sqp|rti] [--sqp-iterations K] [--integrator erk|cvodes]
 //   stride biped reachable-set [--model MJCF] [--out FILE] [...]
@@ -85,7 +85,7 @@ int run_tool(int argc, char** argv) {
   stride::apps::SolveCommand sc;
   solve->add_flag("--list", sc.list, "list the standard problems");
   solve->add_option("problem", sc.problem, "problem name (see --list)");
-  solve->add_option("--solver", sc.solver, "ipopt, sqp or rti")->capture_default_str();
+  solve->add_option("--solver", sc.solver, "ipopt, sqp, rti or nlopt (open loop)")->capture_default_str();
   solve->add_option("--integrator", sc.integrator, "erk (the problem's RK4) or cvodes")->capture_default_str();
   auto* hessian = solve->add_option("--hessian", sc.hessian, "sqp/rti: gauss-newton or exact")->capture_default_str();
   solve->add_option("--backend", sc.backend, "jit (compiled C) or interpreter")->capture_default_str();
@@ -99,6 +99,9 @@ int run_tool(int argc, char** argv) {
   solve->add_option("--dump-qps", sc.dump_qps, "write every condensed QP to DIR (stride-dense-qp JSON)");
   solve->add_option("--ipopt-file", sc.ipopt_file, "Ipopt options from a YAML file of NAME: VALUE lines (before --ipopt)");
   solve->add_option("--ipopt", sc.ipopt_options, "an Ipopt option NAME=VALUE (repeatable), e.g. mu_strategy=adaptive")
+      ->allow_extra_args(false);
+  solve->add_option("--nlopt", sc.nlopt_options,
+                    "an NLopt option NAME=VALUE (repeatable): algorithm, ftol_rel, xtol_rel, constraint_tolerance, ...")
       ->allow_extra_args(false);
   solve->add_option("--out", sc.out, "output folder (default results/solve_PROBLEM)");
   solve->add_flag("--verbose", sc.verbose, "print the solver's iterations");

@@ -134,6 +134,15 @@ add_test(NAME cli.solve_chain_sqp
 add_test(NAME cli.solve_cart_pole_ipopt
   COMMAND ${expect} 0 "cart_pole by ipopt: solved, objective 44847"
           $<TARGET_FILE:stride> solve cart_pole --solver ipopt --backend interpreter --out ${solve_out}/ipopt)
+add_test(NAME cli.solve_cart_pole_nlopt
+  COMMAND ${expect} 0 "cart_pole by nlopt: solved, objective 44847"
+          $<TARGET_FILE:stride> solve cart_pole --solver nlopt --backend interpreter --out ${solve_out}/nlopt)
+add_test(NAME cli.solve_nlopt_unknown_option
+  COMMAND ${expect} 2 "unknown NLopt option 'ftol' \\(expected one of: algorithm, ftol_rel"
+          $<TARGET_FILE:stride> solve cart_pole --solver nlopt --nlopt ftol=1e-3 --out ${solve_out}/nlopt-bad)
+add_test(NAME cli.solve_nlopt_closed_loop_refused
+  COMMAND ${expect} 2 "--closed-loop: nlopt solves open loop only"
+          $<TARGET_FILE:stride> solve cart_pole --solver nlopt --closed-loop 3 --out ${solve_out}/nlopt-loop)
 add_test(NAME cli.solve_chain_rti_closed_loop
   COMMAND ${expect} 0 "hanging_chain_1 closed loop by rti: 20 samples, 0 failed"
           $<TARGET_FILE:stride> solve hanging_chain_1 --solver rti --closed-loop 20 --backend interpreter

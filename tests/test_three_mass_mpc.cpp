@@ -121,7 +121,8 @@ void check_cop_rows(FeasibilityScheme scheme) {
         t_swing = i * T;
       } else {
         const int b = began[i];
-        const Vector2d to = end < N ? Vector2d(f + step(end)) : Vector2d(f + step(b));  // beyond: as the step before
+        // Beyond the horizon: the step before, mirrored about the support's axis (yaw 0).
+        const Vector2d to = end < N ? Vector2d(f + step(end)) : Vector2d(f + Vector2d(step(b).x(), -step(b).y()));
         FootState rest;
         rest.position << f - step(b), 0.0;
         swing.start(rest, 0.0, to, 0.0, (P - 1) * T);
@@ -193,7 +194,7 @@ TEST(ThreeMassMpc, ZeroLegMassesGiveBackTheOneMassMpc) {
 
 // In closed loop at 0.6 m/s the three-mass MPC keeps its CoP (3.34) inside the shrunk soles,
 // and the biped following its plan keeps the true CoP inside its feet where the one-mass plan's
-// leaves them (measured: −16.6 mm vs +7.4 mm at the shipped scenario's 10 s).
+// leaves them (measured: −16.6 mm vs +7.35 mm over 6 s).
 TEST(ThreeMassMpc, OnTheBipedTheTrueCoPStaysFartherInsideThanWithOneMass) {
   const Scenario one_mass = walk(0.6, false), three_mass = walk(0.6, true);
   const WalkResult one = simulate_walk(one_mass), three = simulate_walk(three_mass);

@@ -1,5 +1,6 @@
 #include <stride/walking/three_mass_preview.hpp>
 
+#include <cmath>
 #include <stdexcept>
 
 #include <stride/walking/swing_foot.hpp>
@@ -28,9 +29,11 @@ void preview_leg_cop_terms(const ThreeMassSection& m, const LegPreviewInput& in,
                            LegCopTerms& now) {
   const int N = static_cast<int>(in.preview.size());
   if (static_cast<int>(out.size()) != N || static_cast<int>(in.steps.size()) != N ||
-      static_cast<int>(in.step_free.size()) != N || static_cast<int>(in.waist_height_acceleration.size()) != N)
-    throw std::invalid_argument("preview_leg_cop_terms: the preview, steps, step_free, waist heights and out need " +
-                                std::to_string(N) + " entries each");
+      static_cast<int>(in.step_free.size()) != N || static_cast<int>(in.waist_height_acceleration.size()) != N ||
+      static_cast<int>(in.support_yaw.size()) != N)
+    throw std::invalid_argument(
+        "preview_leg_cop_terms: the preview, steps, step_free, support_yaw, waist heights and out need " +
+        std::to_string(N) + " entries each");
   const double T = in.sample_time, g = in.gravity;
   const int P = in.samples_per_support;
   const Eigen::Vector2d zero = Eigen::Vector2d::Zero(), unit_x(1.0, 0.0);
@@ -47,19 +50,25 @@ void preview_leg_cop_terms(const ThreeMassSection& m, const LegPreviewInput& in,
   const SwingFootTrajectory to_landing =
       in_air_now ? quintic(zero, zero, zero, unit_x, time_left, 0.0) : SwingFootTrajectory();
 
-  // A step Δf_k into σ (fixed, `factor` times) or as a coupling (free).
-  const auto add_step = [&](LegCopTerms& terms, int stage, double kappa, double factor) {
+  // A step Δf_k, times the matrix K, into σ (fixed) or as a coupling (free).
+  const auto add_step = [&](LegCopTerms& terms, int stage, const Eigen::Matrix2d& K) {
     if (in.step_free[static_cast<std::size_t>(stage)]) {
       for (StepCoupling& c : terms.steps)
         if (c.stage == stage || c.stage < 0) {
           c.stage = stage;
-          c.coefficient += kappa * factor;
+          c.coefficient += K;
           return;
         }
       throw std::logic_error("preview_leg_cop_terms: a sample reads more than two steps");
     }
-    terms.constant += kappa * factor * in.steps[static_cast<std::size_t>(stage)];
+    terms.constant += K * in.steps[static_cast<std::size_t>(stage)];
   };
+  // The reflection about the support foot's axis: the step after, beyond the horizon.
+  const auto mirror = [](double yaw) {
+    const double c = std::cos(2.0 * yaw), s = std::sin(2.0 * yaw);
+    return (Eigen::Matrix2d() << c, s, s, -c).finished();
+  };
+  const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
   // Twice the shift for the steps that move the support from or to the feet's midpoint.
   const auto factor_of = [&](int stage) {
     const Transition t = in.preview[static_cast<std::size_t>(stage)].transition;
@@ -124,16 +133,17 @@ void preview_leg_cop_terms(const ThreeMassSection& m, const LegPreviewInput& in,
     }
     const double kappa_n = mu * (vertical * alpha_n - height * beta_n);
     const double kappa_p = mu * (vertical * alpha_p - height * beta_p);
+    const double yaw = in.support_yaw[static_cast<std::size_t>(k)];
     if (start >= 0) {
-      add_step(terms, start, kappa_p, factor_of(start));
+      add_step(terms, start, kappa_p * factor_of(start) * I);
       if (end >= 0)
-        add_step(terms, end, kappa_n, factor_of(end));
-      else
-        add_step(terms, start, kappa_n, factor_of(start));  // lands beyond the horizon: as the step before
+        add_step(terms, end, kappa_n * factor_of(end) * I);
+      else  // lands beyond the horizon: the step before, mirrored
+        add_step(terms, start, kappa_n * factor_of(start) * mirror(yaw));
     } else if (end >= 0) {
-      add_step(terms, end, kappa_n, factor_of(end));
-    } else {
-      terms.constant -= kappa_n * in.lift_off;  // beyond the horizon: the step it lifted off from
+      add_step(terms, end, kappa_n * factor_of(end) * I);
+    } else {  // beyond the horizon: the step it lifted off from (f − lift-off), mirrored
+      terms.constant -= kappa_n * (mirror(yaw) * in.lift_off);
     }
   }
 }

@@ -11,8 +11,9 @@
 // (walking/swing_foot.hpp), each particle `leg_height` above its foot. A step the gait fixes
 // (Landed, StartWalking, StopWalking: the feet's start and end stance are twice the support
 // shift from the midpoint) goes into σ; a free one (Landing) becomes a coupling κ on that
-// stage's Δf. A landing beyond the horizon is taken to repeat the previous step. Standing (D),
-// both legs rest symmetrically about f and only λ remains.
+// stage's Δf. A landing beyond the horizon is taken to mirror the previous step about the support
+// foot's axis, Δf_n ≈ R diag(1, −1) Rᵀ Δf_p (the feet alternate), R the support's yaw. Standing
+// (D), both legs rest symmetrically about f and only λ remains.
 #include <array>
 #include <span>
 
@@ -25,7 +26,7 @@ namespace stride::walking {
 
 struct StepCoupling {
   int stage = -1;  // the stage whose step Δf it reads; −1: none
-  double coefficient = 0.0;
+  Eigen::Matrix2d coefficient = Eigen::Matrix2d::Zero();  // z − f gains coefficient · Δf (world frame)
 };
 
 struct LegCopTerms {
@@ -39,6 +40,7 @@ struct LegPreviewInput {
   std::span<const PreviewStage> preview;
   std::span<const Eigen::Vector2d> steps;  // Δf_k the gait fixes (read where step_free is 0)
   std::span<const char> step_free;         // whether Δf_k is a variable of the QP
+  std::span<const double> support_yaw;     // the yaw of sample k + 1's support [rad]
   Support current = Support::Double;
   int sample_in_support = 0, samples_per_support = 2;
   double sample_time = 0.1, gravity = 9.81;

@@ -115,6 +115,7 @@ WalkingMpc::WalkingMpc(const Scenario& scenario, bool varying_height)
     steps_.assign(static_cast<std::size_t>(N_), Eigen::Vector2d::Zero());
     step_free_.assign(static_cast<std::size_t>(N_), 0);
     leg_terms_.resize(static_cast<std::size_t>(N_));
+    support_yaw_.assign(static_cast<std::size_t>(N_), 0.0);
     leg_couplings_.reserve(static_cast<std::size_t>((8 + 8 * models::LipmWalking::max_com_faces) * N_));
   }
   u_lower_.setZero(nu);
@@ -300,6 +301,9 @@ void WalkingMpc::set_leg_terms(const GaitSchedule& gait, const MpcMeasurement& i
   }
   legs.waist_height_acceleration = std::span<const double>(sample_acceleration_.data() + 1, static_cast<std::size_t>(N_));
   legs.waist_height_acceleration_now = sample_acceleration_(0);
+  for (int k = 0; k < N_; ++k)
+    support_yaw_[static_cast<std::size_t>(k)] = std::atan2(stage_parameters_(3, k), stage_parameters_(2, k));
+  legs.support_yaw = support_yaw_;
   preview_leg_cop_terms(scenario_.three_mass, legs, leg_terms_, leg_terms_now_);
   // λ, σ into the stages' parameters: of sample k + 1 for the CoP rows (2.57), of sample k for
   // the toe rows (3.17). The couplings κ Δf_j into the CoP rows of stage k, turned into its
@@ -314,25 +318,24 @@ void WalkingMpc::set_leg_terms(const GaitSchedule& gait, const MpcMeasurement& i
     p.segment<2>(M::leg_parameter + 1) = t.constant;
     p(M::leg_now_parameter) = before.leg_share;
     p.segment<2>(M::leg_now_parameter + 1) = before.constant;
-    const double c = p(2), s = p(3);
+    Eigen::Matrix2d to_support;  // Rᵀ of the support at k + 1
+    to_support << p(2), p(3), -p(3), p(2);
     for (const StepCoupling& step : t.steps) {
       if (step.stage < 0) continue;
-      const double kappa = step.coefficient;
-      leg_couplings_.push_back({k, 0, step.stage, 2, c * kappa});
-      leg_couplings_.push_back({k, 0, step.stage, 3, s * kappa});
-      leg_couplings_.push_back({k, 1, step.stage, 2, -s * kappa});
-      leg_couplings_.push_back({k, 1, step.stage, 3, c * kappa});
+      const Eigen::Matrix2d K = to_support * step.coefficient;
+      for (int row = 0; row < 2; ++row)
+        for (int axis = 0; axis < 2; ++axis) leg_couplings_.push_back({k, row, step.stage, 2 + axis, K(row, axis)});
     }
+    const Eigen::RowVector2d along(p(4), p(5));  // the rear foot's axis at k
     for (int j = 0; j < M::max_com_faces; ++j) {
       const double toe = p(M::toe_parameter + j);
       if (toe == 0.0) continue;
       for (const StepCoupling& step : before.steps) {
         if (step.stage < 0) continue;
-        const double kappa = -toe * step.coefficient;
-        for (int instant = 0; instant < 2; ++instant) {
-          leg_couplings_.push_back({k, M::liftoff_row(instant) + j, step.stage, 2, p(4) * kappa});
-          leg_couplings_.push_back({k, M::liftoff_row(instant) + j, step.stage, 3, p(5) * kappa});
-        }
+        const Eigen::RowVector2d K = -toe * along * step.coefficient;
+        for (int instant = 0; instant < 2; ++instant)
+          for (int axis = 0; axis < 2; ++axis)
+            leg_couplings_.push_back({k, M::liftoff_row(instant) + j, step.stage, 2 + axis, K(axis)});
       }
     }
   }

@@ -155,6 +155,7 @@ class WalkingMpc {
   std::vector<char> step_free_;
   std::vector<LegCopTerms> leg_terms_;
   LegCopTerms leg_terms_now_;  // of sample 0
+  std::vector<double> support_yaw_;  // of sample k + 1's support
   std::vector<solvers::Condenser::ControlTerm> leg_couplings_;
   MpcSolution solution_;
 };

@@ -104,6 +104,9 @@ class Evaluator {
     } catch (const std::exception& e) {
       if (first_error.empty()) first_error = e.what();
       nlopt_force_stop(opt_);
+    } catch (...) {  // nothing may unwind through NLopt's C frames
+      if (first_error.empty()) first_error = "an exception that is not a std::exception";
+      nlopt_force_stop(opt_);
     }
     return valid_;
   }
@@ -304,7 +307,6 @@ NlpResult NloptSolver::solve(ocp::Nlp& nlp) {
   nlopt_set_ftol_abs(opt.get(), options_.ftol_abs);
   nlopt_set_xtol_rel(opt.get(), options_.xtol_rel);
   nlopt_set_maxeval(opt.get(), options_.max_evaluations);
-  nlopt_set_maxtime(opt.get(), options_.max_time_s);
 
   // NLopt wants the start inside the bounds. The objective is scaled so that its gradient
   // there is at most 100 (Ipopt's nlp_scaling_max_gradient): SLSQP's line search and BFGS
@@ -312,28 +314,50 @@ NlpResult NloptSolver::solve(ocp::Nlp& nlp) {
   Eigen::VectorXd w = data.w_start.cwiseMax(data.w_lower).cwiseMin(data.w_upper);
   if (const double norm = evaluator.gradient_norm(w.data()); norm > 100.0) evaluator.scale = 100.0 / norm;
   // SLSQP may stop on a small change of f while its BFGS matrix has gone stale: restarted from
-  // its point (a fresh BFGS matrix) while the KKT conditions do not hold and f still falls.
+  // its point (a fresh BFGS matrix) while the KKT conditions do not hold and f still falls. The
+  // best converged round is the result; a later round that fails does not replace it.
+  const auto converged = [](nlopt_result c) {
+    return c == NLOPT_SUCCESS || c == NLOPT_STOPVAL_REACHED || c == NLOPT_FTOL_REACHED || c == NLOPT_XTOL_REACHED ||
+           c == NLOPT_ROUNDOFF_LIMITED;
+  };
   nlopt_result code = NLOPT_FAILURE;
-  double f = kNaN, previous = kInf;
+  bool stationary = false, have_best = false;
   int evaluations = 0;
-  bool stationary = false;
   for (int round = 0; round <= options_.restarts; ++round) {
-    code = nlopt_optimize(opt.get(), w.data(), &f);
-    evaluations += nlopt_get_numevals(opt.get());
-    result.w = w;
-    result.objective = f / evaluator.scale;
-    if (code > 0 || code == NLOPT_ROUNDOFF_LIMITED) {
-      estimate_multipliers(nlp, data, options_.active_tolerance, result);
-      compute_kkt_residuals(nlp, data, result);
-      const double gradient = evaluator.gradient_norm(w.data());
-      stationary = result.dual_infeasibility <= options_.dual_tolerance * std::max(1.0, gradient);
+    if (options_.max_time_s > 0.0) {
+      const double left = options_.max_time_s - 1e-3 * stopwatch.elapsed_ms();
+      if (round > 0 && left <= 0.0) break;
+      nlopt_set_maxtime(opt.get(), std::max(left, 1e-6));
     }
-    const bool converged = code == NLOPT_SUCCESS || code == NLOPT_FTOL_REACHED || code == NLOPT_XTOL_REACHED ||
-                           code == NLOPT_ROUNDOFF_LIMITED;
-    if (!converged || stationary || !(f < previous)) break;
-    previous = f;
-    if (options_.max_evaluations > 0 && evaluations >= options_.max_evaluations) break;
-    if (options_.max_evaluations > 0) nlopt_set_maxeval(opt.get(), options_.max_evaluations - evaluations);
+    double f = kNaN;
+    const nlopt_result round_code = nlopt_optimize(opt.get(), w.data(), &f);
+    evaluations += nlopt_get_numevals(opt.get());
+    if (!converged(round_code)) {
+      if (!have_best) {  // the outcome is this round's
+        code = round_code;
+        result.w = w;
+        result.objective = f / evaluator.scale;
+      }
+      break;
+    }
+    NlpResult candidate = result;
+    candidate.w = w;
+    candidate.objective = f / evaluator.scale;
+    estimate_multipliers(nlp, data, options_.active_tolerance, candidate);
+    compute_kkt_residuals(nlp, data, candidate);
+    const bool improved = !have_best || candidate.objective < result.objective;
+    if (improved) {
+      result = std::move(candidate);
+      code = round_code;
+      have_best = true;
+      // Stationary with multipliers of the right sign (kkt_inf holds complementarity and signs).
+      stationary = result.kkt_inf <= options_.dual_tolerance * std::max(1.0, evaluator.gradient_norm(w.data()));
+    }
+    if (!improved || stationary) break;
+    if (options_.max_evaluations > 0) {
+      if (evaluations >= options_.max_evaluations) break;
+      nlopt_set_maxeval(opt.get(), options_.max_evaluations - evaluations);
+    }
   }
   result.solver_status = nlopt_result_to_string(code);
   result.iterations = evaluations;
@@ -359,9 +383,9 @@ NlpResult NloptSolver::solve(ocp::Nlp& nlp) {
   if (result.status != SolveStatus::Solved) {
     std::string message = prefix + ": stopped with " + result.solver_status;
     if (!evaluator.first_error.empty()) message += "; an evaluation failed: " + evaluator.first_error;
-    if (feasible && !stationary && std::isfinite(result.dual_infeasibility))
-      message += "; the point is not stationary: dual infeasibility " + number_text(result.dual_infeasibility) +
-                 " (dual_tolerance " + number_text(options_.dual_tolerance) + " relative to ‖∇f‖∞)";
+    if (feasible && !stationary && std::isfinite(result.kkt_inf))
+      message += "; the point is not a KKT point: kkt_inf " + number_text(result.kkt_inf) + " (dual_tolerance " +
+                 number_text(options_.dual_tolerance) + " relative to ‖∇f‖∞)";
     if (!feasible && std::isfinite(result.primal_infeasibility))
       message += "; the point violates the constraints by " + number_text(result.primal_infeasibility) +
                  " (constraint_tolerance " + number_text(options_.constraint_tolerance) + ")";

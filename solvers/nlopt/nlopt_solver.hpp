@@ -31,7 +31,8 @@
 //
 // Statuses: NLopt's result by name in solver_status ("FTOL_REACHED", …). A stop on ftol, xtol,
 // stopval or success is Solved when the point meets the constraints to `constraint_tolerance`
-// and is stationary (dual infeasibility ≤ dual_tolerance · max(1, ‖∇f‖∞)); SolvedAcceptable
+// and is a KKT point (kkt_inf — stationarity, complementarity, the multipliers' signs — at most
+// dual_tolerance · max(1, ‖∇f‖∞)); SolvedAcceptable
 // when feasible but not stationary, and for ROUNDOFF_LIMITED; NumericalFailure when infeasible
 // (saying by how much); MAXEVAL_REACHED IterationLimit; MAXTIME_REACHED
 // TimeLimit; an evaluation that throws stops NLopt (it cannot cut a step back) and is
@@ -50,13 +51,13 @@ namespace stride::solvers {
 struct NloptOptions {
   std::string algorithm = "slsqp";    // slsqp, mma or ccsaq
   double ftol_rel = 1e-12;            // relative change of f that stops
-  double ftol_abs = 0.0;              // absolute change of f (0: not used)
+  double ftol_abs = 0.0;              // absolute change of the scaled f (0: not used)
   double xtol_rel = 1e-10;            // relative change of w
   double constraint_tolerance = 1e-8;  // NLopt's per-constraint tolerance; also Solved's feasibility
-  int max_evaluations = 20000;        // of the objective (0: no limit)
-  double max_time_s = 0.0;            // wall time (0: no limit)
+  int max_evaluations = 20000;        // of the objective, over all restarts (0: no limit)
+  double max_time_s = 0.0;            // wall time, over all restarts (0: no limit)
   double active_tolerance = 1e-6;     // a constraint or bound this close is active (multipliers)
-  double dual_tolerance = 1e-6;       // Solved: dual infeasibility ≤ this · max(1, ‖∇f‖∞)
+  double dual_tolerance = 1e-6;       // Solved: kkt_inf ≤ this · max(1, ‖∇f‖∞)
   int restarts = 20;                  // SLSQP restarts from its point while not stationary
 
   NloptOptions& set(std::string_view name, double value);

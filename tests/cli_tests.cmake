@@ -473,3 +473,9 @@ add_test(NAME cli.run_bad_3d_model
   COMMAND ${expect} 2 "--model: expected point_mass_3d, contact_force_edges, point_mass_acceleration_3d or multi_particle, got 'pointmass'"
           $<TARGET_FILE:stride> run ${PROJECT_SOURCE_DIR}/scenarios/stairs.yaml --model pointmass --no-plots
           --out ${CMAKE_CURRENT_BINARY_DIR}/run-bad-3d-model)
+
+# tools/npz_to_qp.py (issue 18): the self-made QPs of tests/data/qp/npz, in the qpsolvers
+# benchmarks' .npz form, converted and solved to their known optima; malformed files named.
+add_test(NAME tools.npz_to_qp
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools_npz_to_qp.py $<TARGET_FILE:stride> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/npz-to-qp)

@@ -21,6 +21,7 @@
 #include <stride/apps/run_command.hpp>
 #include <stride/apps/solve_command.hpp>
 #include <stride/apps/sweep_command.hpp>
+#include <stride/apps/tune_command.hpp>
 #include <stride/catalogue/registry.hpp>
 #include <stride/platform/build_info.hpp>
 #include <stride/platform/resources.hpp>
@@ -135,6 +136,22 @@ int run_tool(int argc, char** argv) {
   bool sweep_no_plots = false;
   sweep->add_flag("--no-plots", sweep_no_plots, "skip the figures");
 
+  auto* tune = app.add_subcommand("tune", "tune a walking scenario's numbers against a closed-loop metric (NLopt's "
+                                          "BOBYQA, COBYLA or Sbplx; one walk per evaluation)");
+  stride::apps::TuneCommand tc;
+  tune->add_option("scenario", tc.scenario, "walking scenario (YAML)")->required()->check(CLI::ExistingFile);
+  tune->add_option("--param", tc.parameters, "NAME=LO:HI or NAME=LO:HI:log, a scenario key to tune (repeatable)")
+      ->required()
+      ->allow_extra_args(false);
+  tune->add_option("--set", tc.fixed, "NAME=VALUE put into the scenario first (repeatable)")->allow_extra_args(false);
+  tune->add_option("--metric", tc.metric, "velocity_error, lateral_velocity_error, cop_margin or solve_time")
+      ->capture_default_str();
+  tune->add_option("--algorithm", tc.algorithm, "bobyqa (two or more parameters), cobyla or sbplx")->capture_default_str();
+  tune->add_option("--budget", tc.budget, "walks, the scenario as given included")->capture_default_str();
+  tune->add_option("--out", tc.out, "output folder (default results/tune_<scenario>)");
+  bool tune_no_plots = false;
+  tune->add_flag("--no-plots", tune_no_plots, "skip convergence.png");
+
   auto* biped = app.add_subcommand("biped", "the multibody biped of chapter 3 (robot/biped.hpp)");
   biped->require_subcommand(1);
   auto* reachable = biped->add_subcommand(
@@ -175,6 +192,10 @@ int run_tool(int argc, char** argv) {
     if (*codegen) return run_codegen(list, all, models, out);
     if (*reachable) return stride::apps::run_reachable_set(rs);
     if (*identify) return stride::apps::run_identify(ic);
+    if (*tune) {
+      tc.plots = !tune_no_plots;
+      return stride::apps::run_tune(tc);
+    }
     if (*sweep) {
       wc.plots = !sweep_no_plots;
       return stride::apps::run_sweep(wc);

@@ -479,3 +479,18 @@ add_test(NAME cli.run_bad_3d_model
 add_test(NAME tools.npz_to_qp
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools_npz_to_qp.py $<TARGET_FILE:stride> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/npz-to-qp)
+
+# stride tune (issue 18): a few walks of BOBYQA write the tuning's files; bad parameters are named.
+add_test(NAME cli.tune
+  COMMAND ${expect} --whole 0 "lateral_velocity_error by bobyqa: [0-9.e+-]+ as given, best [0-9.e+-]+ .*wrote .*best.yaml"
+          $<TARGET_FILE:stride> tune ${PROJECT_SOURCE_DIR}/scenarios/herdt2010.yaml --set horizon.samples=32
+          --param weights.velocity=0.01:1:log --param weights.mean_velocity=0.01:10:log
+          --metric lateral_velocity_error --budget 6 --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/tune)
+add_test(NAME cli.tune_bad_param
+  COMMAND ${expect} 2 "--param 'weights.jerk=1e-6': no LO:HI"
+          $<TARGET_FILE:stride> tune ${PROJECT_SOURCE_DIR}/scenarios/herdt2010.yaml --param weights.jerk=1e-6 --no-plots
+          --out ${CMAKE_CURRENT_BINARY_DIR}/tune-bad)
+add_test(NAME cli.tune_bad_metric
+  COMMAND ${expect} 2 "--metric 'speed': expected velocity_error, lateral_velocity_error, cop_margin or solve_time"
+          $<TARGET_FILE:stride> tune ${PROJECT_SOURCE_DIR}/scenarios/herdt2010.yaml --param weights.jerk=1e-8:1e-4:log
+          --metric speed --algorithm sbplx --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/tune-bad-metric)

@@ -503,6 +503,15 @@ void apply_override(YAML::Node root, const std::filesystem::path& file, const Sc
 
 Scenario load_scenario(const std::filesystem::path& file) { return load_scenario(file, {}); }
 
+std::string scenario_yaml(const std::filesystem::path& file, const std::vector<ScenarioOverride>& overrides) {
+  YAML::Node root = yaml::load_document(file);
+  if (!overrides.empty() && root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  for (const ScenarioOverride& o : overrides) apply_override(root, file, o);
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
+}
+
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<ScenarioOverride>& overrides) {
   YAML::Node root = yaml::load_document(file);
   if (!overrides.empty() && root.IsNull()) root = YAML::Node(YAML::NodeType::Map);

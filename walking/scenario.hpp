@@ -176,6 +176,10 @@ struct ScenarioOverride {
 /// list index must exist); throws ScenarioError naming the override that cannot be applied.
 Scenario load_scenario(const std::filesystem::path& file, const std::vector<ScenarioOverride>& overrides);
 
+/// The scenario file's YAML with the overrides put in, as text (yaml-cpp drops the comments).
+/// Throws ScenarioError as load_scenario does for a file or override it cannot read.
+std::string scenario_yaml(const std::filesystem::path& file, const std::vector<ScenarioOverride>& overrides);
+
 /// Checks a scenario's values (also those built in code); throws ScenarioError naming the key.
 void validate(const Scenario& scenario);
 

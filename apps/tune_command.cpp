@@ -96,6 +96,9 @@ int run_tune(const TuneCommand& c) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "stride tune: " << e.what() << '\n';
     return 2;
+  } catch (const std::runtime_error& e) {  // NLopt failed, the output folder cannot be made
+    std::cerr << e.what() << '\n';
+    return 1;
   }
 
   // tuning.csv, tuning.json, best.yaml.

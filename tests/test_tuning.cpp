@@ -60,6 +60,30 @@ TEST(Tuning, RefusedValuesScoreAsFailedWithTheLoadersMessage) {
   }
 }
 
+TEST(Tuning, AFailedWalkIsNeverTheBestAndAnUnknownKeyIsAnError) {
+  // solve_time is in µs: a failed walk's 1000 must not beat it. Half of the box is refused.
+  TuningOptions options;
+  options.algorithm = "sbplx";
+  options.budget = 8;
+  const TuningResult r = tune(kHerdt, {}, {{"weights.velocity", -1.0, 1.0, false}}, TuningMetric::SolveTime, options);
+  EXPECT_TRUE(r.evaluations[static_cast<std::size_t>(r.best)].failure.empty());
+  int failed = 0;
+  for (const TuningEvaluation& e : r.evaluations) failed += !e.failure.empty();
+  EXPECT_GT(failed, 0) << "the refused half must be visited for this test to mean anything";
+  try {
+    tune(kHerdt, {}, {{"weights.velocty", 0.1, 1.0, false}}, TuningMetric::VelocityError, options);
+    ADD_FAILURE() << "a misspelled key must be an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--param weights.velocty"), std::string::npos) << e.what();
+  }
+  // An exception from the progress callback comes out of tune(), not through NLopt's C frames.
+  EXPECT_THROW(tune(kHerdt, {}, {{"weights.velocity", 0.5, 1.0, false}}, TuningMetric::VelocityError, options,
+                    [](int i, const TuningEvaluation&) {
+                      if (i == 2) throw std::runtime_error("stop here");
+                    }),
+               std::runtime_error);
+}
+
 TEST(Tuning, BadParametersAndOptionsAreNamed) {
   const auto message = [](const std::vector<TuningParameter>& p, TuningOptions o) {
     try {

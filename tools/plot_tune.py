@@ -3,8 +3,9 @@
 
 Usage: /usr/bin/python3 tools/plot_tune.py DIR
 
-Writes DIR/convergence.png: each walk's score (dots; failed walks, scored 1000, left out) and
-the best so far (line) against the evaluation, the baseline (the scenario as given) dashed.
+Writes DIR/convergence.png: each walk's score (dots; failed walks, with a `failure`, left out)
+and the best so far among those (line) against the evaluation, the baseline (the scenario as
+given) dashed.
 """
 import csv
 import os
@@ -23,16 +24,18 @@ def main(directory):
         print("plot_tune: tuning.csv has no rows", file=sys.stderr)
         return 1
     scores = [float(r["score"]) if r["score"] not in ("", "null") else float("nan") for r in rows]
+    failed = [bool(r["failure"]) for r in rows]
     best, running = [], float("inf")
-    for s in scores:
-        running = min(running, s)
+    for s, f in zip(scores, failed):
+        if not f:
+            running = min(running, s)
         best.append(running)
-    ok = [(i, s) for i, s in enumerate(scores) if s < 1e3]
+    ok = [(i, s) for i, (s, f) in enumerate(zip(scores, failed)) if not f]
     fig, ax = plt.subplots(figsize=(7, 4))
     if ok:
         ax.plot([i for i, _ in ok], [s for _, s in ok], "o", color="tab:blue", label="walk")
     ax.plot(range(len(best)), best, "-", color="tab:red", label="best so far")
-    if scores[0] < 1e3:
+    if not failed[0]:
         ax.axhline(scores[0], color="black", linestyle="--", label="as given")
     ax.set_xlabel("evaluation")
     ax.set_ylabel("score (lower is better)")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -24,10 +25,11 @@ std::string number(double value) {
   return text;
 }
 
-// [0, 1] → the parameter's range.
+// [0, 1] → the parameter's range (clamped: the log map may land an ulp outside it).
 double value_of(const TuningParameter& p, double unit) {
-  return p.log ? std::pow(10.0, std::log10(p.low) + unit * (std::log10(p.high) - std::log10(p.low)))
-               : p.low + unit * (p.high - p.low);
+  const double v = p.log ? std::pow(10.0, std::log10(p.low) + unit * (std::log10(p.high) - std::log10(p.low)))
+                         : p.low + unit * (p.high - p.low);
+  return std::clamp(v, p.low, p.high);
 }
 
 struct Search {
@@ -36,7 +38,10 @@ struct Search {
   const std::vector<TuningParameter>& parameters;
   TuningMetric metric;
   const std::function<void(int, const TuningEvaluation&)>& progress;
+  nlopt_opt opt = nullptr;
   TuningResult result;
+  double penalty = kFailedScore;  // what NLopt sees for a failed walk
+  std::exception_ptr error;       // thrown inside the callback, rethrown after NLopt returns
 
   double evaluate(const std::vector<double>* values) {
     TuningEvaluation e;
@@ -46,26 +51,39 @@ struct Search {
           load_scenario(scenario, values ? tuning_overrides(fixed, parameters, *values) : fixed);
       const WalkResult walk = simulate_walk(s);
       e.score = walk_score(walk, metric);
-      if (e.score == kFailedScore)
+      if (!std::isfinite(e.score)) {
+        e.score = kFailedScore;
+        e.failure = "the metric is not finite (no sample it measures)";
+      } else if (!walk.metrics.survived()) {
         e.failure = walk.metrics.fell ? "fell" : walk.metrics.falling_at_end ? "falling at the end" : "infeasible samples";
+      }
     } catch (const std::exception& ex) {  // a value the scenario refuses, a height out of reach, …
       e.score = kFailedScore;
       e.failure = ex.what();
     }
+    if (!e.failure.empty()) e.score = kFailedScore;
     result.evaluations.push_back(e);
     const int index = static_cast<int>(result.evaluations.size()) - 1;
-    if (e.score < result.evaluations[static_cast<std::size_t>(result.best)].score) result.best = index;
+    const TuningEvaluation& best = result.evaluations[static_cast<std::size_t>(result.best)];
+    if (e.failure.empty() && (!best.failure.empty() || e.score < best.score)) result.best = index;
     if (progress) progress(index, e);
-    return e.score;
+    return e.failure.empty() ? e.score : penalty;
   }
 };
 
+// Nothing may unwind through NLopt's C frames: an exception is kept and NLopt stopped.
 double objective(unsigned n, const double* x, double* gradient, void* data) {
   (void)gradient;  // derivative-free algorithms only
   Search& search = *static_cast<Search*>(data);
-  std::vector<double> values(n);
-  for (unsigned i = 0; i < n; ++i) values[i] = value_of(search.parameters[i], x[i]);
-  return search.evaluate(&values);
+  try {
+    std::vector<double> values(n);
+    for (unsigned i = 0; i < n; ++i) values[i] = value_of(search.parameters[i], x[i]);
+    return search.evaluate(&values);
+  } catch (...) {
+    search.error = std::current_exception();
+    nlopt_force_stop(search.opt);
+    return search.penalty;
+  }
 }
 
 struct OptDeleter {
@@ -102,7 +120,7 @@ double walk_score(const WalkResult& walk, TuningMetric metric) {
       for (const SegmentMetrics& s : m.segments)
         if (s.samples > 0 && s.reference.squaredNorm() > 0.0) sum += s.error, ++count;
       return count > 0 ? sum / count : 0.0;
-    case TuningMetric::LateralVelocityError:
+    case TuningMetric::LateralVelocityError:  // world frame: meant for walks that do not turn
       for (const SegmentMetrics& s : m.segments)
         if (s.samples > 0 && s.reference.y() != 0.0) sum += std::abs(s.mean_velocity.y() - s.reference.y()), ++count;
       return count > 0 ? sum / count : 0.0;
@@ -145,9 +163,21 @@ TuningResult tune(const std::filesystem::path& scenario, const std::vector<Scena
     throw std::invalid_argument("--algorithm bobyqa needs at least two parameters (NLopt's BOBYQA); use sbplx or cobyla");
 
   (void)load_scenario(scenario, fixed);  // the scenario as given must read (ScenarioError)
-  Search search{scenario, fixed, parameters, metric, progress, {}};
-  search.evaluate(nullptr);  // the baseline
+  // A key the scenario does not have is a usage error, not a failed walk.
+  for (const TuningParameter& p : parameters) {
+    try {
+      (void)load_scenario(scenario, tuning_overrides(fixed, {p}, {p.low}));
+    } catch (const ScenarioError& e) {
+      if (std::string(e.what()).find("unknown key") != std::string::npos)
+        throw std::invalid_argument("--param " + p.key + ": " + e.what());
+    }
+  }
   std::unique_ptr<std::remove_pointer_t<nlopt_opt>, OptDeleter> opt(nlopt_create(algorithm, n));
+  Search search{scenario, fixed, parameters, metric, progress, opt.get(), {}, kFailedScore, nullptr};
+  search.evaluate(nullptr);  // the baseline
+  // A failed walk scores far above any walk that did not fail (solve_time is in µs).
+  if (search.result.evaluations[0].failure.empty())
+    search.penalty = kFailedScore * std::max(1.0, 10.0 * std::abs(search.result.evaluations[0].score));
   const std::vector<double> zero(n, 0.0), one(n, 1.0), step(n, 0.25);
   nlopt_set_lower_bounds(opt.get(), zero.data());
   nlopt_set_upper_bounds(opt.get(), one.data());
@@ -158,7 +188,10 @@ TuningResult tune(const std::filesystem::path& scenario, const std::vector<Scena
   std::vector<double> x(n, 0.5);
   double best = 0.0;
   const nlopt_result code = nlopt_optimize(opt.get(), x.data(), &best);
+  if (search.error) std::rethrow_exception(search.error);
   search.result.stop = nlopt_result_to_string(code);
+  if (code < 0 && code != NLOPT_ROUNDOFF_LIMITED)
+    throw std::runtime_error("stride tune: NLopt's " + options.algorithm + " failed (" + search.result.stop + ")");
   return search.result;
 }
 

@@ -6,10 +6,12 @@
 // [0, 1] (linearly, or in log10 for ranges marked log, such as weights spanning decades). These
 // algorithms evaluate one point after the other, so the walks run one at a time.
 //
-// A walk that falls, ends falling, has infeasible samples, or whose scenario the loader refuses
-// (a value out of its range) scores kFailedScore, so the search moves away from it. The
+// A walk that falls, ends falling, has infeasible samples, whose metric is not finite, or whose
+// scenario the loader refuses (a value out of its range) fails: it is recorded with kFailedScore
+// and why, never taken as the best, and NLopt sees a penalty far above any score of a walk that
+// did not fail (1000 · max(1, 10 |baseline score|)), so the search moves away from it. The
 // scenario as given is evaluated first (evaluation 0, the baseline); the search starts at the
-// middle of the box.
+// middle of the box. A --param key the scenario does not have is an error before any walk.
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -40,7 +42,8 @@ TuningMetric parse_tuning_metric(std::string_view name);
 
 inline constexpr double kFailedScore = 1e3;
 
-/// The walk's score (lower is better), kFailedScore if it did not survive.
+/// The walk's score (lower is better), kFailedScore if it did not survive (may be non-finite,
+/// e.g. cop_margin of a walk without a single support).
 double walk_score(const WalkResult& walk, TuningMetric metric);
 
 struct TuningOptions {
@@ -56,13 +59,14 @@ struct TuningEvaluation {
 
 struct TuningResult {
   std::vector<TuningEvaluation> evaluations;  // [0]: the baseline
-  int best = 0;                                // index of the lowest score
+  int best = 0;  // index of the lowest score among the walks that did not fail (0 if none did)
   std::string stop;                            // NLopt's reason, e.g. "MAXEVAL_REACHED"
 };
 
 /// Tunes `parameters` of the scenario file (with `fixed` overrides put in first) for `metric`.
-/// Throws std::invalid_argument for bad parameters or options (naming them) and ScenarioError if
-/// the scenario as given cannot be read. `progress` sees each evaluation as it ends.
+/// Throws std::invalid_argument for bad parameters or options (naming them), ScenarioError if
+/// the scenario as given cannot be read, std::runtime_error if NLopt fails, and what `progress`
+/// throws. `progress` sees each evaluation as it ends.
 TuningResult tune(const std::filesystem::path& scenario, const std::vector<ScenarioOverride>& fixed,
                   const std::vector<TuningParameter>& parameters, TuningMetric metric, const TuningOptions& options,
                   const std::function<void(int, const TuningEvaluation&)>& progress = {});

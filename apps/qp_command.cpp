@@ -1,5 +1,7 @@
 #include <stride/apps/qp_command.hpp>
 
+#include <stride/apps/csv_field.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -13,20 +15,6 @@
 #include <stride/solvers/qp/qp_file.hpp>
 
 namespace stride::apps {
-namespace {
-
-// A CSV field (RFC 4180): quoted, with quotes doubled, when it holds a comma, quote or line break.
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + '"';
-}
-
-}  // namespace
 
 int run_qp_solve(const std::vector<std::string>& files, bool warm_sequence, const std::string& out_dir) {
   using namespace solvers::qp;

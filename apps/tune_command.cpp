@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <stride/apps/csv_field.hpp>
 #include <stride/apps/plot_script.hpp>
 #include <stride/apps/progress.hpp>
 #include <stride/platform/build_record.hpp>
@@ -57,12 +58,6 @@ walking::ScenarioOverride parse_fixed(const std::string& text) {
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
-std::string csv_text(std::string s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string quoted = "\"";
-  for (char c : s) quoted += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
-  return quoted + "\"";
-}
 
 }  // namespace
 
@@ -104,13 +99,13 @@ int run_tune(const TuneCommand& c) {
   // tuning.csv, tuning.json, best.yaml.
   std::ofstream csv(dir / "tuning.csv");
   csv << "evaluation";
-  for (const walking::TuningParameter& p : parameters) csv << ',' << csv_text(p.key);
+  for (const walking::TuningParameter& p : parameters) csv << ',' << csv_field(p.key);
   csv << ",score,failure\n";
   for (std::size_t i = 0; i < result.evaluations.size(); ++i) {
     const walking::TuningEvaluation& e = result.evaluations[i];
     csv << i;
     for (double v : e.values) csv << ',' << (std::isnan(v) ? std::string() : walking::json_number(v).dump());
-    csv << ',' << walking::json_number(e.score).dump() << ',' << csv_text(e.failure) << '\n';
+    csv << ',' << walking::json_number(e.score).dump() << ',' << csv_field(e.failure) << '\n';
   }
   const walking::TuningEvaluation& best = result.evaluations[static_cast<std::size_t>(result.best)];
   const walking::TuningEvaluation& baseline = result.evaluations.front();

@@ -114,7 +114,7 @@ void preview_leg_cop_terms(const ThreeMassSection& m, const LegPreviewInput& in,
       terms.leg_share = 1.0 - waist / (waist + 2.0 * m.leg_mass * g);
       continue;
     }
-    const FootState lifted = swing.at(j * T);  // the height since lift-off
+    const FootState lifted = swing.at(j * T);  // since lift-off: x is S, z the height
     const double height = lifted.position.z() + m.leg_height, vertical = lifted.acceleration.z() + g;
     const double total = waist + m.leg_mass * g + m.leg_mass * vertical;
     terms.leg_share = 1.0 - waist / total;
@@ -122,9 +122,8 @@ void preview_leg_cop_terms(const ThreeMassSection& m, const LegPreviewInput& in,
     // γ relative to f: (c̈^z + g)(c − f) − c^z c̈ with c − f = α_n Δf_n + α_p Δf_p + q.
     double alpha_n, alpha_p, beta_n, beta_p;
     if (start >= 0 || !in_air_now) {
-      const FootState s = swing.at(j * T);
-      alpha_n = s.position.x(), alpha_p = s.position.x() - 1.0;
-      beta_n = beta_p = s.acceleration.x();
+      alpha_n = lifted.position.x(), alpha_p = lifted.position.x() - 1.0;  // S, S − 1
+      beta_n = beta_p = lifted.acceleration.x();                              // S̈
     } else {
       const FootState s = to_landing.at(i * T), q = from_now.at(i * T);
       alpha_n = s.position.x(), alpha_p = 0.0;

@@ -36,7 +36,7 @@ find_package(CLI11 REQUIRED)
 # folder holds a link stride/FOLDER to each source folder, and no target puts the source root on
 # an include path, so nothing of stride can shadow a consumer's own models/ or solvers/.
 set(STRIDE_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
-set(STRIDE_HEADER_FOLDERS platform codegen ocp integrators transcription solvers models catalogue robot walking walking3d apps)
+set(STRIDE_HEADER_FOLDERS platform codegen ocp integrators transcription solvers models catalogue robot walking walking3d bench apps)
 file(MAKE_DIRECTORY ${STRIDE_INCLUDE_DIR}/stride)
 foreach(folder IN LISTS STRIDE_HEADER_FOLDERS)
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${STRIDE_INCLUDE_DIR}/stride/${folder} SYMBOLIC)
@@ -56,6 +56,7 @@ add_subdirectory(catalogue)
 add_subdirectory(robot)
 add_subdirectory(walking)
 add_subdirectory(walking3d)
+add_subdirectory(bench)
 add_subdirectory(apps)
 
 # ---- Install: headers, libraries, the stride tool, and a CMake package (cmake/) --------------
@@ -66,7 +67,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(STRIDE_LIBRARIES stride_platform stride_codegen stride_ocp stride_integrators stride_transcription
     stride_solvers stride_sqp stride_models stride_catalogue stride_generated stride_standard_problems stride_robot
-    stride_walking stride_walking3d stride_tool)
+    stride_walking stride_walking3d stride_bench stride_tool)
 add_library(stride_all INTERFACE)
 target_link_libraries(stride_all INTERFACE ${STRIDE_LIBRARIES})
 set_target_properties(stride_all PROPERTIES EXPORT_NAME stride)

@@ -36,7 +36,7 @@ bool plot_with_script(const std::string& label, const std::string& script, const
   std::string written;
   for (const std::string& file : plots) {
     if (!fs::is_regular_file(dir / file, ec)) {
-      std::cerr << "stride run: plotting failed: tools/" << script << " did not write " << (dir / file).string() << '\n';
+      std::cerr << label << ": plotting failed: tools/" << script << " did not write " << (dir / file).string() << '\n';
       return false;
     }
     written += (written.empty() ? "" : ", ") + (dir / file).string();

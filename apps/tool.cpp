@@ -9,6 +9,8 @@
 //   stride biped reachable-set [--model MJCF] [--out FILE] [...]
 //   stride biped identify [--scenario FILE] [--fit V,...] [--held-out V,...] [--duration S] [--out DIR]
 //   stride sweep SWEEP.yaml [--out DIR] [--jobs J] [--no-plots]   (also under mpirun -n K)
+//   stride bench [--suite S]... [--problems P,...] [--solvers S,...] [--repeat K] [--quick] [--out DIR] [--list]
+//   stride bench compare A/results.json B/results.json [--out FILE]
 #include <stride/apps/tool.hpp>
 
 #include <CLI/CLI.hpp>
@@ -16,6 +18,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include <stride/apps/bench_command.hpp>
 #include <stride/apps/biped_command.hpp>
 #include <stride/apps/qp_command.hpp>
 #include <stride/apps/run_command.hpp>
@@ -152,6 +155,29 @@ int run_tool(int argc, char** argv) {
   bool tune_no_plots = false;
   tune->add_flag("--no-plots", tune_no_plots, "skip convergence.png");
 
+  auto* bench = app.add_subcommand("bench", "benchmark suites comparing solvers: results.json, results.md and plots "
+                                            "(bench/; see benchmarks/README.md)");
+  bench->require_subcommand(0, 1);
+  stride::apps::BenchCommand bc;
+  bench->add_option("--suite", bc.suites, "qp, integrators, ocp, nmpc, walking, codegen or all (repeatable; default all)")
+      ->delimiter(',');
+  bench->add_option("--problems", bc.problems, "only these problems (names or patterns with *, comma-separated)")
+      ->delimiter(',');
+  bench->add_option("--solvers", bc.solvers, "only these solvers (names or patterns with *, comma-separated)")
+      ->delimiter(',');
+  bench->add_option("--repeat", bc.repeat, "timed repeats per cell (default: each suite's)")->check(CLI::NonNegativeNumber);
+  bench->add_flag("--quick", bc.quick, "the smoke-test sizes: fewer problems, repeats and samples");
+  bench->add_flag("--list", bc.list, "print the cells that would run, run nothing");
+  bench->add_option("--out", bc.out, "output folder (default results/bench)");
+  bool bench_no_plots = false;
+  bench->add_flag("--no-plots", bench_no_plots, "skip the figures");
+  auto* bench_compare = bench->add_subcommand("compare", "two runs' results.json cell by cell: ratios, changes beyond "
+                                                         "the runs' spread");
+  stride::apps::BenchCompareCommand bcc;
+  bench_compare->add_option("a", bcc.a, "the reference run's results.json")->required()->check(CLI::ExistingFile);
+  bench_compare->add_option("b", bcc.b, "the run to compare with it")->required()->check(CLI::ExistingFile);
+  bench_compare->add_option("--out", bcc.out, "also write the table to FILE");
+
   auto* biped = app.add_subcommand("biped", "the multibody biped of chapter 3 (robot/biped.hpp)");
   biped->require_subcommand(1);
   auto* reachable = biped->add_subcommand(
@@ -195,6 +221,12 @@ int run_tool(int argc, char** argv) {
     if (*tune) {
       tc.plots = !tune_no_plots;
       return stride::apps::run_tune(tc);
+    }
+    if (*bench_compare) return stride::apps::run_bench_compare(bcc);
+    if (*bench) {
+      bc.plots = !bench_no_plots;
+      bc.command.assign(argv, argv + argc);
+      return stride::apps::run_bench(bc);
     }
     if (*sweep) {
       wc.plots = !sweep_no_plots;

@@ -21,7 +21,7 @@ set_tests_properties(benchmarks.integrators_smoke PROPERTIES
 
 # bench_qp: the dense QP on receding-horizon walking QPs, cold vs warm.
 add_executable(bench_qp bench_qp.cpp)
-target_link_libraries(bench_qp PRIVATE stride_solvers stride_integrators benchmark::benchmark)
+target_link_libraries(bench_qp PRIVATE stride_bench benchmark::benchmark)
 set_target_properties(bench_qp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
 add_test(NAME benchmarks.qp_smoke COMMAND bench_qp --benchmark_min_time=0.001 --benchmark_repetitions=1)
 

@@ -7,7 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "median_reporter.hpp"
-#include "sample_point.hpp"
+#include <stride/bench/sample_point.hpp>
 
 #include <cstdio>
 #include <map>

@@ -1,9 +1,7 @@
-// The dense QP solver on MPC-like QPs: the velocity-tracking walking QP of chapter 2 (jerk
-// controls of both axes over N samples, CoP kept within a box around the previewed foot
-// positions, speed bounded), generated along a receding-horizon run, solved cold and warm
-// (from the previous sample's working set, shifted by one sample).
-//   n = 2N variables, m = 4N + 8 constraints: N = 18 gives 36 x 80 (the target size),
-//   N = 32 gives 64 x 136.
+// The dense QP solver on MPC-like QPs: the velocity-tracking walking QPs of chapter 2 along a
+// receding-horizon run (bench/walking_qp_sequence.hpp; N = 18 gives 36 x 80, the target
+// size, N = 32 gives 64 x 136), solved cold and warm (from the previous sample's working set,
+// shifted by one sample). `stride bench --suite qp` times the same sequences.
 // The same sequences through SoftConstraintQpSolver (every row soft, ρ = 1e4 above all
 // multipliers, so the solutions are the hard ones), and with two coupling rows made to
 // contradict (x₀ + y₀ ≤ −1 and ≥ 1) in every sample: infeasible, solved softened.
@@ -16,7 +14,7 @@
 #include <map>
 #include <vector>
 
-#include <stride/integrators/exact_lti.hpp>
+#include <stride/bench/walking_qp_sequence.hpp>
 #include "median_reporter.hpp"
 #include <stride/solvers/qp/dense_qp.hpp>
 #include <stride/solvers/qp/soft_constraints.hpp>
@@ -31,8 +29,6 @@ using solvers::qp::SoftConstraintQpSolver;
 using solvers::qp::SoftWorkingSet;
 using solvers::qp::WorkingSet;
 
-constexpr double kT = 0.1, kHeightOverG = 0.814 / 9.81;
-
 struct Sequence {
   std::vector<QpProblem> qps;
   std::vector<WorkingSet> warm;  // warm[i]: the solution of qps[i − 1], shifted by one sample
@@ -43,12 +39,10 @@ struct Sequence {
   double mean_soft_warm_iterations = 0;
 };
 
-// The shift of a working set by one sample: per block of N rows, row k takes row k + 1.
 template <class T>
 std::vector<T> shifted(const std::vector<T>& sides, int N) {
-  std::vector<T> out(sides.size(), T{});
-  for (std::size_t block = 0; block + N <= sides.size(); block += static_cast<std::size_t>(N))
-    for (int k = 0; k + 1 < N; ++k) out[block + static_cast<std::size_t>(k)] = sides[block + static_cast<std::size_t>(k) + 1];
+  std::vector<T> out;
+  bench::shift_by_one_sample(sides, N, out);
   return out;
 }
 
@@ -66,60 +60,18 @@ QpProblem with_contradiction(QpProblem qp, int N) {
   return qp;
 }
 
+// The sequence of bench/walking_qp_sequence.hpp, solved cold, warm and softened.
 Sequence receding_horizon(int N, int samples) {
-  // One axis: state (c, ċ, c̈), control the jerk; exact (2.38) and the predictions (2.40)–(2.46).
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  A(0, 1) = A(1, 2) = 1.0;
-  const integrators::ZeroOrderHold zoh = integrators::zero_order_hold(A, Eigen::Vector3d(0, 0, 1), kT);
-  const auto cop = integrators::lti_prediction(zoh, Eigen::RowVector3d(1, 0, -kHeightOverG), N);
-  const auto vel = integrators::lti_prediction(zoh, Eigen::RowVector3d(0, 1, 0), N);
-  const double alpha = 1e-6, beta = 1e-2;  // jerk and CoP-centring weights
-  Eigen::MatrixXd Hc = alpha * Eigen::MatrixXd::Identity(N, N) + beta * cop.U.transpose() * cop.U + vel.U.transpose() * vel.U;
-
   Sequence seq;
-  Eigen::Vector3d state[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0)};
   DenseQpSolver cold(2 * N, 4 * N + 8), warm(2 * N, 4 * N + 8);
   solvers::qp::SoftConstraintSettings soft_settings;
   soft_settings.penalty = kSoftPenalty;
   SoftConstraintQpSolver soft(2 * N, 4 * N + 8, soft_settings);
   WorkingSet previous;
   SoftWorkingSet soft_previous;
+  const std::vector<QpProblem> qps = bench::walking_qp_sequence(N, samples);
   for (int i = 0; i < samples; ++i) {
-    QpProblem qp;
-    const int n = 2 * N, m = 4 * N + 8;
-    qp.H = Eigen::MatrixXd::Zero(n, n);
-    qp.g = Eigen::VectorXd::Zero(n);
-    qp.A = Eigen::MatrixXd::Zero(m, n);
-    qp.lbA.resize(m);
-    qp.ubA.resize(m);
-    qp.lb = Eigen::VectorXd::Constant(n, -50.0);  // jerk bounds [m/s³]
-    qp.ub = Eigen::VectorXd::Constant(n, 50.0);
-    for (int axis = 0; axis < 2; ++axis) {
-      const Eigen::VectorXd v_ref = Eigen::VectorXd::Constant(N, axis == 0 ? 0.3 : 0.0);
-      // CoP reference: centred for the first 8 samples, then steps of 8 samples (0.8 s) of
-      // 0.24 m forward (0.3 m/s), alternating ±0.1 m laterally.
-      Eigen::VectorXd foot(N);
-      for (int k = 0; k < N; ++k) {
-        const int step = (i + k + 1) / 8;
-        foot(k) = axis == 0 ? 0.24 * step : (step == 0 ? 0.0 : (step % 2 ? 0.1 : -0.1));
-      }
-      const Eigen::VectorXd z_free = cop.S * state[axis], v_free = vel.S * state[axis];
-      qp.H.block(axis * N, axis * N, N, N) = Hc;
-      qp.g.segment(axis * N, N) = beta * cop.U.transpose() * (z_free - foot) + vel.U.transpose() * (v_free - v_ref);
-      // CoP within ±(0.07, 0.04) of the foot; |velocity| <= 0.5.
-      const double half = axis == 0 ? 0.07 : 0.04;
-      qp.A.block(axis * 2 * N, axis * N, N, N) = cop.U;
-      qp.lbA.segment(axis * 2 * N, N) = foot - z_free - Eigen::VectorXd::Constant(N, half);
-      qp.ubA.segment(axis * 2 * N, N) = foot - z_free + Eigen::VectorXd::Constant(N, half);
-      qp.A.block(axis * 2 * N + N, axis * N, N, N) = vel.U;
-      qp.lbA.segment(axis * 2 * N + N, N) = -Eigen::VectorXd::Constant(N, 0.5) - v_free;
-      qp.ubA.segment(axis * 2 * N + N, N) = Eigen::VectorXd::Constant(N, 0.5) - v_free;
-    }
-    for (int r = 0; r < 8; ++r) {  // a few coupling rows: |jerk_x + jerk_y| bounded early on
-      qp.A(4 * N + r, r) = qp.A(4 * N + r, N + r) = 1.0;
-      qp.lbA(4 * N + r) = -60.0;
-      qp.ubA(4 * N + r) = 60.0;
-    }
+    const QpProblem& qp = qps[static_cast<std::size_t>(i)];
     const auto& c = cold.solve(qp);
     if (c.status != solvers::qp::QpStatus::Solved) {
       std::fprintf(stderr, "bench_qp: sample %d: %s: %s\n", i, solvers::qp::to_string(c.status), c.message.c_str());
@@ -147,8 +99,6 @@ Sequence receding_horizon(int N, int samples) {
     seq.mean_soft_warm_iterations += s.iterations;
     soft_previous = s.working_set;
     seq.soft_warm.push_back(soft_start);
-    // Apply the first jerk of each axis to the exact plant.
-    for (int axis = 0; axis < 2; ++axis) state[axis] = zoh.A * state[axis] + zoh.B * c.x(axis * N);
   }
   seq.mean_cold_iterations /= samples;
   seq.mean_warm_iterations /= samples;

@@ -18,6 +18,11 @@ set(build_type ${CMAKE_BUILD_TYPE})
 if(NOT build_type)
   set(build_type "none")
 endif()
+string(TOUPPER "${build_type}" build_type_upper)
+get_directory_property(compile_options COMPILE_OPTIONS)
+list(JOIN compile_options " " compile_options)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} ${compile_options}" cxx_flags)
 target_compile_definitions(stride_platform PRIVATE
   STRIDE_VERSION="${PROJECT_VERSION}" STRIDE_BUILD_TYPE="${build_type}"
+  STRIDE_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}" STRIDE_CXX_FLAGS="${cxx_flags}"
   STRIDE_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}" STRIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # resources.cpp

@@ -7,7 +7,7 @@
 namespace stride::platform {
 
 const BuildInfo& build_info() {
-  static const BuildInfo info{STRIDE_VERSION, kCommit, STRIDE_BUILD_TYPE};
+  static const BuildInfo info{STRIDE_VERSION, kCommit, STRIDE_BUILD_TYPE, STRIDE_COMPILER, STRIDE_CXX_FLAGS};
   return info;
 }
 

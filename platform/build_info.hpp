@@ -1,7 +1,8 @@
 #pragma once
 // What this build of stride is, for `stride --version` and every summary.json: the semantic
 // version (CMakeLists.txt's project version), the git commit it was built from ("unknown" outside
-// a git checkout; "-dirty" when the work tree had changes), and the CMake build type.
+// a git checkout; "-dirty" when the work tree had changes), the CMake build type, and the
+// compiler and flags (for benchmark results, bench/results.hpp).
 #include <string>
 
 namespace stride::platform {
@@ -10,6 +11,8 @@ struct BuildInfo {
   std::string version;     // e.g. "0.1.0"
   std::string commit;      // short hash, e.g. "0372bdc" or "0372bdc-dirty", or "unknown"
   std::string build_type;  // Release, Debug, RelWithDebInfo, …
+  std::string compiler;    // e.g. "GNU 12.2.0"
+  std::string flags;       // the C++ flags of the build type, e.g. "-O3 -DNDEBUG -Wall -Wextra"
 };
 
 const BuildInfo& build_info();

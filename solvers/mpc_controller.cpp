@@ -77,6 +77,7 @@ void MpcController::initialize(const Eigen::VectorXd& w) {
 const Eigen::VectorXd& MpcController::sample(const Eigen::VectorXd& x0) {
   nlp_.set_initial_state(x0);  // rejects NaN before any solve
   const platform::Stopwatch stopwatch;
+  const double cpu_start_us = platform::thread_cpu_us();
   sample_ = MpcSample{};
   try {
     if (rti_) {
@@ -97,6 +98,7 @@ const Eigen::VectorXd& MpcController::sample(const Eigen::VectorXd& x0) {
   ++samples_;
   sample_.solve_us = stopwatch.elapsed_us();
   sample_.compile_ms = stopwatch.compile_ms();
+  sample_.cpu_us = platform::thread_cpu_us() - cpu_start_us;
   return u0_;
 }
 

@@ -48,6 +48,7 @@ struct MpcSample {
   int qp_iterations = 0;     // RTI: active-set iterations of its QPs
   double solve_us = 0.0;     // wall time of sample(): the whole solve (RTI: preparation + feedback),
                              // JIT compiles left out
+  double cpu_us = 0.0;       // thread CPU time of sample() (benchmarks: what the machine's load leaves alone)
   double compile_ms = 0.0;   // JIT compile time during sample() (a function compiled on first use)
   double preparation_us = 0.0, feedback_us = 0.0;  // RTI's phases (0 for the others)
 };

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(stride_tests ${test_sources} user_models.cpp)
-target_link_libraries(stride_tests PRIVATE stride_platform stride_models stride_catalogue stride_generated stride_integrators stride_transcription stride_solvers stride_sqp stride_standard_problems stride_robot stride_walking stride_walking3d GTest::gtest_main)
+target_link_libraries(stride_tests PRIVATE stride_platform stride_models stride_catalogue stride_generated stride_integrators stride_transcription stride_solvers stride_sqp stride_standard_problems stride_robot stride_walking stride_walking3d stride_bench GTest::gtest_main)
 # stride_add_model_codegen in the tree (test_catalogue.cpp): the cart-pole's C as "test_cart_pole".
 stride_add_model_codegen(TARGET stride_tests HEADER ${PROJECT_SOURCE_DIR}/models/cart_pole.hpp
                          MODEL stride::models::CartPole NAME test_cart_pole)

@@ -494,3 +494,17 @@ add_test(NAME cli.tune_bad_metric
   COMMAND ${expect} 2 "--metric 'speed': expected velocity_error, lateral_velocity_error, cop_margin or solve_time"
           $<TARGET_FILE:stride> tune ${PROJECT_SOURCE_DIR}/scenarios/herdt2010.yaml --param weights.jerk=1e-8:1e-4:log
           --metric speed --algorithm sbplx --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/tune-bad-metric)
+
+# stride bench --quick (issue 18): every suite in the release build (a smoke run of the whole
+# suite, its results.json validated and its claims checked: tests/bench_quick.py); the QP and
+# walking suites alone under the sanitizers (the NLP suites' solves are minutes there).
+if(STRIDE_SANITIZE)
+  set(bench_suites qp,walking)
+else()
+  set(bench_suites qp,integrators,ocp,nmpc,walking,codegen)
+endif()
+add_test(NAME cli.bench_quick
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/bench_quick.py $<TARGET_FILE:stride>
+          ${CMAKE_CURRENT_BINARY_DIR}/bench-quick ${bench_suites})
+set_tests_properties(cli.bench_quick PROPERTIES
+  ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache;STRIDE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

@@ -1,11 +1,11 @@
 #!/bin/sh
 # layers.sh SOURCE_DIR: passes iff every folder imports only the folders below it (issue 15):
 #   platform < codegen < ocp < integrators < transcription < solvers < models < catalogue
-#   < robot < walking < walking3d < apps
+#   < robot < walking < walking3d < bench < apps
 # and the model headers of models/ include only the model concept (ocp/model.hpp,
 # ocp/scalar_math.hpp) and each other.
 cd "$1" || exit 1
-order="platform codegen ocp integrators transcription solvers models catalogue robot walking walking3d apps"
+order="platform codegen ocp integrators transcription solvers models catalogue robot walking walking3d bench apps"
 rank() { i=0; for f in $order; do [ "$f" = "$1" ] && { echo $i; return; }; i=$((i + 1)); done; echo 99; }
 status=0
 for folder in $order; do

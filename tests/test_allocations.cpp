@@ -80,11 +80,15 @@ TEST(Allocations, NonePerStageAfterTheFirst) {
 }
 
 // A closed-loop RTI sample (prepare + feedback + plant) allocates nothing once the loop runs:
-// the chain with its wall constraints becoming active and inactive along the way.
-TEST(Allocations, NonePerRealTimeIterationSample) {
+// the chain with its wall constraints becoming active and inactive along the way (NMF 1: the
+// cost's matrices repeat, so the condensing updates only its vectors).
+class AllocationsPerRtiSample : public ::testing::TestWithParam<const char*> {};
+INSTANTIATE_TEST_SUITE_P(Chains, AllocationsPerRtiSample, ::testing::Values("hanging_chain_1", "hanging_chain_2"));
+
+TEST_P(AllocationsPerRtiSample, NoneOnceTheLoopRuns) {
   catalogue::StandardProblemOptions o;
   o.backend = codegen::Backend::Interpreter;
-  catalogue::StandardProblem p = catalogue::make_standard_problem("hanging_chain_2", o);
+  catalogue::StandardProblem p = catalogue::make_standard_problem(GetParam(), o);
   solvers::RealTimeIteration rti(*p.nlp);
   Eigen::VectorXd x = p.nlp->initial_state(), next = x;
   const Eigen::VectorXd parameters = p.nlp->problem().parameters.col(0);
@@ -119,9 +123,14 @@ namespace stride::solvers::qp {
 namespace {
 
 // After a first solve, the dense QP solver allocates nothing: cold and warm solves, new H and A
-// each time (refactorisation, new transformed normals), and softened solves with slacks released.
-TEST(Allocations, NonePerQpSolveAfterTheFirst) {
-  constexpr int n = 20, m = 40;
+// each time (refactorisation, new transformed normals), and softened solves with slacks released;
+// small and large (n = 160: Eigen's blocked triangular solve would take heap workspace).
+class AllocationsPerQpSolve : public ::testing::TestWithParam<std::pair<int, int>> {};
+INSTANTIATE_TEST_SUITE_P(Sizes, AllocationsPerQpSolve,
+                         ::testing::Values(std::pair<int, int>{20, 40}, std::pair<int, int>{160, 200}));
+
+TEST_P(AllocationsPerQpSolve, NoneAfterTheFirst) {
+  const auto [n, m] = GetParam();
   std::mt19937 rng(5);
   std::vector<QpProblem> qps;
   for (int i = 0; i < 12; ++i) qps.push_back(stride::testing::random_qp(rng, n, m, {0.05, 0.2, i % 3 ? 0 : 2}));

@@ -187,6 +187,7 @@ RunResult3d run(const Scenario3d& s, const RunOptions& options) {
     ++result.samples;
     ++result.status_counts[std::string(solvers::to_string(sample.status))];
     result.solve_us.push_back(sample.solve_us);
+    result.solve_cpu_us.push_back(sample.cpu_us);
     if (sample.failed && result.failed_samples++ == 0) {
       result.first_failure_time = t0;
       result.first_failure = sample.message;

@@ -42,7 +42,8 @@ struct TrajectoryRow {
 
 struct RunResult3d {
   std::vector<TrajectoryRow> rows;
-  std::vector<double> solve_us;                // per sample
+  std::vector<double> solve_us;                // per sample (wall time, compiles left out)
+  std::vector<double> solve_cpu_us;            // per sample, the controller's thread CPU time
   std::map<std::string, int> status_counts;    // solver status per sample
   int failed_samples = 0;                      // the previous plan was applied
   double first_failure_time = 0.0;             // [s], if failed_samples > 0

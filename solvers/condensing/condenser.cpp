@@ -316,7 +316,8 @@ void Condenser::condense_vectors(const ocp::OcpQp& qp) {
     auto gi = g_.segment(i * nu_, nu_);
     gi = qp[i].r;
     gi.noalias() += qp[i].S * M_.block(i * nx_, nx_, nx_, 1);
-    gi.noalias() += qp[i].B.transpose() * (W_.block(rn, nx_, nx_, 1) + v_.segment(rn, nx_));
+    gi.noalias() += qp[i].B.transpose() * W_.block(rn, nx_, nx_, 1);  // two products: the sum would be
+    gi.noalias() += qp[i].B.transpose() * v_.segment(rn, nx_);        // a heap temporary per sample
   }
 }
 

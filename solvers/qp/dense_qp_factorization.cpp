@@ -52,8 +52,13 @@ bool DenseQpSolver::factorize(const QpProblem& p) {
     }
     // L⁻¹ explicitly (as G&I's J₀ = L⁻ᵀ): every product with it is then a triangular
     // matrix-vector product, several times faster than a triangular solve at these sizes.
+    // Column by column, each below its diagonal only (L⁻¹ is lower triangular): vector solves
+    // need no workspace, where Eigen's blocked matrix solve takes it from the heap for large n.
     L_inverse_.setIdentity();
-    llt_.matrixL().solveInPlace(L_inverse_);
+    const Eigen::Index n = L_inverse_.rows();
+    for (Eigen::Index j = 0; j < n; ++j)
+      llt_.matrixLLT().bottomRightCorner(n - j, n - j).triangularView<Eigen::Lower>().solveInPlace(
+          L_inverse_.col(j).tail(n - j));
     if (!L_inverse_.allFinite()) {
       fail(QpStatus::InvalidInput, "QpProblem.H's scale cannot be represented: the inverse of its Cholesky factor "
                                    "overflows double (largest |H_ij| = " + std::to_string(h_diagonal) +

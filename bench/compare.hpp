@@ -1,0 +1,28 @@
+#pragma once
+// Two runs cell by cell (`stride bench compare A B`), for regressions between two commits: per
+// cell the ratio of B's median to A's, and a verdict that only calls a change what lies beyond
+// both runs' own spread — B's p10–p90 range clear of A's. Across machines only the ratios to the
+// baseline compare; they are shown side by side.
+#include <string>
+#include <vector>
+
+#include <stride/bench/results.hpp>
+
+namespace stride::bench {
+
+struct CellChange {
+  std::string id;
+  std::string verdict;  // slower, faster, within spread, status changed, only in A, only in B, not timed
+  double a_median = kNotMeasured, b_median = kNotMeasured;
+  double ratio = kNotMeasured;                  // b_median / a_median
+  double a_ratio = kNotMeasured, b_ratio = kNotMeasured;  // each to its own baseline
+  std::string a_status, b_status;
+};
+
+/// A's cells in order, then those only in B.
+std::vector<CellChange> compare_results(const Results& a, const Results& b);
+
+/// The comparison as a Markdown table, with both runs' environments.
+std::string comparison_markdown(const Results& a, const Results& b, const std::vector<CellChange>& changes);
+
+}  // namespace stride::bench

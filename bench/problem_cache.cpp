@@ -1,0 +1,22 @@
+#include <stride/bench/problem_cache.hpp>
+
+#include <stride/bench/cell.hpp>
+#include <stride/platform/stopwatch.hpp>
+
+namespace stride::bench {
+
+catalogue::StandardProblem& SharedProblem::get(Cell& cell) {
+  if (!problem_) {
+    const platform::Stopwatch stopwatch;
+    catalogue::StandardProblemOptions options;
+    options.integrator = integrator_;
+    problem_ = std::make_unique<catalogue::StandardProblem>(catalogue::make_standard_problem(name_, options));
+    setup_ms_ = stopwatch.elapsed_ms();
+    compile_ms_ = stopwatch.compile_ms();
+    cell.compile_ms += compile_ms_;
+  }
+  cell.setup_ms += setup_ms_;
+  return *problem_;
+}
+
+}  // namespace stride::bench

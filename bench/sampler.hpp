@@ -1,0 +1,59 @@
+#pragma once
+// Times a cell's samples: thread CPU time and heap allocations between begin() and end(), and
+// the phases a solver reports of the same sample. Storage is reserved up front, so that
+// recording allocates nothing inside the measured loop.
+#include <vector>
+
+#include <stride/bench/allocation_count.hpp>
+#include <stride/bench/cell.hpp>
+#include <stride/platform/stopwatch.hpp>
+
+namespace stride::bench {
+
+class Sampler {
+ public:
+  explicit Sampler(int expected_samples) {
+    time_us_.reserve(static_cast<std::size_t>(expected_samples));
+    preparation_us_.reserve(static_cast<std::size_t>(expected_samples));
+    feedback_us_.reserve(static_cast<std::size_t>(expected_samples));
+  }
+
+  void begin() {
+    allocations_at_begin_ = thread_allocations();
+    compile_at_begin_ = platform::compile_ms();
+    cpu_at_begin_ = platform::thread_cpu_us();
+  }
+  /// Ends the sample; `per` divides its time and allocations (a batch of `per` evaluations).
+  void end(int per = 1) {
+    const double cpu = platform::thread_cpu_us() - cpu_at_begin_;
+    const std::optional<long> allocations = thread_allocations();
+    compile_ms_ += platform::compile_ms() - compile_at_begin_;
+    time_us_.push_back(cpu / per);
+    if (allocations && allocations_at_begin_) allocations_ += static_cast<double>(*allocations - *allocations_at_begin_) / per;
+    else counted_ = false;
+  }
+  /// The sample's preparation and feedback phases, as its solver timed them [µs].
+  void phases(double preparation_us, double feedback_us) {
+    preparation_us_.push_back(preparation_us);
+    feedback_us_.push_back(feedback_us);
+  }
+
+  int samples() const { return static_cast<int>(time_us_.size()); }
+
+  /// Fills the cell's times, allocations per sample and compile time (added to its setup's).
+  void finish(Cell& cell) const {
+    cell.time_us = summarize(time_us_);
+    cell.preparation_us = summarize(preparation_us_);
+    cell.feedback_us = summarize(feedback_us_);
+    if (counted_ && !time_us_.empty()) cell.allocations = allocations_ / static_cast<double>(time_us_.size());
+    cell.compile_ms += compile_ms_;
+  }
+
+ private:
+  std::vector<double> time_us_, preparation_us_, feedback_us_;
+  std::optional<long> allocations_at_begin_;
+  double cpu_at_begin_ = 0.0, compile_at_begin_ = 0.0, compile_ms_ = 0.0, allocations_ = 0.0;
+  bool counted_ = true;
+};
+
+}  // namespace stride::bench

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
+#include <nlohmann/json.hpp>
 #include <iostream>
 #include <set>
 
@@ -48,7 +48,7 @@ int run_bench(const BenchCommand& c) {
   }
   results.scaling = bench::fit_scaling(results.cells);
   std::ofstream json_file(out / "results.json");
-  json_file << std::setw(2) << bench::to_json(results) << '\n';
+  json_file << bench::to_json(results).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   if (!json_file) throw std::runtime_error("cannot write " + (out / "results.json").string());
   json_file.close();
   write_file(out / "results.md", bench::results_markdown(results));

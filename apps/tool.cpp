@@ -165,7 +165,7 @@ int run_tool(int argc, char** argv) {
       ->delimiter(',');
   bench->add_option("--solvers", bc.solvers, "only these solvers (names or patterns with *, comma-separated)")
       ->delimiter(',');
-  bench->add_option("--repeat", bc.repeat, "timed repeats per cell (default: each suite's)")->check(CLI::NonNegativeNumber);
+  bench->add_option("--repeat", bc.repeat, "timed repeats per cell (default: each suite's)")->check(CLI::Range(0, 10000));
   bench->add_flag("--quick", bc.quick, "the smoke-test sizes: fewer problems, repeats and samples");
   bench->add_flag("--list", bc.list, "print the cells that would run, run nothing");
   bench->add_option("--out", bc.out, "output folder (default results/bench)");
@@ -174,8 +174,8 @@ int run_tool(int argc, char** argv) {
   auto* bench_compare = bench->add_subcommand("compare", "two runs' results.json cell by cell: ratios, changes beyond "
                                                          "the runs' spread");
   stride::apps::BenchCompareCommand bcc;
-  bench_compare->add_option("a", bcc.a, "the reference run's results.json")->required()->check(CLI::ExistingFile);
-  bench_compare->add_option("b", bcc.b, "the run to compare with it")->required()->check(CLI::ExistingFile);
+  bench_compare->add_option("a", bcc.a, "the reference run's results.json")->required();
+  bench_compare->add_option("b", bcc.b, "the run to compare with it")->required();
   bench_compare->add_option("--out", bcc.out, "also write the table to FILE");
 
   auto* biped = app.add_subcommand("biped", "the multibody biped of chapter 3 (robot/biped.hpp)");

@@ -25,9 +25,28 @@ std::string describe(const nlohmann::json& e) {
   return "commit " + get(stride, "commit") + ", " + get(machine, "cpu") + ", " + get(e, "date");
 }
 
+std::string cpu_of(const Results& r) {
+  const nlohmann::json machine = r.environment.value("machine", nlohmann::json::object());
+  return machine.is_object() && machine.contains("cpu") && machine.at("cpu").is_string() ? machine.at("cpu").get<std::string>()
+                                                                                         : "";
+}
+
 }  // namespace
 
 std::vector<CellChange> compare_results(const Results& a, const Results& b) {
+  // On other machines a cell's median means nothing next to the other's; its ratio to its own
+  // baseline, measured in the same run, does. The spread is scaled with it.
+  const bool same_machine = cpu_of(a) == cpu_of(b);
+  std::map<std::string, double> baseline_a, baseline_b;
+  for (const Cell& c : a.cells)
+    if (c.time_us.count) baseline_a[c.id()] = c.time_us.median;
+  for (const Cell& c : b.cells)
+    if (c.time_us.count) baseline_b[c.id()] = c.time_us.median;
+  const auto scale = [&](const Cell& c, const std::map<std::string, double>& baselines) {
+    if (same_machine) return 1.0;
+    const auto it = baselines.find(c.baseline);
+    return it != baselines.end() && it->second > 0 ? 1.0 / it->second : kNotMeasured;
+  };
   std::map<std::string, const Cell*> in_b;
   for (const Cell& c : b.cells) in_b[c.id()] = &c;
   std::vector<CellChange> changes;
@@ -51,13 +70,18 @@ std::vector<CellChange> compare_results(const Results& a, const Results& b) {
     ch.b_ratio = cb.ratio;
     if (ca.status != cb.status) {
       ch.verdict = "status changed";
-    } else if (ca.time_us.count == 0 || cb.time_us.count == 0 || !(ca.time_us.median > 0)) {
+    } else if (const double sa = scale(ca, baseline_a), sb = scale(cb, baseline_b);
+               ca.time_us.count == 0 || cb.time_us.count == 0 || !(ca.time_us.median > 0) || !std::isfinite(sa) ||
+               !std::isfinite(sb)) {
       ch.verdict = "not timed";
     } else {
-      ch.ratio = cb.time_us.median / ca.time_us.median;
-      ch.verdict = cb.time_us.p10 > ca.time_us.p90   ? "slower"
-                   : cb.time_us.p90 < ca.time_us.p10 ? "faster"
-                                                     : "within spread";
+      ch.ratio = (sb * cb.time_us.median) / (sa * ca.time_us.median);
+      if (ca.time_us.count < kMinSamplesForVerdict || cb.time_us.count < kMinSamplesForVerdict)
+        ch.verdict = "too few samples";
+      else
+        ch.verdict = sb * cb.time_us.p10 > sa * ca.time_us.p90   ? "slower"
+                     : sb * cb.time_us.p90 < sa * ca.time_us.p10 ? "faster"
+                                                                 : "within spread";
     }
     changes.push_back(ch);
   }
@@ -82,9 +106,11 @@ std::string comparison_markdown(const Results& a, const Results& b, const std::v
     faster += c.verdict == "faster";
     status += c.verdict == "status changed";
   }
-  md << "A: " << describe(a.environment) << "\nB: " << describe(b.environment) << "\n\n"
+  md << "A: " << describe(a.environment) << "\nB: " << describe(b.environment) << "\n"
+     << (cpu_of(a) == cpu_of(b) ? "same CPU model: B/A compares the medians\n\n"
+                                : "other CPU models: B/A compares each cell's ratio to its baseline\n\n")
      << slower << " slower, " << faster << " faster, " << status << " with another status, beyond the runs' spread "
-     << "(B's p10–p90 clear of A's)\n\n"
+     << "(B's p10–p90 clear of A's, " << kMinSamplesForVerdict << " samples or more in each)\n\n"
      << "| cell | A µs | B µs | B/A | A to baseline | B to baseline | verdict |\n|---|---:|---:|---:|---:|---:|---|\n";
   for (const CellChange& c : changes) {
     const bool flagged = c.verdict == "slower" || c.verdict == "faster" || c.verdict == "status changed";

@@ -1,8 +1,9 @@
 #pragma once
 // Two runs cell by cell (`stride bench compare A B`), for regressions between two commits: per
 // cell the ratio of B's median to A's, and a verdict that only calls a change what lies beyond
-// both runs' own spread — B's p10–p90 range clear of A's. Across machines only the ratios to the
-// baseline compare; they are shown side by side.
+// both runs' own spread — B's p10–p90 range clear of A's, each run with at least
+// kMinSamplesForVerdict timed samples in the cell. Across machines (other CPU models) only the
+// ratios to the baseline compare: the verdict then compares those.
 #include <string>
 #include <vector>
 
@@ -10,11 +11,15 @@
 
 namespace stride::bench {
 
+/// Fewer samples give no spread to judge by: the verdict is "too few samples".
+inline constexpr int kMinSamplesForVerdict = 5;
+
 struct CellChange {
   std::string id;
-  std::string verdict;  // slower, faster, within spread, status changed, only in A, only in B, not timed
+  std::string verdict;  // slower, faster, within spread, too few samples, status changed, only in A, only in B,
+                        // not timed
   double a_median = kNotMeasured, b_median = kNotMeasured;
-  double ratio = kNotMeasured;                  // b_median / a_median
+  double ratio = kNotMeasured;                  // b_median / a_median (other machines: of the baseline ratios)
   double a_ratio = kNotMeasured, b_ratio = kNotMeasured;  // each to its own baseline
   std::string a_status, b_status;
 };

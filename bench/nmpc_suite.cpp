@@ -49,8 +49,9 @@ const Variant kSqp2{"sqp", solvers::MpcSolver::Sqp, 2, "K=2"};
 const Variant kIpopt{"ipopt", solvers::MpcSolver::Ipopt, 0, "converged"};
 
 // One closed loop of `samples` samples per repeat on the plant, from x_start.
+// x_start by value: the NLP's own initial state is each sample's measured state.
 void measure_loop(Cell& cell, transcription::MultipleShooting& nlp, integrators::Integrator& plant, double sample_time,
-                  const VectorXd& x_start, const Variant& v, int samples, int repeats) {
+                  const VectorXd x_start, const Variant& v, int samples, int repeats) {
   cell.size["nx"] = nlp.dims().nx;
   cell.size["N"] = nlp.horizon();
   cell.size["n_variables"] = nlp.n_variables();
@@ -64,6 +65,7 @@ void measure_loop(Cell& cell, transcription::MultipleShooting& nlp, integrators:
   VectorXd x = x_start, next(x_start.size());
   for (int r = 0; r < repeats; ++r) {
     nlp.set_initial_guess(w_start);
+    nlp.set_initial_state(x_start);
     solvers::MpcControllerOptions options;
     options.solver = v.solver;
     options.iterations = v.iterations;
@@ -79,13 +81,14 @@ void measure_loop(Cell& cell, transcription::MultipleShooting& nlp, integrators:
         if (v.solver == solvers::MpcSolver::Rti) sampler.phases(s.preparation_us, s.feedback_us);
         iterations += v.solver == solvers::MpcSolver::Rti ? s.qp_iterations : s.iterations;
       }
-      cell.compile_ms += s.compile_ms;
+      if (!timed) cell.compile_ms += s.compile_ms;  // a timed sample's: the sampler's
       if (s.failed && failed++ == 0) first_failure = "sample " + std::to_string(k) + ": " + s.message;
       plant.integrate(k, sample_time, x.data(), u.data(), parameters.data(), next.data());
       x = next;
     }
   }
-  nlp.set_initial_guess(w_start);
+  nlp.set_initial_guess(w_start);  // as found, for the next cell on this problem
+  nlp.set_initial_state(x_start);
   sampler.finish(cell);
   cell.repeats = repeats;
   cell.iterations = iterations / std::max(1, sampler.samples());
@@ -163,8 +166,9 @@ std::vector<CellPlan> plan_nmpc_suite(const SuiteOptions& options) {
   std::vector<CellPlan> plans;
   const int samples = options.quick ? 15 : 60, repeats = options.repeats(3, 1);
   for (const catalogue::StandardProblemInfo& info : catalogue::standard_problems()) {
-    const bool chain = info.name.starts_with("hanging_chain_");
-    if (options.quick && chain && std::stoi(info.name.substr(14)) > 3) continue;
+    const int masses = shipped_chain_masses(info.name);
+    const bool chain = masses > 0;
+    if (options.quick && masses > 3) continue;
     for (const std::string integrator : {"erk", "cvodes"}) {
       if (integrator == "cvodes" && info.name != "cart_pole" && (options.quick || info.name != "hanging_chain_3")) continue;
       auto shared = std::make_shared<SharedProblem>(info.name, integrator);

@@ -5,10 +5,12 @@
 //   ipopt_lbfgs  Ipopt with limited memory whatever the integrator;
 //   sqp_gn       stride's SQP, Gauss–Newton Hessian;   sqp_exact  the exact Hessian (erk);
 //   nlopt        NLopt's SLSQP (dense: problems of at most 400 variables, 150 with --quick, else skipped);
-// with the problem's RK4 (erk) and CVODES (--quick: erk, and no ipopt_lbfgs). The first solve of each cell is untimed (it compiles
+// with the problem's RK4 (erk) and CVODES (the cart-pole and the chain NMF 3; --quick: erk only,
+// and no ipopt_lbfgs). The first solve of each cell is untimed (it compiles
 // what is built on first use, such as the ERK's exact Hessian); the following `repeat` solves are
-// timed, each from the initial guess. The chain cells form a sweep over the state size nx.
+// timed, each from the initial guess, by the same solver object (built before timing). The chain cells form a sweep over the state size nx.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,17 +27,31 @@ namespace {
 
 constexpr int kNloptMaxVariables = 400, kNloptMaxVariablesQuick = 150;
 
-solvers::NlpResult solve_once(const std::string& solver, transcription::MultipleShooting& nlp) {
-  if (solver == "ipopt" || solver == "ipopt_lbfgs") {
-    solvers::IpoptOptions options;
-    if (solver == "ipopt_lbfgs") options.set("hessian_approximation", std::string("limited-memory"));
-    return solvers::IpoptSolver(options).solve(nlp);
+// The solver, built (its workspace allocated) before the timed solves; each solve starts from the
+// NLP's initial guess.
+class OpenLoopSolver {
+ public:
+  OpenLoopSolver(const std::string& solver, transcription::MultipleShooting& nlp) : nlp_(nlp) {
+    if (solver == "ipopt" || solver == "ipopt_lbfgs") {
+      solvers::IpoptOptions options;
+      if (solver == "ipopt_lbfgs") options.set("hessian_approximation", std::string("limited-memory"));
+      ipopt_.emplace(options);
+    } else if (solver == "nlopt") {
+      nlopt_.emplace();
+    } else {
+      solvers::SqpOptions options;
+      options.step.hessian = solver == "sqp_exact" ? ocp::HessianKind::Exact : ocp::HessianKind::GaussNewton;
+      sqp_.emplace(nlp, options);
+    }
   }
-  if (solver == "nlopt") return solvers::NloptSolver().solve(nlp);
-  solvers::SqpOptions options;
-  options.step.hessian = solver == "sqp_exact" ? ocp::HessianKind::Exact : ocp::HessianKind::GaussNewton;
-  return solvers::SqpSolver(nlp, options).solve();
-}
+  solvers::NlpResult solve() { return ipopt_ ? ipopt_->solve(nlp_) : nlopt_ ? nlopt_->solve(nlp_) : sqp_->solve(); }
+
+ private:
+  transcription::MultipleShooting& nlp_;
+  std::optional<solvers::IpoptSolver> ipopt_;
+  std::optional<solvers::NloptSolver> nlopt_;
+  std::optional<solvers::SqpSolver> sqp_;
+};
 
 void record(Cell& cell, const solvers::NlpResult& r) {
   cell.status = solvers::succeeded(r.status) ? "solved" : "failed";
@@ -57,12 +73,13 @@ void measure_solve(Cell& cell, SharedProblem& shared, const std::string& solver,
     return;
   }
   const platform::Stopwatch first;
-  record(cell, solve_once(solver, nlp));  // untimed: what is built on first use
+  OpenLoopSolver open_loop(solver, nlp);
+  record(cell, open_loop.solve());  // untimed: what is built on first use
   cell.compile_ms += first.compile_ms();
   Sampler sampler(repeats);
   for (int r = 0; r < repeats; ++r) {
     sampler.begin();
-    const solvers::NlpResult result = solve_once(solver, nlp);
+    const solvers::NlpResult result = open_loop.solve();
     sampler.end();
     record(cell, result);
   }
@@ -74,13 +91,16 @@ void measure_solve(Cell& cell, SharedProblem& shared, const std::string& solver,
 
 std::vector<CellPlan> plan_ocp_suite(const SuiteOptions& options) {
   std::vector<CellPlan> plans;
-  const int repeats = options.repeats(5, 1);
+  const int repeats = options.repeats(3, 1);
   const int nlopt_limit = options.quick ? kNloptMaxVariablesQuick : kNloptMaxVariables;
   for (const catalogue::StandardProblemInfo& info : catalogue::standard_problems()) {
-    const bool chain = info.name.starts_with("hanging_chain_");
-    const int masses = chain ? std::stoi(info.name.substr(14)) : 0;
+    const int masses = shipped_chain_masses(info.name);
+    const bool chain = masses > 0;
     if (options.quick && chain && masses > 3) continue;
     for (const std::string integrator : {"erk", "cvodes"}) {
+      // CVODES is timed where it answers a question (its limited-memory Ipopt needs thousands of
+      // iterations): the cart-pole, and the chain NMF 3 unless --quick.
+      if (integrator == "cvodes" && info.name != "cart_pole" && (options.quick || info.name != "hanging_chain_3")) continue;
       if (options.quick && integrator == "cvodes") continue;
       auto shared = std::make_shared<SharedProblem>(info.name, integrator);
       for (const std::string solver : {"ipopt", "ipopt_lbfgs", "sqp_gn", "sqp_exact", "nlopt"}) {

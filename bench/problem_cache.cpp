@@ -5,6 +5,12 @@
 
 namespace stride::bench {
 
+int shipped_chain_masses(const std::string& problem) {
+  for (int masses = 1; masses <= 8; ++masses)
+    if (problem == "hanging_chain_" + std::to_string(masses)) return masses;
+  return 0;
+}
+
 catalogue::StandardProblem& SharedProblem::get(Cell& cell) {
   if (!problem_) {
     const platform::Stopwatch stopwatch;
@@ -13,9 +19,9 @@ catalogue::StandardProblem& SharedProblem::get(Cell& cell) {
     problem_ = std::make_unique<catalogue::StandardProblem>(catalogue::make_standard_problem(name_, options));
     setup_ms_ = stopwatch.elapsed_ms();
     compile_ms_ = stopwatch.compile_ms();
-    cell.compile_ms += compile_ms_;
   }
   cell.setup_ms += setup_ms_;
+  cell.compile_ms += compile_ms_;
   return *problem_;
 }
 

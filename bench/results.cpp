@@ -89,14 +89,18 @@ class Reader {
     if (!v.is_number()) fail(path + key + " is not a number or null");
     return v.get<double>();
   }
+  int integer(const json& object, const std::string& key, const std::string& path) const {
+    const json& v = at(object, key, path);
+    if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1'000'000'000)
+      fail(path + key + " is not a count (an integer from 0 to 1e9)");
+    return static_cast<int>(v.get<long long>());
+  }
   TimeSummary times(const json& object, const std::string& key, const std::string& path) const {
     const json& t = at(object, key, path);
     const std::string p = path + key + ".";
-    TimeSummary s{real(t, "median", p), real(t, "p10", p), real(t, "p90", p), real(t, "max", p),
-                  static_cast<int>(real(t, "count", p))};
-    if (s.count < 0) fail(p + "count is negative");
+    TimeSummary s{real(t, "median", p), real(t, "p10", p), real(t, "p90", p), real(t, "max", p), integer(t, "count", p)};
     if (s.count > 0 && !(s.p10 <= s.median && s.median <= s.p90 && s.p90 <= s.max))
-      fail(p + " is not ordered p10 <= median <= p90 <= max");
+      fail(path + key + " is not ordered p10 <= median <= p90 <= max");
     return s;
   }
   [[noreturn]] void fail(const std::string& what) const { throw std::runtime_error(where_ + ": " + what); }
@@ -199,7 +203,7 @@ Results results_from_json(const json& d, const std::string& where) {
     c.baseline = read.text(j, "baseline", p);
     c.status = read.text(j, "status", p);
     c.message = read.text(j, "message", p);
-    c.repeats = static_cast<int>(read.real(j, "repeats", p));
+    c.repeats = read.integer(j, "repeats", p);
     c.iterations = read.real(j, "iterations", p);
     c.objective = read.real(j, "objective", p);
     const json& kkt = read.at(j, "kkt", p);

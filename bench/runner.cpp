@@ -52,20 +52,20 @@ bool matches_pattern(const std::string& pattern, const std::string& text) {
 }
 
 std::vector<CellPlan> plan_cells(const Selection& selection, const SuiteOptions& options) {
+  std::set<std::string> known;
+  for (const Suite& s : suites()) known.insert(s.name);
+  for (const std::string& n : selection.suites)
+    if (n != "all" && !known.count(n)) throw std::invalid_argument("--suite '" + n + "' is not one of: " + joined(known) + ", all");
   std::vector<std::string> names = selection.suites;
   if (names.empty() || std::find(names.begin(), names.end(), "all") != names.end()) {
     names.clear();
     for (const Suite& s : suites()) names.push_back(s.name);
   }
   std::vector<CellPlan> all;
-  std::set<std::string> known;
-  for (const Suite& s : suites()) known.insert(s.name);
   for (const Suite& suite : suites()) {
     if (std::find(names.begin(), names.end(), suite.name) == names.end()) continue;
     for (CellPlan& plan : suite.plan(options)) all.push_back(std::move(plan));
   }
-  for (const std::string& n : names)
-    if (!known.count(n)) throw std::invalid_argument("--suite '" + n + "' is not one of: " + joined(known) + ", all");
   std::set<std::string> problems, solvers;
   for (const CellPlan& p : all) {
     problems.insert(p.cell.problem);
@@ -79,6 +79,8 @@ std::vector<CellPlan> plan_cells(const Selection& selection, const SuiteOptions&
       wanted.insert(p.cell.id());
       if (!p.cell.baseline.empty()) baselines.insert(p.cell.baseline);
     }
+  if (wanted.empty())
+    throw std::invalid_argument("no cell has one of the --problems and one of the --solvers (see stride bench --list)");
   std::vector<CellPlan> selected;
   for (CellPlan& p : all)
     if (wanted.count(p.cell.id()) || baselines.count(p.cell.id())) selected.push_back(std::move(p));

@@ -20,7 +20,8 @@ struct Selection {
 bool matches_pattern(const std::string& pattern, const std::string& text);
 
 /// The cells of the selection, in suite order, baselines added. Throws std::invalid_argument for
-/// an unknown suite, or a problem or solver pattern that matches no cell (naming those there are).
+/// an unknown suite, a problem or solver pattern that matches no cell (naming those there are), or
+/// filters that together leave no cell.
 std::vector<CellPlan> plan_cells(const Selection& selection, const SuiteOptions& options);
 
 /// Called before each cell is measured (done of total finished) and once at the end (done = total).

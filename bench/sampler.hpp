@@ -23,21 +23,28 @@ class Sampler {
     compile_at_begin_ = platform::compile_ms();
     cpu_at_begin_ = platform::thread_cpu_us();
   }
-  /// Ends the sample; `per` divides its time and allocations (a batch of `per` evaluations).
+  /// Ends the sample; `per` divides its time and allocations (a batch of `per` evaluations). A
+  /// sample in which something was JIT-compiled is dropped (its compile time kept apart).
   void end(int per = 1) {
     const double cpu = platform::thread_cpu_us() - cpu_at_begin_;
     const std::optional<long> allocations = thread_allocations();
-    compile_ms_ += platform::compile_ms() - compile_at_begin_;
+    if (const double compile = platform::compile_ms() - compile_at_begin_; compile > 0) {
+      compile_ms_ += compile;
+      ++dropped_;
+      return;
+    }
     time_us_.push_back(cpu / per);
     if (allocations && allocations_at_begin_) allocations_ += static_cast<double>(*allocations - *allocations_at_begin_) / per;
     else counted_ = false;
   }
   /// The sample's preparation and feedback phases, as its solver timed them [µs].
   void phases(double preparation_us, double feedback_us) {
+    if (preparation_us_.size() >= time_us_.size()) return;  // its sample was dropped
     preparation_us_.push_back(preparation_us);
     feedback_us_.push_back(feedback_us);
   }
 
+  /// Samples recorded (those with a compile not counted).
   int samples() const { return static_cast<int>(time_us_.size()); }
 
   /// Fills the cell's times, allocations per sample and compile time (added to its setup's).
@@ -47,6 +54,9 @@ class Sampler {
     cell.feedback_us = summarize(feedback_us_);
     if (counted_ && !time_us_.empty()) cell.allocations = allocations_ / static_cast<double>(time_us_.size());
     cell.compile_ms += compile_ms_;
+    if (dropped_ > 0)
+      cell.message += (cell.message.empty() ? "" : "; ") + std::to_string(dropped_) +
+                      " samples with a JIT compile left out of the times";
   }
 
  private:
@@ -54,6 +64,7 @@ class Sampler {
   std::optional<long> allocations_at_begin_;
   double cpu_at_begin_ = 0.0, compile_at_begin_ = 0.0, compile_ms_ = 0.0, allocations_ = 0.0;
   bool counted_ = true;
+  int dropped_ = 0;
 };
 
 }  // namespace stride::bench

@@ -12,7 +12,9 @@ TimeSummary summarize(std::vector<double> samples) {
   const auto at = [&](double q) {
     return samples[static_cast<std::size_t>(std::lround(q * static_cast<double>(samples.size() - 1)))];
   };
-  return {at(0.5), at(0.1), at(0.9), samples.back(), static_cast<int>(samples.size())};
+  const std::size_t n = samples.size();
+  const double median = n % 2 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
+  return {median, at(0.1), at(0.9), samples.back(), static_cast<int>(n)};
 }
 
 double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {

@@ -4,8 +4,9 @@
 
 namespace stride::bench {
 
-/// Order statistics of a cell's samples [µs]: median, 10th and 90th percentiles (nearest rank
-/// on the sorted samples), the largest, and how many there were. All zero for no samples.
+/// Order statistics of a cell's samples [µs]: the median (the mean of the middle two for an even
+/// count), the 10th and 90th percentiles (the sorted sample at the rounded position q·(n − 1)),
+/// the largest, and how many there were. All zero for no samples.
 struct TimeSummary {
   double median = 0.0, p10 = 0.0, p90 = 0.0, max = 0.0;
   int count = 0;

@@ -8,7 +8,9 @@
 //   walk_com_polyhedron[_toes], walk_foot_polygon, lateral_mean_velocity, turning: the shipped
 //                              scenarios as written;
 //   walk_com_polyhedron_three_mass  appendix C's three-mass MPC (3.39)–(3.50).
-// A walk is one repeat; its samples are the cell's timed samples.
+// A walk is one repeat; its samples after the first kWarmUp (the first QPs size the workspaces)
+// are the cell's timed samples.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,8 @@ namespace stride::bench {
 
 namespace {
 
+constexpr std::size_t kWarmUp = 3;
+
 walking::Scenario load(const std::string& file) {
   return walking::load_scenario((platform::resource_folder("scenarios") / file).string());
 }
@@ -32,7 +36,8 @@ void measure_walk(Cell& cell, const walking::Scenario& scenario, int repeats) {
   int infeasible = 0, samples = 0, variables = 0, constraints = 0;
   for (int r = 0; r < repeats; ++r) {
     const walking::WalkResult result = walking::simulate_walk(scenario);
-    for (const walking::WalkSample& s : result.samples) {
+    for (std::size_t k = std::min(kWarmUp, result.samples.size()); k < result.samples.size(); ++k) {
+      const walking::WalkSample& s = result.samples[k];
       step.push_back(s.solve_us);
       assembly.push_back(s.solve_us - s.qp_us);
       qp.push_back(s.qp_us);

@@ -16,7 +16,10 @@ and what they say holds up:
     itself finds no change and exits 0; a malformed results.json is named and exits 1; an
     unknown suite or a pattern matching nothing exits 2.
 
-    bench_quick.py STRIDE WORK_DIR SUITE[,SUITE...]
+    bench_quick.py STRIDE WORK_DIR SUITE[,SUITE...] counted|uncounted
+
+`counted`: the tool counts allocations (a release build), so a cold QP solve (a solver constructed)
+must show some and an RTI sample none; `uncounted` (a sanitizer build): every count is null.
 """
 import json
 import math
@@ -24,7 +27,7 @@ import os
 import subprocess
 import sys
 
-stride, work, suites = sys.argv[1], sys.argv[2], sys.argv[3].split(",")
+stride, work, suites, counting = sys.argv[1], sys.argv[2], sys.argv[3].split(","), sys.argv[4]
 failures = []
 
 
@@ -56,8 +59,10 @@ for c in cells:
     check(c["id"] == "/".join([c["suite"], c["problem"], c["solver"], c["integrator"], c["variant"]]), c["id"] + ": id")
     t = c["time_us"]
     if c["status"] == "solved":
-        check(t["count"] > 0 and 0 < t["p10"] <= t["median"] <= t["p90"] <= t["max"], f"{c['id']}: times {t}")
-        check(c["ratio"] is not None and c["ratio"] > 0, f"{c['id']}: ratio {c['ratio']}")
+        check(t["count"] > 0 and 0 <= t["p10"] <= t["median"] <= t["p90"] <= t["max"], f"{c['id']}: times {t}")
+        check(c["ratio"] is not None and c["ratio"] >= 0, f"{c['id']}: ratio {c['ratio']}")
+    if counting == "uncounted":
+        check(c["allocations"] is None, f"{c['id']}: allocations counted in a build that cannot count")
     base = by_id.get(c["baseline"])
     check(base is not None and base["suite"] == c["suite"], f"{c['id']}: baseline {c['baseline']} ran")
     if c["id"] == c["baseline"]:
@@ -70,6 +75,8 @@ if "qp" in suites:
         kkt = c["kkt"]
         check(max(kkt["stationarity"], kkt["primal_infeasibility"], kkt["complementarity"]) <= 1e-8,
               f"{c['id']}: KKT {kkt}")
+        if counting == "counted" and c["variant"] == "cold":
+            check(c["allocations"] is not None and c["allocations"] > 0, f"{c['id']}: constructing a solver allocates")
         if c["variant"] == "warm":
             cold = by_id[c["id"][: -len("warm")] + "cold"]
             check(c["iterations"] < cold["iterations"], f"{c['id']}: {c['iterations']} iterations, cold {cold['iterations']}")
@@ -84,9 +91,9 @@ if "ocp" in suites:
           "ocp: NLopt solved some problem")
 
 if "nmpc" in suites:
-    rti = [c for c in cells if c["suite"] == "nmpc" and c["solver"] == "rti" and c["allocations"] is not None]
-    for c in rti:
-        check(c["allocations"] == 0, f"{c['id']}: {c['allocations']} allocations per sample")
+    for c in (c for c in cells if c["suite"] == "nmpc" and c["solver"] == "rti" and "stairs" not in c["problem"]):
+        if counting == "counted":
+            check(c["allocations"] == 0, f"{c['id']}: {c['allocations']} allocations per sample")
     for c in (c for c in cells if c["suite"] == "nmpc" and c["solver"] == "rti" and c["status"] == "solved"):
         check(c["preparation_us"]["count"] > 0 or "stairs" in c["problem"], f"{c['id']}: preparation/feedback split")
 

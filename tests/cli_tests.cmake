@@ -498,13 +498,16 @@ add_test(NAME cli.tune_bad_metric
 # stride bench --quick (issue 18): every suite in the release build (a smoke run of the whole
 # suite, its results.json validated and its claims checked: tests/bench_quick.py); the QP and
 # walking suites alone under the sanitizers (the NLP suites' solves are minutes there).
+# The sanitizer runtime replaces malloc, so the tool counts no allocations there.
 if(STRIDE_SANITIZE)
   set(bench_suites qp,walking)
+  set(bench_counting uncounted)
 else()
   set(bench_suites qp,integrators,ocp,nmpc,walking,codegen)
+  set(bench_counting counted)
 endif()
 add_test(NAME cli.bench_quick
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/bench_quick.py $<TARGET_FILE:stride>
-          ${CMAKE_CURRENT_BINARY_DIR}/bench-quick ${bench_suites})
+          ${CMAKE_CURRENT_BINARY_DIR}/bench-quick ${bench_suites} ${bench_counting})
 set_tests_properties(cli.bench_quick PROPERTIES
   ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache;STRIDE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

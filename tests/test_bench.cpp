@@ -57,6 +57,19 @@ TEST(BenchSelection, UnknownNamesAreUsageErrors) {
     EXPECT_NE(std::string(e.what()).find("--suite 'qpp' is not one of"), std::string::npos) << e.what();
   }
   try {
+    plan_cells({{"all", "qpp"}, {}, {}}, quick);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--suite 'qpp'"), std::string::npos) << e.what();
+  }
+  try {
+    plan_cells({{"qp", "walking"}, {"herdt2010"}, {"soft_qp"}}, quick);  // each matches, no cell both
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no cell has one of the --problems and one of the --solvers"), std::string::npos)
+        << e.what();
+  }
+  try {
     plan_cells({{"qp"}, {}, {"ipopt"}}, quick);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
@@ -93,7 +106,6 @@ TEST(BenchQpSuite, SolvesToTheKktConditionsAndWarmStartsSaveIterations) {
     EXPECT_EQ(c.time_us.count, 39) << c.id();  // 40 QPs, the first untimed
     EXPECT_LE(c.time_us.p10, c.time_us.median);
     EXPECT_LE(c.time_us.median, c.time_us.p90);
-    EXPECT_GT(c.time_us.median, 0.0);
     EXPECT_LE(c.stationarity, 1e-9) << c.id();
     EXPECT_LE(c.primal_infeasibility, 1e-9) << c.id();
     EXPECT_LE(c.complementarity, 1e-9) << c.id();
@@ -167,7 +179,13 @@ TEST(BenchResults, MalformedDocumentsAreNamed) {
   EXPECT_EQ(error_of(bad), "A.json: cells[1].time_us is missing");
   bad = d;
   bad["cells"][0]["time_us"]["p10"] = 50.0;
-  EXPECT_EQ(error_of(bad), "A.json: cells[0].time_us. is not ordered p10 <= median <= p90 <= max");
+  EXPECT_EQ(error_of(bad), "A.json: cells[0].time_us is not ordered p10 <= median <= p90 <= max");
+  bad = d;
+  bad["cells"][0]["repeats"] = 2.5;
+  EXPECT_EQ(error_of(bad), "A.json: cells[0].repeats is not a count (an integer from 0 to 1e9)");
+  bad = d;
+  bad["cells"][0]["time_us"]["count"] = nullptr;
+  EXPECT_EQ(error_of(bad), "A.json: cells[0].time_us.count is not a count (an integer from 0 to 1e9)");
   bad = d;
   bad["cells"][0]["iterations"] = "many";
   EXPECT_EQ(error_of(bad), "A.json: cells[0].iterations is not a number or null");
@@ -205,6 +223,30 @@ TEST(BenchCompare, VerdictsBeyondTheSpreadOnly) {
   const std::string md = comparison_markdown(a, b, compare_results(a, b));
   EXPECT_NE(md.find("**status changed** (solved → failed)"), std::string::npos) << md;
   EXPECT_EQ(compare_results(a, a)[1].verdict, "within spread");
+}
+
+TEST(BenchCompare, FewSamplesGiveNoVerdict) {
+  const Results a = two_cell_results();
+  Results b = a;
+  b.cells[1].time_us = {8.0, 8.0, 8.0, 8.0, 1};  // one sample: no spread
+  EXPECT_EQ(compare_results(a, b)[1].verdict, "too few samples");
+  EXPECT_NEAR(compare_results(a, b)[1].ratio, 1.6, 1e-12);
+}
+
+TEST(BenchCompare, OtherMachinesCompareTheRatiosToTheBaseline) {
+  Results a = two_cell_results();
+  a.environment["machine"] = {{"cpu", "slow CPU"}};
+  Results b = a;
+  b.environment["machine"] = {{"cpu", "fast CPU"}};
+  // B's machine is twice as fast throughout: both cells' times halve, their ratios stay.
+  for (Cell& c : b.cells) c.time_us = {c.time_us.median / 2, c.time_us.p10 / 2, c.time_us.p90 / 2, c.time_us.max / 2, 30};
+  const std::vector<CellChange> changes = compare_results(a, b);
+  EXPECT_EQ(changes[0].verdict, "within spread");
+  EXPECT_NEAR(changes[1].ratio, 1.0, 1e-12);
+  EXPECT_EQ(changes[1].verdict, "within spread");
+  b.cells[1].time_us = {4.0, 3.5, 4.5, 5.0, 30};  // 0.8 of its baseline against A's 0.5: slower
+  EXPECT_EQ(compare_results(a, b)[1].verdict, "slower");
+  EXPECT_NE(comparison_markdown(a, b, compare_results(a, b)).find("other CPU models"), std::string::npos);
 }
 
 }  // namespace

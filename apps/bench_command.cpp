@@ -1,5 +1,6 @@
 #include <stride/apps/bench_command.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -29,9 +30,15 @@ void write_file(const fs::path& path, const std::string& text) {
 
 int run_bench(const BenchCommand& c) {
   if (c.repeat < 0) throw std::invalid_argument("--repeat must be >= 0");
+  const auto selects = [&](const std::string& suite) {
+    return c.suites.empty() || std::find(c.suites.begin(), c.suites.end(), suite) != c.suites.end() ||
+           std::find(c.suites.begin(), c.suites.end(), "all") != c.suites.end();
+  };
+  if (!c.qp_files.empty() && !selects("qp")) throw std::invalid_argument("--qp: the files are for the qp suite; add --suite qp");
   bench::SuiteOptions options;
   options.quick = c.quick;
   options.repeat = c.repeat;
+  options.qp_files = c.qp_files;
   std::vector<bench::CellPlan> plans = bench::plan_cells({c.suites, c.problems, c.solvers}, options);
   if (c.list) {
     for (const bench::CellPlan& p : plans) std::cout << p.cell.id() << '\n';

@@ -18,6 +18,7 @@ struct BenchCommand {
   std::vector<std::string> problems;  // patterns with '*'
   std::vector<std::string> solvers;
   int repeat = 0;                     // 0: each suite's default
+  std::vector<std::string> qp_files;  // QP files the qp suite solves too
   bool quick = false;
   bool list = false;                  // print the planned cells, run nothing
   std::string out;

@@ -168,6 +168,8 @@ int run_tool(int argc, char** argv) {
   bench->add_option("--repeat", bc.repeat, "timed repeats per cell (default: each suite's)")->check(CLI::Range(0, 10000));
   bench->add_flag("--quick", bc.quick, "the smoke-test sizes: fewer problems, repeats and samples");
   bench->add_flag("--list", bc.list, "print the cells that would run, run nothing");
+  bench->add_option("--qp", bc.qp_files, "QP files (stride's format, e.g. from tools/npz_to_qp.py) the qp suite solves too")
+      ->check(CLI::ExistingFile);
   bench->add_option("--out", bc.out, "output folder (default results/bench)");
   bool bench_no_plots = false;
   bench->add_flag("--no-plots", bench_no_plots, "skip the figures");

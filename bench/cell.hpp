@@ -45,6 +45,7 @@ struct Cell {
 struct SuiteOptions {
   bool quick = false;  // the smoke-test sizes: fewer problems, repeats and samples
   int repeat = 0;      // timed repeats per cell; 0: the suite's default
+  std::vector<std::string> qp_files;  // QP files (solvers/qp/qp_file.hpp) the qp suite solves as well
   /// The repeats for a cell whose default is `full` (`quick` under --quick), unless --repeat is set.
   int repeats(int full, int quick_count) const { return repeat > 0 ? repeat : this->quick ? quick_count : full; }
 };

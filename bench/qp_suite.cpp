@@ -7,8 +7,16 @@
 // all multipliers, so that its solutions are the hard ones (soft_qp). Per cell: the mean
 // iterations, and the largest relative KKT residuals over the sequence, each computed
 // independently of the solver (solvers/qp/kkt.hpp) outside the timed region.
+// QP files given with --qp (stride's format; the qpsolvers benchmarks' .npz through
+// tools/npz_to_qp.py) add a cold cell each (construct + solve, repeated), and, when two or more
+// share their sizes, a warm cell solving them in the order given, each from the previous one's
+// working set (qp_files/dense_qp/-/warm).
 #include <algorithm>
+#include <filesystem>
+#include <memory>
 #include <optional>
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
@@ -17,6 +25,7 @@
 #include <stride/bench/suites.hpp>
 #include <stride/bench/walking_qp_sequence.hpp>
 #include <stride/solvers/qp/kkt.hpp>
+#include <stride/solvers/qp/qp_file.hpp>
 #include <stride/solvers/qp/soft_constraints.hpp>
 
 namespace stride::bench {
@@ -29,7 +38,7 @@ constexpr double kSoftPenalty = 1e4;
 
 struct Worst {
   double stationarity = 0, primal = 0, complementarity = 0, iterations = 0;
-  int failed = 0;
+  int failed = 0, solved = 0;
   std::string first_failure;
   void add(const QpProblem& qp, solvers::qp::QpStatus status, const std::string& message, const Eigen::VectorXd& x,
            const Eigen::VectorXd& y_bounds, const Eigen::VectorXd& y_constraints, int qp_iterations, int index) {
@@ -39,6 +48,7 @@ struct Worst {
         first_failure = "QP " + std::to_string(index) + ": " + solvers::qp::to_string(status) + ": " + message;
       return;
     }
+    ++solved;
     const solvers::qp::KktResiduals k = solvers::qp::kkt_residuals(qp, x, y_bounds, y_constraints);
     stationarity = std::max(stationarity, k.stationarity_relative);
     primal = std::max(primal, k.primal_relative);
@@ -46,9 +56,9 @@ struct Worst {
   }
   void finish(Cell& cell, int solves) const {
     cell.iterations = iterations / solves;
-    cell.stationarity = stationarity;
-    cell.primal_infeasibility = primal;
-    cell.complementarity = complementarity;
+    cell.stationarity = solved ? stationarity : kNotMeasured;  // of the solved QPs
+    cell.primal_infeasibility = solved ? primal : kNotMeasured;
+    cell.complementarity = solved ? complementarity : kNotMeasured;
     cell.status = failed == 0 ? "solved" : "failed";
     if (failed) cell.message = std::to_string(failed) + " of " + std::to_string(solves) + " QPs failed; " + first_failure;
   }
@@ -102,6 +112,86 @@ void measure(Cell& cell, int N, int samples, int repeats, bool warm) {
   cell.repeats = repeats;
 }
 
+// A QP file solved cold `repeats` times: a solver constructed and solving each time.
+void measure_file_cold(Cell& cell, const QpProblem& qp, int repeats) {
+  const int n = static_cast<int>(qp.g.size()), m = static_cast<int>(qp.lbA.size());
+  Sampler sampler(repeats);
+  Worst worst;
+  std::optional<solvers::qp::DenseQpSolver> solver;
+  for (int r = 0; r < repeats; ++r) {
+    solver.reset();
+    sampler.begin();
+    const solvers::qp::QpResult& result = solver.emplace(n, m).solve(qp);
+    sampler.end();
+    if (r == 0) worst.add(qp, result.status, result.message, result.x, result.y_bounds, result.y_constraints, result.iterations, 0);
+  }
+  sampler.finish(cell);
+  worst.finish(cell, 1);
+  cell.repeats = repeats;
+}
+
+// The files in order, each from the previous one's working set; the first untimed.
+void measure_files_warm(Cell& cell, const std::vector<QpProblem>& qps, int repeats) {
+  const int n = static_cast<int>(qps[0].g.size()), m = static_cast<int>(qps[0].lbA.size());
+  solvers::qp::DenseQpSolver solver(n, m);
+  solvers::qp::WorkingSet start;
+  Sampler sampler(repeats * static_cast<int>(qps.size()));
+  Worst worst;
+  for (int r = 0; r < repeats; ++r)
+    for (std::size_t i = 0; i < qps.size(); ++i) {
+      if (i > 0) sampler.begin();
+      const solvers::qp::QpResult& result = solver.solve(qps[i], i > 0 ? &start : nullptr);
+      if (i > 0) sampler.end();
+      if (i > 0 && r == 0)
+        worst.add(qps[i], result.status, result.message, result.x, result.y_bounds, result.y_constraints,
+                  result.iterations, static_cast<int>(i));
+      start = result.working_set;
+    }
+  sampler.finish(cell);
+  worst.finish(cell, static_cast<int>(qps.size()) - 1);
+  cell.repeats = repeats;
+}
+
+void add_file_cells(std::vector<CellPlan>& plans, const SuiteOptions& options) {
+  auto qps = std::make_shared<std::vector<QpProblem>>();
+  std::set<std::string> names;
+  for (const std::string& file : options.qp_files) {
+    solvers::qp::NamedQp named;
+    try {
+      named = solvers::qp::read_qp_file(file);
+    } catch (const solvers::qp::QpFileError& e) {
+      throw std::invalid_argument(std::string("--qp: ") + e.what());
+    }
+    std::string name = named.name.empty() ? std::filesystem::path(file).stem().string() : named.name;
+    if (!names.insert(name).second) throw std::invalid_argument("--qp: two QPs are named '" + name + "' (" + file + ")");
+    Cell c;
+    c.suite = "qp";
+    c.problem = name;
+    c.solver = "dense_qp";
+    c.variant = "cold";
+    c.size = {{"n", static_cast<double>(named.problem.g.size())}, {"m", static_cast<double>(named.problem.lbA.size())}};
+    c.baseline = "qp/walking_qp_36x80/dense_qp/-/cold";
+    const int repeats = options.repeats(20, 3);
+    qps->push_back(std::move(named.problem));
+    plans.push_back({c, [qps, index = qps->size() - 1, repeats](Cell& cell) {
+                       measure_file_cold(cell, (*qps)[index], repeats);
+                     }});
+  }
+  if (qps->size() < 2) return;
+  for (const QpProblem& qp : *qps)
+    if (qp.g.size() != qps->front().g.size() || qp.lbA.size() != qps->front().lbA.size()) return;  // no sequence
+  Cell c;
+  c.suite = "qp";
+  c.problem = "qp_files";
+  c.solver = "dense_qp";
+  c.variant = "warm";
+  c.size = {{"n", static_cast<double>(qps->front().g.size())}, {"m", static_cast<double>(qps->front().lbA.size())},
+            {"qps", static_cast<double>(qps->size() - 1)}};
+  c.baseline = "qp/walking_qp_36x80/dense_qp/-/cold";
+  const int repeats = options.repeats(5, 1);
+  plans.push_back({c, [qps, repeats](Cell& cell) { measure_files_warm(cell, *qps, repeats); }});
+}
+
 }  // namespace
 
 std::vector<CellPlan> plan_qp_suite(const SuiteOptions& options) {
@@ -122,6 +212,7 @@ std::vector<CellPlan> plan_qp_suite(const SuiteOptions& options) {
                             else measure<false>(cell, N, samples, repeats, warm);
                           }});
       }
+  add_file_cells(plans, options);
   return plans;
 }
 

@@ -1,23 +1,7 @@
 find_package(benchmark REQUIRED)
 
-# bench_codegen: dynamics + Jacobian through generated C, the interpreter, dual numbers and
-# finite differences. Run: build/benchmarks/bench_codegen (medians and ratios at the end).
-add_executable(bench_codegen bench_codegen.cpp)
-target_link_libraries(bench_codegen PRIVATE stride_catalogue stride_generated benchmark::benchmark)
-set_target_properties(bench_codegen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
-
-# A smoke run in the test suite: the binary works (no timing is asserted in tests).
-add_test(NAME benchmarks.codegen_smoke
-  COMMAND bench_codegen --benchmark_min_time=0.001 --benchmark_repetitions=1)
-
-# bench_integrators: one stage with sensitivities, ERK4 vs CVODES vs exact LTI.
-add_executable(bench_integrators bench_integrators.cpp)
-target_link_libraries(bench_integrators PRIVATE stride_integrators stride_models benchmark::benchmark)
-set_target_properties(bench_integrators PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
-add_test(NAME benchmarks.integrators_smoke
-  COMMAND bench_integrators --benchmark_min_time=0.001 --benchmark_repetitions=1)
-set_tests_properties(benchmarks.integrators_smoke PROPERTIES
-  ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache")
+# The codegen and integrators suites of `stride bench` (bench/) time what bench_codegen and
+# bench_integrators did; the binaries here time one component each.
 
 # bench_qp: the dense QP on receding-horizon walking QPs, cold vs warm.
 add_executable(bench_qp bench_qp.cpp)

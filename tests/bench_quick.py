@@ -16,7 +16,10 @@ and what they say holds up:
     itself finds no change and exits 0; a malformed results.json is named and exits 1; an
     unknown suite or a pattern matching nothing exits 2.
 
-    bench_quick.py STRIDE WORK_DIR SUITE[,SUITE...] counted|uncounted
+    bench_quick.py STRIDE SOURCE_DIR WORK_DIR SUITE[,SUITE...] counted|uncounted
+
+The qp suite also solves two QP files of tests/data/qp (--qp): a cold cell each and their
+sequence warm.
 
 `counted`: the tool counts allocations (a release build), so a cold QP solve (a solver constructed)
 must show some and an RTI sample none; `uncounted` (a sanitizer build): every count is null.
@@ -27,7 +30,7 @@ import os
 import subprocess
 import sys
 
-stride, work, suites, counting = sys.argv[1], sys.argv[2], sys.argv[3].split(","), sys.argv[4]
+stride, source, work, suites, counting = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4].split(","), sys.argv[5]
 failures = []
 
 
@@ -38,7 +41,9 @@ def check(ok, what):
 
 
 out = os.path.join(work, "run")
-run = subprocess.run([stride, "bench", "--suite", ",".join(suites), "--quick", "--out", out], capture_output=True, text=True)
+qp_files = [os.path.join(source, "tests", "data", "qp", f) for f in ("box_2d.json", "box_2d_shifted.json")]
+run = subprocess.run([stride, "bench", "--suite", ",".join(suites), "--quick", "--out", out] +
+                     (["--qp", *qp_files] if "qp" in suites else []), capture_output=True, text=True)
 print(run.stdout)
 check(run.returncode == 0, f"stride bench: exit {run.returncode}: {run.stderr[-3000:]}")
 results = json.load(open(os.path.join(out, "results.json")))
@@ -77,9 +82,11 @@ if "qp" in suites:
               f"{c['id']}: KKT {kkt}")
         if counting == "counted" and c["variant"] == "cold":
             check(c["allocations"] is not None and c["allocations"] > 0, f"{c['id']}: constructing a solver allocates")
-        if c["variant"] == "warm":
-            cold = by_id[c["id"][: -len("warm")] + "cold"]
+        cold = by_id.get(c["id"][: -len("warm")] + "cold")
+        if c["variant"] == "warm" and cold:
             check(c["iterations"] < cold["iterations"], f"{c['id']}: {c['iterations']} iterations, cold {cold['iterations']}")
+    for name in ("qp/box_2d/dense_qp/-/cold", "qp/box_2d_shifted/dense_qp/-/cold", "qp/qp_files/dense_qp/-/warm"):
+        check(by_id.get(name, {}).get("status") == "solved", f"{name}: the --qp files' cells solved")
 
 if "ocp" in suites:
     for c in (c for c in cells if c["suite"] == "ocp" and c["status"] == "solved" and c["solver"] != "ipopt"):

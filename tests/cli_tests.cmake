@@ -507,7 +507,7 @@ else()
   set(bench_counting counted)
 endif()
 add_test(NAME cli.bench_quick
-  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/bench_quick.py $<TARGET_FILE:stride>
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/bench_quick.py $<TARGET_FILE:stride> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/bench-quick ${bench_suites} ${bench_counting})
 set_tests_properties(cli.bench_quick PROPERTIES
   ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache;STRIDE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

@@ -3,7 +3,8 @@
 # WORK_DIR/prefix, then configures, builds and runs each project of examples/ against it with
 # nothing but CMAKE_PREFIX_PATH, as a user would. Passes iff every step succeeds and every
 # example's own checks hold; the quadrotor's tool (the tool library with a user problem and
-# model registered) is run through solve --list, an RTI closed loop and codegen.
+# model registered) is run through solve --list, an RTI closed loop, codegen and the benchmark
+# suites (its problem a cell of ocp and nmpc, solved by every solver).
 build=$1 source=$2 work=$3
 fail() { echo "examples.sh: $*"; exit 1; }
 rm -rf "$work" && mkdir -p "$work" || exit 1
@@ -28,6 +29,14 @@ grep -q '"failed_samples": 0' "$work/tool_rti/summary.json" || fail "quadrotor_t
 "$q/quadrotor_tool" solve quadrotor --solver sqp --out "$work/tool_sqp" || fail "quadrotor_tool solve quadrotor --solver sqp failed"
 "$q/quadrotor_tool" codegen --model quadrotor --out "$work/tool_gen" || fail "quadrotor_tool codegen failed"
 grep -q 'stride_quadrotor_rk4_step_jacobian' "$work/tool_gen/quadrotor.h" || fail "quadrotor_tool codegen wrote no RK4 Jacobian"
+"$q/quadrotor_tool" bench --suite ocp,nmpc --problems quadrotor --quick --no-plots --out "$work/tool_bench" > "$work/bench.log" 2>&1 ||
+  { cat "$work/bench.log"; fail "quadrotor_tool bench failed"; }
+/usr/bin/python3 - "$work/tool_bench/results.json" <<'PY' || fail "quadrotor_tool bench: the quadrotor's cells are missing or unsolved"
+import json, sys
+cells = [c for c in json.load(open(sys.argv[1]))["cells"] if c["problem"] == "quadrotor"]
+solvers = {c["suite"] + "/" + c["solver"] for c in cells if c["status"] == "solved"}
+sys.exit(0 if {"ocp/ipopt", "ocp/sqp_gn", "nmpc/rti"} <= solvers else 1)
+PY
 "$q/quadrotor_tool" solve no_such_problem > "$work/unknown.txt" 2>&1
 [ $? -eq 2 ] && grep -q "known: cart_pole.*quadrotor" "$work/unknown.txt" || fail "an unknown problem is not a usage error naming the quadrotor"
 

@@ -170,7 +170,7 @@ void add_file_cells(std::vector<CellPlan>& plans, const SuiteOptions& options) {
     c.solver = "dense_qp";
     c.variant = "cold";
     c.size = {{"n", static_cast<double>(named.problem.g.size())}, {"m", static_cast<double>(named.problem.lbA.size())}};
-    c.baseline = "qp/walking_qp_36x80/dense_qp/-/cold";
+    c.baseline = "qp/walking_qp_36x80/dense_qp/-/warm";
     const int repeats = options.repeats(20, 3);
     qps->push_back(std::move(named.problem));
     plans.push_back({c, [qps, index = qps->size() - 1, repeats](Cell& cell) {
@@ -187,13 +187,15 @@ void add_file_cells(std::vector<CellPlan>& plans, const SuiteOptions& options) {
   c.variant = "warm";
   c.size = {{"n", static_cast<double>(qps->front().g.size())}, {"m", static_cast<double>(qps->front().lbA.size())},
             {"qps", static_cast<double>(qps->size() - 1)}};
-  c.baseline = "qp/walking_qp_36x80/dense_qp/-/cold";
+  c.baseline = "qp/walking_qp_36x80/dense_qp/-/warm";
   const int repeats = options.repeats(5, 1);
   plans.push_back({c, [qps, repeats](Cell& cell) { measure_files_warm(cell, *qps, repeats); }});
 }
 
 }  // namespace
 
+// The baseline is the warm 36 × 80 solve: a cold one's time includes constructing the solver,
+// whose page faults spread it widely.
 std::vector<CellPlan> plan_qp_suite(const SuiteOptions& options) {
   const int samples = options.quick ? 40 : 120, repeats = options.repeats(5, 1);
   std::vector<CellPlan> plans;
@@ -206,7 +208,7 @@ std::vector<CellPlan> plan_qp_suite(const SuiteOptions& options) {
         c.solver = soft ? "soft_qp" : "dense_qp";
         c.variant = warm ? "warm" : "cold";
         c.size = {{"n", 2 * N}, {"m", 4 * N + 8}, {"N", N}, {"qps", samples - 1}};
-        c.baseline = "qp/walking_qp_36x80/dense_qp/-/cold";
+        c.baseline = "qp/walking_qp_36x80/dense_qp/-/warm";
         plans.push_back({c, [=](Cell& cell) {
                             if (soft) measure<true>(cell, N, samples, repeats, warm);
                             else measure<false>(cell, N, samples, repeats, warm);

@@ -84,7 +84,7 @@ TEST(BenchSelection, BaselinesRunWhateverTheFilters) {
   const std::vector<CellPlan> plans = plan_cells({{"qp"}, {"walking_qp_64x136"}, {"soft_qp"}}, quick);
   std::vector<std::string> ids;
   for (const CellPlan& p : plans) ids.push_back(p.cell.id());
-  EXPECT_EQ(ids, (std::vector<std::string>{"qp/walking_qp_36x80/dense_qp/-/cold", "qp/walking_qp_64x136/soft_qp/-/cold",
+  EXPECT_EQ(ids, (std::vector<std::string>{"qp/walking_qp_36x80/dense_qp/-/warm", "qp/walking_qp_64x136/soft_qp/-/cold",
                                            "qp/walking_qp_64x136/soft_qp/-/warm"}));
 }
 
@@ -111,7 +111,7 @@ TEST(BenchQpSuite, SolvesToTheKktConditionsAndWarmStartsSaveIterations) {
     EXPECT_LE(c.complementarity, 1e-9) << c.id();
     EXPECT_TRUE(std::isfinite(c.ratio)) << c.id();
   }
-  EXPECT_EQ(by_id.at("qp/walking_qp_36x80/dense_qp/-/cold")->ratio, 1.0);
+  EXPECT_EQ(by_id.at("qp/walking_qp_36x80/dense_qp/-/warm")->ratio, 1.0);
   for (const char* solver : {"dense_qp", "soft_qp"}) {
     const std::string prefix = std::string("qp/walking_qp_36x80/") + solver + "/-/";
     EXPECT_LT(by_id.at(prefix + "warm")->iterations, by_id.at(prefix + "cold")->iterations) << solver;

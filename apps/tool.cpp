@@ -156,7 +156,8 @@ int run_tool(int argc, char** argv) {
   tune->add_flag("--no-plots", tune_no_plots, "skip convergence.png");
 
   auto* bench = app.add_subcommand("bench", "benchmark suites comparing solvers: results.json, results.md and plots "
-                                            "(bench/; see benchmarks/README.md)");
+                                            "(see benchmarks/README.md); exits 0 when every cell ran, failed cells "
+                                            "included, 1 when one could not be measured");
   bench->require_subcommand(0, 1);
   stride::apps::BenchCommand bc;
   bench->add_option("--suite", bc.suites, "qp, integrators, ocp, nmpc, walking, codegen or all (repeatable; default all)")

@@ -6,7 +6,6 @@
 //   dual                dual numbers Dual<nx+nu> through the templated model;
 //   finite_differences  nx + nu + 1 double evaluations, forward differences.
 // Each timed sample is a batch of evaluations.
-#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,24 +31,6 @@ codegen::Function dynamics_jacobian() {
   throw std::logic_error(std::string(M::name) + " has no dynamics_jacobian");
 }
 
-// Runs `evaluate` (which writes the Jacobian into jac) in batches; checks it is finite.
-template <class F>
-void time_batches(Cell& cell, int batches, int per_batch, const std::vector<double>& jac, F&& evaluate) {
-  evaluate();  // first-use work
-  Sampler sampler(batches);
-  for (int b = 0; b < batches; ++b) {
-    sampler.begin();
-    for (int i = 0; i < per_batch; ++i) evaluate();
-    sampler.end(per_batch);
-  }
-  sampler.finish(cell);
-  cell.repeats = batches;
-  bool finite = true;
-  for (const double v : jac) finite = finite && std::isfinite(v);
-  cell.status = finite ? "solved" : "failed";
-  if (!finite) cell.message = "non-finite Jacobian";
-}
-
 template <class M>
 void measure_evaluator(Cell& cell, const std::string& how, int batches, int per_batch) {
   const SamplePoint<M> pt;
@@ -64,7 +45,7 @@ void measure_evaluator(Cell& cell, const std::string& how, int batches, int per_
   std::vector<double> work(static_cast<std::size_t>(f.work_size()));
   const double* arg[] = {pt.x.data(), pt.u.data(), pt.p.data()};
   double* res[] = {xdot.data(), jac.data()};
-  time_batches(cell, batches, per_batch, jac, [&] { f.eval(arg, res, work.data()); });
+  time_batches(cell, batches, per_batch, jac, "Jacobian", [&] { f.eval(arg, res, work.data()); });
 }
 
 template <class M>
@@ -75,7 +56,7 @@ void measure_dual(Cell& cell, int batches, int per_batch) {
   const M model;
   std::vector<D> x(M::nx), u(M::nu), p(pt.p.begin(), pt.p.end()), xdot(M::nx);
   std::vector<double> jac(static_cast<std::size_t>(M::nx * n));
-  time_batches(cell, batches, per_batch, jac, [&] {
+  time_batches(cell, batches, per_batch, jac, "Jacobian", [&] {
     for (int i = 0; i < M::nx; ++i) x[static_cast<std::size_t>(i)] = D::variable(pt.x[static_cast<std::size_t>(i)], i);
     for (int i = 0; i < M::nu; ++i) u[static_cast<std::size_t>(i)] = D::variable(pt.u[static_cast<std::size_t>(i)], M::nx + i);
     model.dynamics(x.data(), u.data(), p.data(), xdot.data());
@@ -92,7 +73,7 @@ void measure_finite_differences(Cell& cell, int batches, int per_batch) {
   std::vector<double> z(pt.x), xdot(M::nx), shifted(M::nx), jac(static_cast<std::size_t>(M::nx * n));
   z.insert(z.end(), pt.u.begin(), pt.u.end());
   const double h = 1e-7;
-  time_batches(cell, batches, per_batch, jac, [&] {
+  time_batches(cell, batches, per_batch, jac, "Jacobian", [&] {
     model.dynamics(z.data(), z.data() + M::nx, pt.p.data(), xdot.data());
     for (int j = 0; j < n; ++j) {
       const double saved = z[static_cast<std::size_t>(j)];

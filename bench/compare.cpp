@@ -36,7 +36,8 @@ std::string cpu_of(const Results& r) {
 std::vector<CellChange> compare_results(const Results& a, const Results& b) {
   // On other machines a cell's median means nothing next to the other's; its ratio to its own
   // baseline, measured in the same run, does. The spread is scaled with it.
-  const bool same_machine = cpu_of(a) == cpu_of(b);
+  const std::string cpu = cpu_of(a);
+  const bool same_machine = !cpu.empty() && cpu != "unknown" && cpu == cpu_of(b);
   std::map<std::string, double> baseline_a, baseline_b;
   for (const Cell& c : a.cells)
     if (c.time_us.count) baseline_a[c.id()] = c.time_us.median;
@@ -70,6 +71,8 @@ std::vector<CellChange> compare_results(const Results& a, const Results& b) {
     ch.b_ratio = cb.ratio;
     if (ca.status != cb.status) {
       ch.verdict = "status changed";
+    } else if (!same_machine && ca.baseline != cb.baseline) {
+      ch.verdict = "baseline changed";  // the ratios are to different cells
     } else if (const double sa = scale(ca, baseline_a), sb = scale(cb, baseline_b);
                ca.time_us.count == 0 || cb.time_us.count == 0 || !(ca.time_us.median > 0) || !std::isfinite(sa) ||
                !std::isfinite(sb)) {
@@ -107,8 +110,9 @@ std::string comparison_markdown(const Results& a, const Results& b, const std::v
     status += c.verdict == "status changed";
   }
   md << "A: " << describe(a.environment) << "\nB: " << describe(b.environment) << "\n"
-     << (cpu_of(a) == cpu_of(b) ? "same CPU model: B/A compares the medians\n\n"
-                                : "other CPU models: B/A compares each cell's ratio to its baseline\n\n")
+     << (cpu_of(a) == cpu_of(b) && !cpu_of(a).empty() && cpu_of(a) != "unknown"
+             ? "same CPU model: B/A compares the medians\n\n"
+             : "other (or unknown) CPU models: B/A compares each cell's ratio to its baseline\n\n")
      << slower << " slower, " << faster << " faster, " << status << " with another status, beyond the runs' spread "
      << "(B's p10–p90 clear of A's, " << kMinSamplesForVerdict << " samples or more in each)\n\n"
      << "| cell | A µs | B µs | B/A | A to baseline | B to baseline | verdict |\n|---|---:|---:|---:|---:|---:|---|\n";

@@ -16,8 +16,8 @@ inline constexpr int kMinSamplesForVerdict = 5;
 
 struct CellChange {
   std::string id;
-  std::string verdict;  // slower, faster, within spread, too few samples, status changed, only in A, only in B,
-                        // not timed
+  std::string verdict;  // slower, faster, within spread, too few samples, status changed, baseline changed
+                        // (other machines), only in A, only in B, not timed
   double a_median = kNotMeasured, b_median = kNotMeasured;
   double ratio = kNotMeasured;                  // b_median / a_median (other machines: of the baseline ratios)
   double a_ratio = kNotMeasured, b_ratio = kNotMeasured;  // each to its own baseline

@@ -3,7 +3,6 @@
 // CVODES (BDF, rtol = atol = 1e-8, generated Jacobians) and, for the LTI jerk model, the exact
 // discretisation. Each timed sample is a batch of stages; the JIT compile happens when the
 // integrator is built, before timing.
-#include <cmath>
 #include <string>
 #include <vector>
 
@@ -32,22 +31,11 @@ void measure_stage(Cell& cell, const std::string& method, int batches, int per_b
   auto integrator = integrators::make_integrator(method, model, options);
   std::vector<double> next(M::nx), A(M::nx * M::nx), B(M::nx * M::nu), P(M::nx * M::np);
   const integrators::Sensitivities s{A.data(), B.data(), P.data()};
-  integrator->integrate(0, kStage, pt.x.data(), pt.u.data(), pt.p.data(), next.data(), &s);  // first-use work
   cell.setup_ms = setup.elapsed_ms();
   cell.compile_ms = setup.compile_ms();
-  Sampler sampler(batches);
-  for (int b = 0; b < batches; ++b) {
-    sampler.begin();
-    for (int i = 0; i < per_batch; ++i)
-      integrator->integrate(0, kStage, pt.x.data(), pt.u.data(), pt.p.data(), next.data(), &s);
-    sampler.end(per_batch);
-  }
-  sampler.finish(cell);
-  cell.repeats = batches;
-  bool finite = true;
-  for (const double v : A) finite = finite && std::isfinite(v);
-  cell.status = finite ? "solved" : "failed";
-  if (!finite) cell.message = "non-finite sensitivities";
+  time_batches(cell, batches, per_batch, A, "sensitivities", [&] {
+    integrator->integrate(0, kStage, pt.x.data(), pt.u.data(), pt.p.data(), next.data(), &s);
+  });
 }
 
 template <class M>

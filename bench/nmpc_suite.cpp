@@ -75,9 +75,9 @@ void measure_loop(Cell& cell, transcription::MultipleShooting& nlp, integrators:
       const bool timed = k >= kWarmUp;
       if (timed) sampler.begin();
       const VectorXd& u = controller.sample(x);
-      if (timed) sampler.end();
+      const bool kept = timed && sampler.end();  // a sample with a JIT compile is dropped
       const solvers::MpcSample& s = controller.last_sample();
-      if (timed) {
+      if (kept) {
         if (v.solver == solvers::MpcSolver::Rti) sampler.phases(s.preparation_us, s.feedback_us);
         iterations += v.solver == solvers::MpcSolver::Rti ? s.qp_iterations : s.iterations;
       }

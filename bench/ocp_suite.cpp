@@ -91,7 +91,7 @@ void measure_solve(Cell& cell, SharedProblem& shared, const std::string& solver,
 
 std::vector<CellPlan> plan_ocp_suite(const SuiteOptions& options) {
   std::vector<CellPlan> plans;
-  const int repeats = options.repeats(3, 1);
+  const int repeats = options.repeats(5, 1);
   const int nlopt_limit = options.quick ? kNloptMaxVariablesQuick : kNloptMaxVariables;
   for (const catalogue::StandardProblemInfo& info : catalogue::standard_problems()) {
     const int masses = shipped_chain_masses(info.name);

@@ -12,6 +12,7 @@
 // share their sizes, a warm cell solving them in the order given, each from the previous one's
 // working set (qp_files/dense_qp/-/warm).
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -163,7 +164,15 @@ void add_file_cells(std::vector<CellPlan>& plans, const SuiteOptions& options) {
       throw std::invalid_argument(std::string("--qp: ") + e.what());
     }
     std::string name = named.name.empty() ? std::filesystem::path(file).stem().string() : named.name;
-    if (!names.insert(name).second) throw std::invalid_argument("--qp: two QPs are named '" + name + "' (" + file + ")");
+    // The name becomes part of a cell id and a table row: plain characters only, none of the suite's own.
+    const bool plain = !name.empty() && std::all_of(name.begin(), name.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+    });
+    if (!plain)
+      throw std::invalid_argument("--qp " + file + ": the QP's name '" + name +
+                                  "' must be letters, digits, '_', '-' and '.' (it names a cell)");
+    if (name == "qp_files" || name.starts_with("walking_qp_") || !names.insert(name).second)
+      throw std::invalid_argument("--qp " + file + ": the name '" + name + "' is taken (another file's or the suite's)");
     Cell c;
     c.suite = "qp";
     c.problem = name;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -242,6 +243,8 @@ Results results_from_json(const json& d, const std::string& where) {
 }
 
 Results read_results(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw std::runtime_error("cannot read " + path + ": not a file");
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
   json d;
@@ -267,8 +270,9 @@ std::string results_markdown(const Results& r) {
      << "- stride " << field(stride, "version") << ", commit " << field(stride, "commit") << ", "
      << field(stride, "build_type") << "; " << field(e, "compiler") << ", flags `" << field(e, "flags") << "`\n"
      << "- date: " << field(e, "date") << "\n"
-     << "- times: median [p10, p90] of thread CPU time per timed sample, µs; ratio: the median over the "
-        "suite's baseline cell's (marked ★), measured in the same run\n";
+     << "- times: median [p10, p90] of thread CPU time per timed sample, µs (prep. / feedback: the solvers' own "
+        "phase timers; RTI's are wall time without compiles); ratio: the median over the suite's baseline cell's "
+        "(marked ★), measured in the same run\n";
   std::string suite;
   for (const Cell& c : r.cells) {
     if (c.suite != suite) {

@@ -78,8 +78,7 @@ for c in cells:
 if "qp" in suites:
     for c in (c for c in cells if c["suite"] == "qp"):
         kkt = c["kkt"]
-        check(max(kkt["stationarity"], kkt["primal_infeasibility"], kkt["complementarity"]) <= 1e-8,
-              f"{c['id']}: KKT {kkt}")
+        check(c["status"] == "solved" and None not in kkt.values() and max(kkt.values()) <= 1e-8, f"{c['id']}: KKT {kkt}")
         if counting == "counted" and c["variant"] == "cold":
             check(c["allocations"] is not None and c["allocations"] > 0, f"{c['id']}: constructing a solver allocates")
         cold = by_id.get(c["id"][: -len("warm")] + "cold")
@@ -89,6 +88,8 @@ if "qp" in suites:
         check(by_id.get(name, {}).get("status") == "solved", f"{name}: the --qp files' cells solved")
 
 if "ocp" in suites:
+    for c in (c for c in cells if c["suite"] == "ocp" and c["solver"] == "ipopt" and c["integrator"] == "erk"):
+        check(c["status"] == "solved", f"{c['id']}: Ipopt, the reference, solved: {c['message']}")
     for c in (c for c in cells if c["suite"] == "ocp" and c["status"] == "solved" and c["solver"] != "ipopt"):
         ipopt = by_id.get("/".join(["ocp", c["problem"], "ipopt", c["integrator"], "-"]))
         if ipopt and ipopt["status"] == "solved":

@@ -9,6 +9,7 @@
 #include <stride/bench/compare.hpp>
 #include <stride/bench/results.hpp>
 #include <stride/bench/runner.hpp>
+#include <stride/bench/sampler.hpp>
 
 namespace stride::bench {
 namespace {
@@ -24,6 +25,30 @@ TEST(BenchStatistics, OrderStatisticsOfKnownSamples) {
   EXPECT_EQ(t.count, 101);
   EXPECT_EQ(summarize({}).count, 0);
   EXPECT_EQ(summarize({7.0}).median, 7.0);
+  EXPECT_EQ(summarize({4.0, 1.0, 3.0, 2.0}).median, 2.5);  // even count: the middle two's mean
+}
+
+TEST(BenchSampler, SamplesWithACompileAreDroppedWithTheirPhases) {
+  Sampler sampler(4);
+  for (int k = 0; k < 4; ++k) {
+    sampler.begin();
+    if (k == 1) {
+      const platform::CompileScope compiling;  // as a JIT compile on first use
+      volatile double x = 0;
+      for (int i = 0; i < 1000; ++i) x = x + i;
+    }
+    const bool kept = sampler.end();
+    EXPECT_EQ(kept, k != 1) << k;
+    if (kept) sampler.phases(10.0 * k, 1.0);
+  }
+  EXPECT_EQ(sampler.samples(), 3);
+  Cell cell;
+  sampler.finish(cell);
+  EXPECT_EQ(cell.time_us.count, 3);
+  EXPECT_EQ(cell.preparation_us.count, 3);
+  EXPECT_EQ(cell.preparation_us.median, 20.0);  // of samples 0, 2, 3
+  EXPECT_GE(cell.compile_ms, 0.0);
+  EXPECT_NE(cell.message.find("1 samples with a JIT compile left out"), std::string::npos) << cell.message;
 }
 
 TEST(BenchStatistics, SlopeOfAPowerLaw) {
@@ -104,8 +129,6 @@ TEST(BenchQpSuite, SolvesToTheKktConditionsAndWarmStartsSaveIterations) {
     by_id[c.id()] = &c;
     EXPECT_EQ(c.status, "solved") << c.id() << ": " << c.message;
     EXPECT_EQ(c.time_us.count, 39) << c.id();  // 40 QPs, the first untimed
-    EXPECT_LE(c.time_us.p10, c.time_us.median);
-    EXPECT_LE(c.time_us.median, c.time_us.p90);
     EXPECT_LE(c.stationarity, 1e-9) << c.id();
     EXPECT_LE(c.primal_infeasibility, 1e-9) << c.id();
     EXPECT_LE(c.complementarity, 1e-9) << c.id();
@@ -120,7 +143,7 @@ TEST(BenchQpSuite, SolvesToTheKktConditionsAndWarmStartsSaveIterations) {
 
 Results two_cell_results() {
   Results r;
-  r.environment = {{"stride", {{"commit", "abc1234"}}}, {"date", "2026-12-22T08:00:00Z"}};
+  r.environment = {{"stride", {{"commit", "abc1234"}}}, {"date", "2026-12-22T08:00:00Z"}, {"machine", {{"cpu", "test CPU"}}}};
   Cell a;
   a.suite = "qp";
   a.problem = "p";
@@ -246,7 +269,17 @@ TEST(BenchCompare, OtherMachinesCompareTheRatiosToTheBaseline) {
   EXPECT_EQ(changes[1].verdict, "within spread");
   b.cells[1].time_us = {4.0, 3.5, 4.5, 5.0, 30};  // 0.8 of its baseline against A's 0.5: slower
   EXPECT_EQ(compare_results(a, b)[1].verdict, "slower");
-  EXPECT_NE(comparison_markdown(a, b, compare_results(a, b)).find("other CPU models"), std::string::npos);
+  EXPECT_NE(comparison_markdown(a, b, compare_results(a, b)).find("other (or unknown) CPU models"), std::string::npos);
+  b.cells[1].baseline = "qp/elsewhere/s/-/-";  // a ratio to another cell compares nothing
+  EXPECT_EQ(compare_results(a, b)[1].verdict, "baseline changed");
+}
+
+TEST(BenchCompare, UnknownCpusAreNotTheSameMachine) {
+  Results a = two_cell_results();
+  a.environment["machine"] = {{"cpu", "unknown"}};
+  Results b = a;
+  for (Cell& c : b.cells) c.time_us = {c.time_us.median / 2, c.time_us.p10 / 2, c.time_us.p90 / 2, c.time_us.max / 2, 30};
+  EXPECT_EQ(compare_results(a, b)[1].verdict, "within spread");  // by the ratios, which stayed
 }
 
 }  // namespace

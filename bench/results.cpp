@@ -28,7 +28,8 @@ constexpr int kVersion = 1;
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json to_json(const TimeSummary& t) {
-  return {{"median", t.median}, {"p10", t.p10}, {"p90", t.p90}, {"max", t.max}, {"count", t.count}};
+  return {{"median", t.median}, {"p10", t.p10},     {"p90", t.p90},    {"p99", t.p99},
+          {"p99_9", t.p99_9},   {"max", t.max},     {"count", t.count}};
 }
 
 std::string cpu_model() {
@@ -99,9 +100,10 @@ class Reader {
   TimeSummary times(const json& object, const std::string& key, const std::string& path) const {
     const json& t = at(object, key, path);
     const std::string p = path + key + ".";
-    TimeSummary s{real(t, "median", p), real(t, "p10", p), real(t, "p90", p), real(t, "max", p), integer(t, "count", p)};
-    if (s.count > 0 && !(s.p10 <= s.median && s.median <= s.p90 && s.p90 <= s.max))
-      fail(path + key + " is not ordered p10 <= median <= p90 <= max");
+    TimeSummary s{real(t, "median", p), real(t, "p10", p), real(t, "p90", p), real(t, "max", p),
+                  integer(t, "count", p), real(t, "p99", p), real(t, "p99_9", p)};
+    if (s.count > 0 && !(s.p10 <= s.median && s.median <= s.p90 && s.p90 <= s.p99 && s.p99 <= s.p99_9 && s.p99_9 <= s.max))
+      fail(path + key + " is not ordered p10 <= median <= p90 <= p99 <= p99_9 <= max");
     return s;
   }
   [[noreturn]] void fail(const std::string& what) const { throw std::runtime_error(where_ + ": " + what); }
@@ -279,8 +281,8 @@ std::string results_markdown(const Results& r) {
       suite = c.suite;
       md << "\n## " << suite << "\n\n"
          << "| problem | solver | integrator | variant | status | iter. | objective | KKT (stat. / primal) | "
-            "time µs | p10–p90 | max | prep. / feedback µs | allocs | ratio |\n"
-         << "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+            "time µs | p10–p90 | p99.9 | max | prep. / feedback µs | allocs | ratio |\n"
+         << "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     }
     const bool baseline = c.id() == c.baseline;
     md << "| " << c.problem << " | " << c.solver << " | " << c.integrator << " | " << c.variant << " | " << c.status
@@ -288,6 +290,7 @@ std::string results_markdown(const Results& r) {
        << format_number(c.stationarity, 2) << " / " << format_number(c.primal_infeasibility, 2) << " | "
        << format_time(c.time_us) << " | "
        << (c.time_us.count ? format_number(c.time_us.p10) + "–" + format_number(c.time_us.p90) : "–") << " | "
+       << (c.time_us.count ? format_number(c.time_us.p99_9) : "–") << " | "
        << (c.time_us.count ? format_number(c.time_us.max) : "–") << " | "
        << (c.preparation_us.count ? format_time(c.preparation_us) + " / " + format_time(c.feedback_us) : "–") << " | "
        << (c.allocations ? format_number(*c.allocations) : "–") << " | " << format_number(c.ratio) << (baseline ? " ★" : "")

@@ -14,7 +14,7 @@ TimeSummary summarize(std::vector<double> samples) {
   };
   const std::size_t n = samples.size();
   const double median = n % 2 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
-  return {median, at(0.1), at(0.9), samples.back(), static_cast<int>(n)};
+  return {median, at(0.1), at(0.9), samples.back(), static_cast<int>(n), at(0.99), at(0.999)};
 }
 
 double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {

@@ -64,7 +64,7 @@ for c in cells:
     check(c["id"] == "/".join([c["suite"], c["problem"], c["solver"], c["integrator"], c["variant"]]), c["id"] + ": id")
     t = c["time_us"]
     if c["status"] == "solved":
-        check(t["count"] > 0 and 0 <= t["p10"] <= t["median"] <= t["p90"] <= t["max"], f"{c['id']}: times {t}")
+        check(t["count"] > 0 and 0 <= t["p10"] <= t["median"] <= t["p90"] <= t["p99"] <= t["p99_9"] <= t["max"], f"{c['id']}: times {t}")
         check(c["ratio"] is not None and c["ratio"] >= 0, f"{c['id']}: ratio {c['ratio']}")
     if counting == "uncounted":
         check(c["allocations"] is None, f"{c['id']}: allocations counted in a build that cannot count")

@@ -22,6 +22,8 @@ TEST(BenchStatistics, OrderStatisticsOfKnownSamples) {
   EXPECT_EQ(t.p10, 10);
   EXPECT_EQ(t.p90, 90);
   EXPECT_EQ(t.max, 100);
+  EXPECT_EQ(t.p99, 99);
+  EXPECT_EQ(t.p99_9, 100);
   EXPECT_EQ(t.count, 101);
   EXPECT_EQ(summarize({}).count, 0);
   EXPECT_EQ(summarize({7.0}).median, 7.0);
@@ -153,13 +155,13 @@ Results two_cell_results() {
   a.repeats = 3;
   a.iterations = 4.5;
   a.stationarity = 1e-12;
-  a.time_us = {10.0, 9.0, 11.0, 12.0, 30};
+  a.time_us = {10.0, 9.0, 11.0, 12.0, 30, 11.5, 12.0};
   a.allocations = 0.0;
   a.ratio = 1.0;
   a.size = {{"n", 36}};
   Cell b = a;
   b.variant = "warm";
-  b.time_us = {5.0, 4.0, 6.0, 7.0, 30};
+  b.time_us = {5.0, 4.0, 6.0, 7.0, 30, 6.5, 7.0};
   b.ratio = 0.5;
   b.allocations.reset();
   r.cells = {a, b};
@@ -173,6 +175,7 @@ TEST(BenchResults, JsonRoundTrip) {
   ASSERT_EQ(back.cells.size(), 2u);
   EXPECT_EQ(back.cells[1].id(), "qp/p/s/-/warm");
   EXPECT_EQ(back.cells[0].time_us.p90, 11.0);
+  EXPECT_EQ(back.cells[0].time_us.p99, 11.5);
   EXPECT_EQ(back.cells[0].iterations, 4.5);
   EXPECT_EQ(back.cells[0].allocations, 0.0);
   EXPECT_FALSE(back.cells[1].allocations.has_value());
@@ -202,7 +205,7 @@ TEST(BenchResults, MalformedDocumentsAreNamed) {
   EXPECT_EQ(error_of(bad), "A.json: cells[1].time_us is missing");
   bad = d;
   bad["cells"][0]["time_us"]["p10"] = 50.0;
-  EXPECT_EQ(error_of(bad), "A.json: cells[0].time_us is not ordered p10 <= median <= p90 <= max");
+  EXPECT_EQ(error_of(bad), "A.json: cells[0].time_us is not ordered p10 <= median <= p90 <= p99 <= p99_9 <= max");
   bad = d;
   bad["cells"][0]["repeats"] = 2.5;
   EXPECT_EQ(error_of(bad), "A.json: cells[0].repeats is not a count (an integer from 0 to 1e9)");

@@ -341,6 +341,8 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
   }
   m.solve_us_median = percentile(times, 0.5);
   m.solve_us_p95 = percentile(times, 0.95);
+  m.solve_us_p99 = percentile(times, 0.99);
+  m.solve_us_p99_9 = percentile(times, 0.999);
   m.solve_us_max = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
   m.qp_iterations_mean =
       result.samples.empty() ? 0.0 : iterations / static_cast<double>(result.samples.size());

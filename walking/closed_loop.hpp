@@ -57,6 +57,7 @@ struct WalkMetrics {
   double min_cop_margin_double_support = 0.0;  // the same in standing double support
   std::vector<SegmentMetrics> segments;
   double solve_us_median = 0.0, solve_us_p95 = 0.0, solve_us_max = 0.0;
+  double solve_us_p99 = 0.0, solve_us_p99_9 = 0.0;  // the tail: bounded time per sample
   double qp_iterations_mean = 0.0;
   int qp_iterations_max = 0;
   int infeasible_samples = 0;

@@ -41,6 +41,8 @@ RunStatistics statistics(const RunResult3d& r) {
   }
   s.solve_us_median = walking::percentile(r.solve_us, 0.5);
   s.solve_us_p95 = walking::percentile(r.solve_us, 0.95);
+  s.solve_us_p99 = walking::percentile(r.solve_us, 0.99);
+  s.solve_us_p99_9 = walking::percentile(r.solve_us, 0.999);
   s.solve_us_max = walking::percentile(r.solve_us, 1.0);
   if (!r.rows.empty())
     s.com_rise = mean_height_of_support(r, r.rows.back().support) - mean_height_of_support(r, r.rows.front().support);
@@ -100,7 +102,8 @@ void write_summary(const std::filesystem::path& dir, const Scenario3d& s, const 
       {"max_grf_z_N", st.max_grf_z},
       {"min_contact_force_N", st.min_contact_force},
       {"com_rise_m", st.com_rise},
-      {"solve_us", {{"median", st.solve_us_median}, {"p95", st.solve_us_p95}, {"max", st.solve_us_max}}}};
+      {"solve_us", {{"median", st.solve_us_median}, {"p95", st.solve_us_p95}, {"p99", st.solve_us_p99},
+                    {"p99_9", st.solve_us_p99_9}, {"max", st.solve_us_max}}}};
   if (truth) {
     nlohmann::json t = walking::truth_summary_json(truth->truth);
     t["compared_samples"] = truth->compared;

@@ -15,6 +15,7 @@ struct RunStatistics {
   double max_grf_z = 0.0;          // [N]
   double min_contact_force = 0.0;  // [N], over all corners and rows
   double solve_us_median = 0.0, solve_us_p95 = 0.0, solve_us_max = 0.0;
+  double solve_us_p99 = 0.0, solve_us_p99_9 = 0.0;  // the tail: bounded time per sample
   double com_rise = 0.0;           // c^z over the last footstep minus over the first [m] (mean)
 };
 

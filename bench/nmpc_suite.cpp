@@ -89,11 +89,11 @@ void measure_loop(Cell& cell, transcription::MultipleShooting& nlp, integrators:
   }
   nlp.set_initial_guess(w_start);  // as found, for the next cell on this problem
   nlp.set_initial_state(x_start);
-  sampler.finish(cell);
   cell.repeats = repeats;
   cell.iterations = iterations / std::max(1, sampler.samples());
   cell.status = failed == 0 ? "solved" : "failed";
   if (failed) cell.message = std::to_string(failed) + " failed samples; first: " + first_failure;
+  sampler.finish(cell);  // after: its note on dropped samples joins the message
 }
 
 void measure_standard(Cell& cell, SharedProblem& shared, const Variant& v, int samples, int repeats) {

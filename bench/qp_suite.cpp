@@ -108,8 +108,8 @@ void measure(Cell& cell, int N, int samples, int repeats, bool warm) {
         worst.add(qp, result.status, result.message, result.x, result.y_bounds, result.y_constraints, result.iterations, i);
       if (warm) shift(result.working_set, N, start);
     }
-  sampler.finish(cell);
   worst.finish(cell, samples - 1);
+  sampler.finish(cell);  // after: its note on dropped samples joins the message
   cell.repeats = repeats;
 }
 
@@ -126,8 +126,8 @@ void measure_file_cold(Cell& cell, const QpProblem& qp, int repeats) {
     sampler.end();
     if (r == 0) worst.add(qp, result.status, result.message, result.x, result.y_bounds, result.y_constraints, result.iterations, 0);
   }
-  sampler.finish(cell);
   worst.finish(cell, 1);
+  sampler.finish(cell);  // after: its note on dropped samples joins the message
   cell.repeats = repeats;
 }
 
@@ -148,8 +148,8 @@ void measure_files_warm(Cell& cell, const std::vector<QpProblem>& qps, int repea
                   result.iterations, static_cast<int>(i));
       start = result.working_set;
     }
-  sampler.finish(cell);
   worst.finish(cell, static_cast<int>(qps.size()) - 1);
+  sampler.finish(cell);  // after: its note on dropped samples joins the message
   cell.repeats = repeats;
 }
 

@@ -96,20 +96,30 @@ NlpResult SqpSolver::solve(const NlpWarmStart* warm) {
     double alpha = 1.0;
     if (options_.line_search) {
       rho = std::max(rho, 1.1 * std::max(step_.qp_lambda().cwiseAbs().maxCoeff(), step_.qp_nu().cwiseAbs().maxCoeff()));
-      double violation = 0.0, merit0 = 0.0;
+      double violation = 0.0, objective0 = 0.0, merit0 = 0.0;
       try {
-        merit0 = step_.merit(w, rho, nullptr, &violation);
+        merit0 = step_.merit(w, rho, &objective0, &violation);
       } catch (const std::exception& e) {
         return finish(SolveStatus::EvaluationError, "SQP iteration " + std::to_string(iteration) + ": " + e.what());
       }
-      const double slope = step_.objective_slope() - rho * violation;
+      const double objective_slope = step_.objective_slope();
+      const double slope = objective_slope - rho * violation;
+      // Within the feasibility tolerance ρ‖c‖₁ is rounding noise times ρ, and can hide the
+      // objective's decrease from the merit test (a linearly converging Gauss–Newton SQP gets
+      // there before its stationarity does): a step that stays that feasible passes on the
+      // objective's own Armijo test (the switching condition of filter line searches).
+      const double feasible = options_.tolerance;
+      const bool f_step = violation <= feasible && objective_slope < 0;
       for (;;) {
-        double merit = std::numeric_limits<double>::infinity();
+        double merit = std::numeric_limits<double>::infinity(), objective = merit, trial_violation = merit;
         try {
-          merit = step_.merit(w + alpha * dw, rho);
+          merit = step_.merit(w + alpha * dw, rho, &objective, &trial_violation);
         } catch (const std::exception&) {  // an evaluation failed at the trial point: shorter step
         }
         if (merit <= merit0 + options_.armijo * alpha * std::min(slope, 0.0)) break;
+        if (f_step && trial_violation <= feasible &&
+            objective <= objective0 + options_.armijo * alpha * objective_slope)
+          break;
         alpha *= options_.backtracking;
         if (alpha < options_.min_step)
           return finish(acceptable ? SolveStatus::SolvedAcceptable : SolveStatus::NumericalFailure,

@@ -18,6 +18,15 @@ add_test(NAME benchmarks.rti_smoke COMMAND bench_rti --benchmark_min_time=0.001 
 set_tests_properties(benchmarks.rti_smoke PROPERTIES
   ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache;STRIDE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 
+# bench_condensing: the condenser alone on the hanging chain's QPs (issue 19's condensing target).
+add_executable(bench_condensing bench_condensing.cpp)
+target_link_libraries(bench_condensing PRIVATE stride_sqp stride_standard_problems benchmark::benchmark)
+set_target_properties(bench_condensing PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+add_test(NAME benchmarks.condensing_smoke COMMAND bench_condensing --benchmark_min_time=0.001 --benchmark_repetitions=1
+  --benchmark_filter=chain/1$)
+set_tests_properties(benchmarks.condensing_smoke PROPERTIES
+  ENVIRONMENT "STRIDE_JIT_CACHE=${PROJECT_BINARY_DIR}/jit-cache;STRIDE_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+
 # bench_walking: the herdt2010 walking scenario in closed loop, warm vs cold QPs.
 add_executable(bench_walking bench_walking.cpp)
 target_link_libraries(bench_walking PRIVATE stride_walking benchmark::benchmark)

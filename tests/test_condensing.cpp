@@ -148,6 +148,112 @@ TEST(Condensing, CondensedQpEqualsTheUncondensedQp) {
   EXPECT_GE(solved, 30);
 }
 
+// The plain reference: the prediction Δx_k = G_k U + Φ_k Δx_0 + γ_k simulated column by column
+// (unit controls, unit initial states, the offsets b), and the QP's terms summed stage by stage.
+struct ReferenceCondensing {
+  MatrixXd H, A;
+  VectorXd g, lbA, ubA;  // for the embedded Δx_0
+};
+
+ReferenceCondensing reference_condensing(const ocp::OcpQp& qp, const VectorXd& dx0) {
+  const int N = qp.horizon, nx = qp.nx, nu = qp.nu, nh = qp.nh, nU = N * nu;
+  const auto simulate = [&](const VectorXd& U, const VectorXd& x0, bool offsets) {
+    MatrixXd x(nx, N + 1);  // column k: Δx_k
+    x.col(0) = x0;
+    for (int k = 0; k < N; ++k)
+      x.col(k + 1) = qp[k].A * x.col(k) + qp[k].B * U.segment(k * nu, nu) + (offsets ? qp[k].b : VectorXd::Zero(nx));
+    return x;
+  };
+  std::vector<MatrixXd> G(static_cast<std::size_t>(N + 1), MatrixXd(nx, nU));
+  for (int c = 0; c < nU; ++c) {
+    const MatrixXd x = simulate(VectorXd::Unit(nU, c), VectorXd::Zero(nx), false);
+    for (int k = 0; k <= N; ++k) G[static_cast<std::size_t>(k)].col(c) = x.col(k);
+  }
+  const MatrixXd offset = simulate(VectorXd::Zero(nU), dx0, true);  // Φ_k Δx_0 + γ_k
+  ReferenceCondensing ref{MatrixXd::Zero(nU, nU), MatrixXd(0, nU), VectorXd::Zero(nU), VectorXd(0), VectorXd(0)};
+  std::vector<VectorXd> rows;
+  std::vector<double> lower, upper;
+  for (int k = 0; k <= N; ++k) {
+    const ocp::OcpQpStage& s = qp[k];
+    const MatrixXd& Gk = G[static_cast<std::size_t>(k)];
+    const VectorXd xk = offset.col(k);
+    ref.H += Gk.transpose() * s.Q * Gk;
+    ref.g += Gk.transpose() * (s.Q * xk + s.q);
+    if (k > 0)
+      for (int i = 0; i < nx; ++i)
+        if (std::isfinite(s.lbx(i)) || std::isfinite(s.ubx(i))) {
+          rows.push_back(Gk.row(i).transpose());
+          lower.push_back(s.lbx(i) - xk(i));
+          upper.push_back(s.ubx(i) - xk(i));
+        }
+    if (k == N) break;
+    MatrixXd E = MatrixXd::Zero(nu, nU);  // Δu_k = E U
+    E.middleCols(k * nu, nu).setIdentity();
+    ref.H += E.transpose() * s.S * Gk + Gk.transpose() * s.S.transpose() * E + E.transpose() * s.R * E;
+    ref.g += E.transpose() * (s.S * xk + s.r);
+    for (int i = 0; i < nh; ++i)
+      if (std::isfinite(s.lg(i)) || std::isfinite(s.ug(i))) {
+        rows.push_back((s.C.row(i) * Gk + s.D.row(i) * E).transpose());
+        const double shift = s.C.row(i).dot(xk);
+        lower.push_back(s.lg(i) - shift);
+        upper.push_back(s.ug(i) - shift);
+      }
+  }
+  const int m = static_cast<int>(rows.size());
+  ref.A.resize(m, nU);
+  ref.lbA.resize(m);
+  ref.ubA.resize(m);
+  for (int c = 0; c < m; ++c) {
+    ref.A.row(c) = rows[static_cast<std::size_t>(c)].transpose();
+    ref.lbA(c) = lower[static_cast<std::size_t>(c)];
+    ref.ubA(c) = upper[static_cast<std::size_t>(c)];
+  }
+  return ref;
+}
+
+double relative_difference(const MatrixXd& a, const MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());
+}
+
+// Bounds: infinite sides must match exactly, finite ones within the relative difference.
+double bounds_difference(const VectorXd& a, const VectorXd& b) {
+  double largest = 0.0, worst = 0.0;
+  for (Eigen::Index i = 0; i < b.size(); ++i) {
+    if (!std::isfinite(b(i)) || !std::isfinite(a(i))) {
+      if (a(i) != b(i)) return kInf;
+      continue;
+    }
+    largest = std::max(largest, std::abs(b(i)));
+    worst = std::max(worst, std::abs(a(i) - b(i)));
+  }
+  return worst / (1.0 + largest);
+}
+
+TEST(Condensing, MatricesEqualAPlainReferenceCondensing) {
+  // The condensed Hessian, gradient, rows and bounds (no fixed controls: the reduced QP is the
+  // full one) against the reference on random QPs with cross terms S, path constraints, state
+  // bounds, and horizons and state sizes up to the hanging chain's (N = 15, nx = 18).
+  std::mt19937 rng(23);
+  for (int trial = 0; trial < 24; ++trial) {
+    const int N = trial < 20 ? 1 + trial % 7 : 15, nx = trial < 20 ? 1 + trial % 5 : 6 + 4 * (trial - 20),
+              nu = 1 + trial % 3, nh = trial % 3;
+    const RandomOcpQp r = random_ocp_qp(rng, N, nx, nu, nh, 0.0);
+    const ReferenceCondensing ref = reference_condensing(r.qp, r.dx0);
+    Condenser condenser(N, nx, nu, nh);
+    condenser.condense(r.qp);
+    condenser.embed(r.dx0);
+    const qp::QpProblem& qp = condenser.qp();
+    ASSERT_EQ(qp.A.rows(), ref.A.rows()) << "trial " << trial;
+    EXPECT_LT(relative_difference(condenser.full_hessian(), ref.H), 1e-12) << "trial " << trial;
+    EXPECT_LT(relative_difference(qp.H, ref.H), 1e-12) << "trial " << trial;
+    EXPECT_LT(relative_difference(qp.g, ref.g), 1e-12) << "trial " << trial;
+    if (ref.A.rows() == 0) continue;
+    EXPECT_LT(relative_difference(qp.A, ref.A), 1e-12) << "trial " << trial;
+    EXPECT_LT(bounds_difference(qp.lbA, ref.lbA), 1e-12) << "trial " << trial;
+    EXPECT_LT(bounds_difference(qp.ubA, ref.ubA), 1e-12) << "trial " << trial;
+  }
+}
+
 TEST(Condensing, StateLeastSquaresAcrossStagesIsTheCostOfTheExpandedStates) {
   // add_state_least_squares adds ½ w Σ_r (Σ_t c_t Δx_{k_t}[i_t] − target_r)² in the free
   // controls z: for any z, the QP objective grows by exactly that cost of the states z expands

@@ -27,9 +27,11 @@ Condenser::Condenser(int horizon, int nx, int nu, int nh) : N_(horizon), nx_(nx)
         ", nh = " + std::to_string(nh) + ")");
   const int nU = N_ * nu_, nX = (N_ + 1) * nx_;
   M_.setZero(nX, nx_ + 1 + nU);
-  W_.setZero(nX, nx_ + 1 + nU);
+  P_.setZero(nX, nx_);
+  PA_.setZero(nx_, nx_);
+  F_.setZero(nu_, nx_);
   T_.setZero(nu_, nx_ + 1 + nU);
-  v_.setZero(nX);
+  z_.setZero(nX);
   H_.setZero(nU, nU);
   Gx0_.setZero(nU, nx_);
   g_.setZero(nU);
@@ -226,34 +228,34 @@ void Condenser::condense_matrices(const ocp::OcpQp& qp, bool forward) {
     predict_offsets(qp);
   }
 
-  // Backward: W_k = Q_k M_k + A_kᵀ W_{k+1} (on M_k's columns), v_k = q_k + A_kᵀ v_{k+1}.
-  W_.block(N_ * nx_, 0, nx_, width(N_)).noalias() =
-      qp[N_].Q * M_.block(N_ * nx_, 0, nx_, width(N_));
-  v_.segment(N_ * nx_, nx_) = qp[N_].q;
+  // Backward: the cost-to-go Hessians of the free response, P_N = Q_N, P_k = Q_k + A_kᵀ P_{k+1} A_k
+  // (P_k = Σ_{j≥k} Φ(j,k)ᵀ Q_j Φ(j,k), Φ(j,k) = A_{j−1} ⋯ A_k): since G_{j,i} = Φ(j,i+1) G_{i+1,i}
+  // for j > i, Σ_{j>i} G_{j,i}ᵀ Q_j G_{j,l} = B_iᵀ P_{i+1} G_{i+1,l} (l ≤ i) — O(N nx³) here
+  // instead of the O(N² nx² nu) of a recursion over every block column.
+  P_.bottomRows(nx_) = qp[N_].Q;
   for (int k = N_ - 1; k >= 1; --k) {
-    const int r = k * nx_, c = width(k);
-    W_.block(r, 0, nx_, c).noalias() = qp[k].Q * M_.block(r, 0, nx_, c);
-    W_.block(r, 0, nx_, c).noalias() += qp[k].A.transpose() * W_.block(r + nx_, 0, nx_, c);
-    v_.segment(r, nx_) = qp[k].q;
-    v_.segment(r, nx_).noalias() += qp[k].A.transpose() * v_.segment(r + nx_, nx_);
+    PA_.noalias() = P_.middleRows((k + 1) * nx_, nx_) * qp[k].A;
+    auto P = P_.middleRows(k * nx_, nx_);
+    P = qp[k].Q;
+    P.noalias() += qp[k].A.transpose() * PA_;
   }
 
-  // Control block i: T_i = B_iᵀ W_{i+1} + S_i M_i = [∂g_i/∂Δx_0, g_i's constant, H_{i,0..i}]:
-  //   H_{ij} = B_iᵀ W_{i+1,j} + [j < i] S_i G_{i,j} + [j = i] R_i,
-  //   g_i = r_i + S_i γ_i + B_iᵀ (W_{i+1}γ + v_{i+1}),   ∂g_i/∂Δx_0 = S_i Φ_i + B_iᵀ W_{i+1}Φ.
+  // Control block i: T_i = F_i M_{i+1} + S_i M_i with F_i = B_iᵀ P_{i+1}, on the columns
+  // [Φ, γ, G_{·,0..i}]: its Φ columns are ∂g_i/∂Δx_0 = S_i Φ_i + F_i Φ_{i+1}, its G columns
+  //   H_{il} = F_i G_{i+1,l} + [l < i] S_i G_{i,l} + [l = i] R_i   (G_{i+1,i} = B_i);
+  // the gradient g_i from condense_vectors (its γ column is not the gradient's).
   for (int i = 0; i < N_; ++i) {
     const ocp::OcpQpStage& s = qp[i];
     const int rn = (i + 1) * nx_;
+    F_.noalias() = s.B.transpose() * P_.middleRows(rn, nx_);
     auto T = T_.leftCols(width(i + 1));
-    T.noalias() = s.B.transpose() * W_.block(rn, 0, nx_, width(i + 1));
+    T.noalias() = F_ * M_.block(rn, 0, nx_, width(i + 1));
     T.leftCols(width(i)).noalias() += s.S * M_.block(i * nx_, 0, nx_, width(i));
     Gx0_.middleRows(i * nu_, nu_) = T.leftCols(nx_);
-    auto gi = g_.segment(i * nu_, nu_);
-    gi = s.r + T.col(nx_);
-    gi.noalias() += s.B.transpose() * v_.segment(rn, nx_);
     H_.block(i * nu_, 0, nu_, (i + 1) * nu_) = T.rightCols((i + 1) * nu_);
     H_.block(i * nu_, i * nu_, nu_, nu_) += s.R;
   }
+  condense_gradient(qp);
   H_.triangularView<Eigen::StrictlyUpper>() = H_.transpose();
 }
 
@@ -300,24 +302,28 @@ void Condenser::predict_offsets(const ocp::OcpQp& qp) {
 }
 
 void Condenser::condense_vectors(const ocp::OcpQp& qp) {
-  // The columns γ of M and W, v and the gradient; see condense_matrices.
   predict_offsets(qp);
-  W_.block(N_ * nx_, nx_, nx_, 1).noalias() = qp[N_].Q * M_.block(N_ * nx_, nx_, nx_, 1);
-  v_.segment(N_ * nx_, nx_) = qp[N_].q;
+  condense_gradient(qp);
+}
+
+void Condenser::condense_gradient(const ocp::OcpQp& qp) {
+  // The gradient at U = 0, Δx_0 = 0: g_i = r_i + S_i γ_i + B_iᵀ z_{i+1}, with z_k = Σ_{j≥k}
+  // Φ(j,k)ᵀ (Q_j γ_j + q_j) the cost-to-go gradient of the free response: z_N = Q_N γ_N + q_N,
+  // z_k = Q_k γ_k + q_k + A_kᵀ z_{k+1}.
+  const auto gamma = [&](int k) { return M_.block(k * nx_, nx_, nx_, 1).col(0); };
+  z_.tail(nx_) = qp[N_].q;
+  z_.tail(nx_).noalias() += qp[N_].Q * gamma(N_);
   for (int k = N_ - 1; k >= 1; --k) {
-    const int r = k * nx_;
-    W_.block(r, nx_, nx_, 1).noalias() = qp[k].Q * M_.block(r, nx_, nx_, 1);
-    W_.block(r, nx_, nx_, 1).noalias() += qp[k].A.transpose() * W_.block(r + nx_, nx_, nx_, 1);
-    v_.segment(r, nx_) = qp[k].q;
-    v_.segment(r, nx_).noalias() += qp[k].A.transpose() * v_.segment(r + nx_, nx_);
+    auto z = z_.segment(k * nx_, nx_);
+    z = qp[k].q;
+    z.noalias() += qp[k].Q * gamma(k);
+    z.noalias() += qp[k].A.transpose() * z_.segment((k + 1) * nx_, nx_);
   }
   for (int i = 0; i < N_; ++i) {
-    const int rn = (i + 1) * nx_;
     auto gi = g_.segment(i * nu_, nu_);
     gi = qp[i].r;
-    gi.noalias() += qp[i].S * M_.block(i * nx_, nx_, nx_, 1);
-    gi.noalias() += qp[i].B.transpose() * W_.block(rn, nx_, nx_, 1);  // two products: the sum would be
-    gi.noalias() += qp[i].B.transpose() * v_.segment(rn, nx_);        // a heap temporary per sample
+    gi.noalias() += qp[i].S * gamma(i);
+    gi.noalias() += qp[i].B.transpose() * z_.segment((i + 1) * nx_, nx_);
   }
 }
 

@@ -1,15 +1,17 @@
 #pragma once
 // Condensing: the states of the structured QP (ocp/ocp_qp.hpp) are eliminated through the
 // dynamics, leaving a dense QP in the controls U = (Δu_0, …, Δu_{N−1}) that the dense QP solver
-// takes. The O(N²) algorithm (backward recursion of the Hessian's block columns, as in
-// Frison & Jørgensen's "O(N²) condensing"):
+// takes. The predictions run forward, the Hessian's blocks come from a backward recursion of
+// the free response's cost-to-go Hessians P_k (the Lyapunov recursion of (2.40)–(2.42)'s
+// prediction matrices):
 //
 //   Δx_k = Σ_{j<k} G_{k,j} Δu_j + Φ_k Δx_0 + γ_k,   G_{j+1,j} = B_j, G_{k+1,j} = A_k G_{k,j},
 //                                                    Φ_0 = I, Φ_{k+1} = A_k Φ_k, γ_{k+1} = A_k γ_k
 //                                                    + b_k
-//   W_{N,j} = Q_N G_{N,j},  W_{k,j} = Q_k G_{k,j} + A_kᵀ W_{k+1,j}
-//   H_{ij} = δ_ij R_i + [i > j] S_i G_{i,j} + B_iᵀ W_{i+1,j}      (i ≥ j)
+//   P_N = Q_N,  P_k = Q_k + A_kᵀ P_{k+1} A_k
+//   H_{ij} = δ_ij R_i + [i > j] S_i G_{i,j} + B_iᵀ P_{i+1} G_{i+1,j}      (i ≥ j)
 //
+// O(N² nx² nu / 2 + N nx³) for the predictions and O(N nx³) for P.
 // The measured-state step Δx_0 = x̄0 − x_0 enters only the gradient and the constraint bounds,
 // linearly: `condense` (the preparation phase) does everything that does not depend on it,
 // `embed` (the feedback phase) adds it in O(N·nu·nx + m·nx). Controls with equal bounds are
@@ -148,10 +150,11 @@ class Condenser {
   }
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> bank_A_, bank_Ax0_;
   std::vector<char> bank_valid_;
-  // M (only its column γ unless `forward`), W, H, ∂g/∂Δx_0, g: O(N² nx² nu)
+  // M (only its column γ unless `forward`), P, H, ∂g/∂Δx_0, g
   void condense_matrices(const ocp::OcpQp& qp, bool forward);
   void predict_offsets(const ocp::OcpQp& qp);       // M's column γ: O(N nx²)
   void condense_vectors(const ocp::OcpQp& qp);      // only what b, q, r change: O(N nx²)
+  void condense_gradient(const ocp::OcpQp& qp);     // g from M's column γ: O(N nx²)
   void condense_rows(const ocp::OcpQp& qp);         // the rows from M (or the bank): O(m N nx nu)
   void condense_row_vectors(const ocp::OcpQp& qp);  // only the rows' bounds: O(m nx)
   // A, B (Dynamics) or Q, S, R (Cost) equal to those of `saved`.
@@ -177,11 +180,13 @@ class Condenser {
   std::vector<Snapshot> snapshots_;
   bool snapshot_matches(const ocp::OcpQp& qp);
   void take_snapshot(const ocp::OcpQp& qp);
-  // Row block k: M_k = [Φ_k γ_k G_{k,0} … G_{k,N−1}] [(N+1)nx × (nx + 1 + N·nu)], and W_k
-  // = Q_k M_k + A_kᵀ W_{k+1} on the same columns (only the first nx + 1 + k·nu are used).
-  Eigen::MatrixXd M_, W_;
-  Eigen::MatrixXd T_;  // one control block row of [∂g/∂Δx_0, g, H] [nu × (nx+1+N·nu)]
-  Eigen::VectorXd v_;  // v_k = q_k + A_kᵀ v_{k+1} [(N+1)nx]
+  // Row block k: M_k = [Φ_k γ_k G_{k,0} … G_{k,N−1}] [(N+1)nx × (nx + 1 + N·nu)] (only the
+  // first nx + 1 + k·nu columns are used).
+  Eigen::MatrixXd M_;
+  Eigen::MatrixXd P_;      // row block k: P_k = Q_k + A_kᵀ P_{k+1} A_k [(N+1)nx × nx]
+  Eigen::MatrixXd PA_, F_;  // scratch: P_{k+1} A_k [nx × nx], B_iᵀ P_{i+1} [nu × nx]
+  Eigen::MatrixXd T_;  // one control block row of [∂g/∂Δx_0, ·, H] [nu × (nx+1+N·nu)]
+  Eigen::VectorXd z_;  // z_k = Q_k γ_k + q_k + A_kᵀ z_{k+1} [(N+1)nx]
   // Full condensed QP: g(Δx_0) = g_ + Gx0_ Δx_0; rows A_ U, bounds lbA_ − Ax0_ Δx_0.
   Eigen::MatrixXd H_, Gx0_, A_, Ax0_;
   Eigen::VectorXd g_, lb_, ub_, lbA_, ubA_, u_fixed_;

@@ -19,8 +19,21 @@ option(STRIDE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT_I
 # The examples are projects of their own, built against the installed package by the tests
 # (tests/examples.sh); this builds them inside the tree as well.
 option(STRIDE_BUILD_EXAMPLES "Build examples/ inside the tree" OFF)
+# For the machine it is built on only: AVX2/AVX-512 and FMA for Eigen's products (the
+# condensing, the dense QP). The installed package passes -march=native on to consumers, whose
+# code must see Eigen with the same alignment as the library's.
+option(STRIDE_NATIVE "Compile for this machine's instruction set (-march=native)" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(STRIDE_NATIVE)
+  add_compile_options(-march=native)
+  # GCC 12 warns inside its own AVX-512 intrinsics once Eigen's packets are inlined (the
+  # _mm512_undefined_pd idiom, and packet loads on paths Eigen's size checks never take);
+  # GCC 13 no longer does.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-maybe-uninitialized -Wno-array-bounds)
+  endif()
+endif()
 if(STRIDE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

@@ -37,6 +37,17 @@ std::string hex_hash(const std::string& text) {
   return buffer;
 }
 
+// The CPU's model and instruction-set flags, as Linux reports them (empty elsewhere).
+std::string cpu_identity() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model, flags;
+  while (std::getline(in, line) && (model.empty() || flags.empty())) {
+    if (model.empty() && line.starts_with("model name")) model = line;
+    if (flags.empty() && line.starts_with("flags")) flags = line;
+  }
+  return model + '\n' + flags;
+}
+
 fs::path default_cache_dir() {
   if (const char* dir = std::getenv("STRIDE_JIT_CACHE"); dir && *dir) return dir;
   if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "stride" / "jit";
@@ -98,7 +109,9 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
   const fs::path dir = options.cache_dir.empty() ? default_cache_dir() : options.cache_dir;
   const std::string prefix = "jit_";
   const CSource code = emit_c(functions, prefix, "jit");
-  const std::string key = hex_hash(code.source + '\n' + compiler + ' ' + options.flags);
+  const std::string flags_text = options.flags + (options.native ? " -march=native" : "");
+  const std::string key =
+      hex_hash(code.source + '\n' + compiler + ' ' + flags_text + (options.native ? '\n' + cpu_identity() : ""));
   const fs::path library = dir / ("stride_" + key + ".so");
 
   JitResult result;
@@ -120,12 +133,12 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
       if (!out) throw std::runtime_error("codegen JIT: cannot write " + source.string());
     }
     command.insert(command.end(), {"-std=c99", "-fPIC", "-shared"});
-    std::istringstream flags(options.flags);
+    std::istringstream flags(flags_text);
     for (std::string flag; flags >> flag;) command.push_back(flag);
     command.insert(command.end(), {"-o", temporary.string(), source.string(), "-lm"});
     const long lines = std::count(code.source.begin(), code.source.end(), '\n');
     say("stride: JIT: compiling " + describe_functions(functions) + "; " + std::to_string(lines) +
-        " lines of C) with " + compiler + " " + options.flags + " into " + dir.string() + " (cached for later runs)");
+        " lines of C) with " + compiler + " " + flags_text + " into " + dir.string() + " (cached for later runs)");
     const auto start = std::chrono::steady_clock::now();
     platform::ProcessResult compiled;
     try {

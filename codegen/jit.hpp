@@ -4,7 +4,7 @@
 // graph compiled once is loaded, not recompiled, by later runs.
 //
 // A compile says what it does: before it, "stride: JIT: compiling F functions (first, …; L lines
-// of C) with CC -O2 into DIR (cached for later runs)", after it "stride: JIT: compiled LIB in
+// of C) with CC -O2 -march=native into DIR (cached for later runs)", after it "stride: JIT: compiled LIB in
 // S s" — on standard error, or wherever set_jit_messages sends them. The compiler runs without a
 // shell (platform/process.hpp). jit_compile runs in a platform::CompileScope, so that solvers
 // leave its time out of their timings (platform/stopwatch.hpp).
@@ -25,6 +25,10 @@ struct JitOptions {
   /// configured with (one path, spaces and all).
   std::string compiler;
   std::string flags = "-O2";  // compiler arguments separated by spaces
+  /// Adds -march=native: the code runs where it is compiled, so it may use all of this CPU's
+  /// instructions (AVX2, AVX-512 …). The cache key then also holds the CPU's model and flags,
+  /// so that a cache folder shared between machines never hands one CPU another's code.
+  bool native = true;
   /// Cache folder; empty: $STRIDE_JIT_CACHE, else $XDG_CACHE_HOME/stride/jit, else
   /// ~/.cache/stride/jit.
   std::filesystem::path cache_dir;

@@ -14,6 +14,9 @@ add_dependencies(stride_platform stride_commit)
 target_include_directories(stride_platform PUBLIC $<BUILD_INTERFACE:${STRIDE_INCLUDE_DIR}>
   PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(stride_platform PUBLIC nlohmann_json::nlohmann_json)  # build_record.hpp
+if(STRIDE_NATIVE)  # every layer links stride_platform: a consumer compiles as the library did
+  target_compile_options(stride_platform INTERFACE -march=native)
+endif()
 set(build_type ${CMAKE_BUILD_TYPE})
 if(NOT build_type)
   set(build_type "none")

@@ -103,6 +103,23 @@ TEST(Jit, SaysWhatItCompilesAndCountsItsTime) {
   std::filesystem::remove_all(options.cache_dir);
 }
 
+// Native code (the default) and portable code of the same function are two libraries, and
+// both compute the same values.
+TEST(Jit, NativeAndPortableCodeAreCachedApart) {
+  const CapturedJitMessages quiet;
+  codegen::JitOptions options;
+  options.cache_dir = fresh_cache("native");
+  ASSERT_TRUE(options.native);
+  const auto native = codegen::jit_compile({small_function(0.75)}, options);
+  options.native = false;
+  const auto portable = codegen::jit_compile({small_function(0.75)}, options);
+  EXPECT_FALSE(portable.from_cache);
+  EXPECT_NE(native.library, portable.library);
+  const std::vector<std::vector<double>> x{{0.3, 1.7}};
+  EXPECT_EQ(native.functions[0](x), portable.functions[0](x));
+  std::filesystem::remove_all(options.cache_dir);
+}
+
 // The compiler runs without a shell: a cache folder a shell would misread is just a folder.
 TEST(Jit, CacheFolderNamesReachNoShell) {
   const CapturedJitMessages quiet;

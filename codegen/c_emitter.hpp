@@ -12,6 +12,9 @@ namespace stride::codegen {
 struct CSource {
   std::string source;  // the .c file
   std::string header;  // declarations, C and C++ (extern "C")
+  /// With CEmitOptions::units > 1: more translation units holding the parts of long bodies,
+  /// which `source` calls; compiled apart (in parallel) and linked with it.
+  std::vector<std::string> units;
 };
 
 struct CEmitOptions {
@@ -21,6 +24,10 @@ struct CEmitOptions {
   std::string table_symbol;
   /// Prepended to each function's name in the table (e.g. "cart_pole/").
   std::string table_prefix;
+  /// The parts a long body is split into (4000 statements each) go to up to this many more
+  /// translation units (CSource::units), balanced by statements, so that a compiler can build
+  /// them in parallel; 1: everything in `source`, the parts static.
+  int units = 1;
 };
 
 /// `symbol_prefix` is prepended to each function's name (e.g. "stride_cart_pole_").

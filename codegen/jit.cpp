@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include <stride/codegen/c_emitter.hpp>
 #include <stride/platform/process.hpp>
@@ -108,10 +109,14 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
   const std::string compiler = platform::command_line(command);
   const fs::path dir = options.cache_dir.empty() ? default_cache_dir() : options.cache_dir;
   const std::string prefix = "jit_";
-  const CSource code = emit_c(functions, prefix, "jit");
+  CEmitOptions emit;
+  emit.units = options.parallel > 0 ? options.parallel : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const CSource code = emit_c(functions, prefix, "jit", emit);
   const std::string flags_text = options.flags + (options.native ? " -march=native" : "");
+  std::string all_code = code.source;
+  for (const std::string& unit : code.units) all_code += '\n' + unit;
   const std::string key =
-      hex_hash(code.source + '\n' + compiler + ' ' + flags_text + (options.native ? '\n' + cpu_identity() : ""));
+      hex_hash(all_code + '\n' + compiler + ' ' + flags_text + (options.native ? '\n' + cpu_identity() : ""));
   const fs::path library = dir / ("stride_" + key + ".so");
 
   JitResult result;
@@ -124,39 +129,92 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
       throw std::runtime_error("codegen JIT: cache folder " + dir.string() +
                                " cannot be created or written (set STRIDE_JIT_CACHE)");
     static std::atomic<int> counter{0};
-    const std::string unique = std::to_string(::getpid()) + "_" + std::to_string(counter++);
-    const fs::path source = dir / ("stride_" + key + "_" + unique + ".c");
-    const fs::path temporary = dir / ("stride_" + key + "_" + unique + ".so.tmp");
-    {
-      std::ofstream out(source);
-      out << code.source;
-      if (!out) throw std::runtime_error("codegen JIT: cannot write " + source.string());
+    const std::string unique = "stride_" + key + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+    const fs::path temporary = dir / (unique + ".so.tmp");
+    // The translation units: the main source, then the parts of long bodies.
+    std::vector<fs::path> sources, objects;
+    std::vector<const std::string*> texts{&code.source};
+    for (const std::string& unit : code.units) texts.push_back(&unit);
+    const auto remove_files = [&] {
+      for (const auto* files : {&sources, &objects})
+        for (const fs::path& f : *files) fs::remove(f, ec);
+    };
+    for (std::size_t u = 0; u < texts.size(); ++u) {
+      sources.push_back(dir / (unique + "_" + std::to_string(u) + ".c"));
+      objects.push_back(dir / (unique + "_" + std::to_string(u) + ".o"));
+      std::ofstream out(sources.back());
+      out << *texts[u];
+      if (!out) {
+        remove_files();
+        throw std::runtime_error("codegen JIT: cannot write " + sources.back().string());
+      }
     }
-    command.insert(command.end(), {"-std=c99", "-fPIC", "-shared"});
-    std::istringstream flags(flags_text);
-    for (std::string flag; flags >> flag;) command.push_back(flag);
-    command.insert(command.end(), {"-o", temporary.string(), source.string(), "-lm"});
-    const long lines = std::count(code.source.begin(), code.source.end(), '\n');
-    say("stride: JIT: compiling " + describe_functions(functions) + "; " + std::to_string(lines) +
-        " lines of C) with " + compiler + " " + flags_text + " into " + dir.string() + " (cached for later runs)");
+    std::vector<std::string> base = command;
+    base.insert(base.end(), {"-std=c99", "-fPIC"});
+    std::istringstream flag_words(flags_text);
+    for (std::string flag; flag_words >> flag;) base.push_back(flag);
+    // One source: compiled and linked in one command; several: compiled in parallel, then linked.
+    std::vector<std::vector<std::string>> compiles;
+    std::vector<std::string> link;
+    if (texts.size() == 1) {
+      compiles.push_back(base);
+      compiles.back().insert(compiles.back().end(), {"-shared", "-o", temporary.string(), sources[0].string(), "-lm"});
+    } else {
+      for (std::size_t u = 0; u < texts.size(); ++u) {
+        compiles.push_back(base);
+        compiles.back().insert(compiles.back().end(), {"-c", "-o", objects[u].string(), sources[u].string()});
+      }
+      link = command;
+      link.insert(link.end(), {"-shared", "-o", temporary.string()});
+      for (const fs::path& o : objects) link.push_back(o.string());
+      link.push_back("-lm");
+    }
+    long lines = 0;
+    for (const std::string* text : texts) lines += std::count(text->begin(), text->end(), '\n');
+    say("stride: JIT: compiling " + describe_functions(functions) + "; " + std::to_string(lines) + " lines of C" +
+        (texts.size() > 1 ? " in " + std::to_string(texts.size()) + " parallel units" : "") + ") with " + compiler +
+        " " + flags_text + " into " + dir.string() + " (cached for later runs)");
     const auto start = std::chrono::steady_clock::now();
-    platform::ProcessResult compiled;
-    try {
-      compiled = platform::run_process(command);
-    } catch (const std::runtime_error& e) {
-      fs::remove(source, ec);
-      throw std::runtime_error(std::string("codegen JIT: compilation failed: ") + e.what() +
-                               " (set STRIDE_JIT_CC to a C compiler)");
+    std::vector<platform::ProcessResult> compiled(compiles.size());
+    std::vector<std::string> errors(compiles.size());
+    {
+      std::vector<std::thread> threads;
+      for (std::size_t u = 0; u < compiles.size(); ++u)
+        threads.emplace_back([&, u] {
+          try {
+            compiled[u] = platform::run_process(compiles[u]);
+          } catch (const std::runtime_error& e) {
+            errors[u] = e.what();
+          }
+        });
+      for (std::thread& t : threads) t.join();
+    }
+    const auto fail = [&](const std::vector<std::string>& argv, const platform::ProcessResult& r) {
+      remove_files();
+      fs::remove(temporary, ec);
+      const std::string how = r.signal ? "killed by signal " + std::to_string(r.signal) : "exit " + std::to_string(r.exit_status);
+      throw std::runtime_error("codegen JIT: compilation failed (" + how + "): " + platform::command_line(argv) + "\n" +
+                               r.output);
+    };
+    for (std::size_t u = 0; u < compiles.size(); ++u) {
+      if (!errors[u].empty()) {
+        remove_files();
+        throw std::runtime_error("codegen JIT: compilation failed: " + errors[u] + " (set STRIDE_JIT_CC to a C compiler)");
+      }
+      if (!compiled[u].succeeded()) fail(compiles[u], compiled[u]);
+    }
+    if (!link.empty()) {
+      platform::ProcessResult linked;
+      try {
+        linked = platform::run_process(link);
+      } catch (const std::runtime_error& e) {
+        remove_files();
+        throw std::runtime_error(std::string("codegen JIT: linking failed: ") + e.what());
+      }
+      if (!linked.succeeded()) fail(link, linked);
     }
     result.compile_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    fs::remove(source, ec);
-    if (!compiled.succeeded()) {
-      fs::remove(temporary, ec);
-      const std::string how = compiled.signal ? "killed by signal " + std::to_string(compiled.signal)
-                                              : "exit " + std::to_string(compiled.exit_status);
-      throw std::runtime_error("codegen JIT: compilation failed (" + how + "): " + platform::command_line(command) +
-                               "\n" + compiled.output);
-    }
+    remove_files();
     fs::rename(temporary, library);  // atomic: concurrent compilers of the same key agree
     char seconds[32];
     std::snprintf(seconds, sizeof seconds, "%.1f", result.compile_ms / 1000);

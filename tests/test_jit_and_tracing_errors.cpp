@@ -120,6 +120,33 @@ TEST(Jit, NativeAndPortableCodeAreCachedApart) {
   std::filesystem::remove_all(options.cache_dir);
 }
 
+// A body of many parts compiled as several translation units in parallel, then linked, computes
+// what the single-unit build computes, bit for bit.
+TEST(Jit, ParallelUnitsComputeWhatOneUnitComputes) {
+  CapturedJitMessages messages;
+  codegen::Tracer t;
+  const auto x = t.input("x", 2);
+  auto y = x[0];
+  for (int i = 0; i < 5000; ++i) y = sin(y) * x[1] + 0.001 * i;  // 10000 statements: 3 parts
+  const Function long_body = t.function("long_body", {{"y", {y}}});
+  codegen::JitOptions options;
+  options.cache_dir = fresh_cache("units");
+  options.parallel = 1;
+  const auto one = codegen::jit_compile({long_body}, options);
+  options.parallel = 3;
+  const auto three = codegen::jit_compile({long_body}, options);
+  EXPECT_NE(one.library, three.library);
+  ASSERT_EQ(messages.lines.size(), 4u);
+  EXPECT_EQ(messages.lines[0].find("parallel units"), std::string::npos) << messages.lines[0];
+  // The main unit and one per part.
+  EXPECT_NE(messages.lines[2].find("in 4 parallel units"), std::string::npos) << messages.lines[2];
+  for (const std::vector<double>& point : {std::vector<double>{0.3, 0.9}, std::vector<double>{-1.2, 0.5}})
+    EXPECT_EQ(one.functions[0]({point}), three.functions[0]({point}));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(options.cache_dir), {}), 2)
+      << "only the two libraries stay: no sources, objects or temporaries";
+  std::filesystem::remove_all(options.cache_dir);
+}
+
 // The compiler runs without a shell: a cache folder a shell would misread is just a folder.
 TEST(Jit, CacheFolderNamesReachNoShell) {
   const CapturedJitMessages quiet;

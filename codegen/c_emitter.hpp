@@ -1,5 +1,6 @@
 #pragma once
-// The C99 emitter: a self-contained source file (it includes only <math.h>) with, for each
+// The C99 emitter: a self-contained source file (it includes only <math.h>; with
+// CEmitOptions::units, it and its extra units together) with, for each
 // function NAME, `void NAME(const double* const* arg, double* const* res, double* w)` and
 // NAME_n_in, NAME_n_out, NAME_work_size, NAME_sparsity_in, NAME_sparsity_out (see c_abi.h).
 #include <string>
@@ -25,7 +26,7 @@ struct CEmitOptions {
   /// Prepended to each function's name in the table (e.g. "cart_pole/").
   std::string table_prefix;
   /// The parts a long body is split into (4000 statements each) go to up to this many more
-  /// translation units (CSource::units), balanced by statements, so that a compiler can build
+  /// translation units (CSource::units), balanced by size, so that a compiler can build
   /// them in parallel; 1: everything in `source`, the parts static.
   int units = 1;
 };
@@ -49,7 +50,7 @@ std::string c_literal(double value);
 namespace stride::codegen {
 
 /// Writes DIR/STEM.c and DIR/STEM.h (creating DIR). Throws std::runtime_error naming the
-/// path if it cannot be written.
+/// path if it cannot be written; std::invalid_argument for code of several units (CSource::units).
 void write_c_files(const CSource& code, const std::filesystem::path& dir, const std::string& file_stem);
 
 }  // namespace stride::codegen

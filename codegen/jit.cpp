@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
+#include <exception>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -38,16 +40,33 @@ std::string hex_hash(const std::string& text) {
   return buffer;
 }
 
-// The CPU's model and instruction-set flags, as Linux reports them (empty elsewhere).
+// The first processor's description in /proc/cpuinfo (model, vendor, instruction-set flags or
+// features: what -march=native reads), without the lines that change while it runs (clock
+// rates); empty where there is no such file.
 std::string cpu_identity() {
   std::ifstream in("/proc/cpuinfo");
-  std::string line, model, flags;
-  while (std::getline(in, line) && (model.empty() || flags.empty())) {
-    if (model.empty() && line.starts_with("model name")) model = line;
-    if (flags.empty() && line.starts_with("flags")) flags = line;
+  std::string identity;
+  for (std::string line; std::getline(in, line) && !line.empty();) {
+    std::string lower = line;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (lower.find("mhz") == std::string::npos && lower.find("bogomips") == std::string::npos) identity += line + '\n';
   }
-  return model + '\n' + flags;
+  return identity;
 }
+
+// Removes the files of a compile (sources, objects, the unfinished library) when it goes out
+// of scope, on every path; after the library is in place only its intermediates.
+struct CompileFiles {
+  std::vector<fs::path> paths;
+  ~CompileFiles() {
+    std::error_code ec;
+    for (const fs::path& p : paths) fs::remove(p, ec);
+  }
+};
+
+// Translation units of a JIT compile: the parts of long bodies spread over this many units
+// besides the main one, for every machine alike (the cache key does not depend on the core count).
+constexpr int kJitUnits = 8;
 
 fs::path default_cache_dir() {
   if (const char* dir = std::getenv("STRIDE_JIT_CACHE"); dir && *dir) return dir;
@@ -110,7 +129,7 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
   const fs::path dir = options.cache_dir.empty() ? default_cache_dir() : options.cache_dir;
   const std::string prefix = "jit_";
   CEmitOptions emit;
-  emit.units = options.parallel > 0 ? options.parallel : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  emit.units = kJitUnits;
   const CSource code = emit_c(functions, prefix, "jit", emit);
   const std::string flags_text = options.flags + (options.native ? " -march=native" : "");
   std::string all_code = code.source;
@@ -130,91 +149,99 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
                                " cannot be created or written (set STRIDE_JIT_CACHE)");
     static std::atomic<int> counter{0};
     const std::string unique = "stride_" + key + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+    CompileFiles files;
     const fs::path temporary = dir / (unique + ".so.tmp");
+    files.paths.push_back(temporary);
     // The translation units: the main source, then the parts of long bodies.
-    std::vector<fs::path> sources, objects;
     std::vector<const std::string*> texts{&code.source};
     for (const std::string& unit : code.units) texts.push_back(&unit);
-    const auto remove_files = [&] {
-      for (const auto* files : {&sources, &objects})
-        for (const fs::path& f : *files) fs::remove(f, ec);
-    };
+    std::vector<fs::path> sources, objects;
     for (std::size_t u = 0; u < texts.size(); ++u) {
       sources.push_back(dir / (unique + "_" + std::to_string(u) + ".c"));
       objects.push_back(dir / (unique + "_" + std::to_string(u) + ".o"));
+      files.paths.push_back(sources.back());
+      files.paths.push_back(objects.back());
       std::ofstream out(sources.back());
       out << *texts[u];
-      if (!out) {
-        remove_files();
-        throw std::runtime_error("codegen JIT: cannot write " + sources.back().string());
-      }
+      if (!out) throw std::runtime_error("codegen JIT: cannot write " + sources.back().string());
     }
-    std::vector<std::string> base = command;
-    base.insert(base.end(), {"-std=c99", "-fPIC"});
-    std::istringstream flag_words(flags_text);
-    for (std::string flag; flag_words >> flag;) base.push_back(flag);
-    // One source: compiled and linked in one command; several: compiled in parallel, then linked.
+    std::vector<std::string> flag_words;
+    std::istringstream flag_stream(flags_text);
+    for (std::string flag; flag_stream >> flag;) flag_words.push_back(flag);
+    const auto with_flags = [&](std::vector<std::string> argv) {
+      argv.insert(argv.end(), {"-std=c99", "-fPIC"});
+      argv.insert(argv.end(), flag_words.begin(), flag_words.end());
+      return argv;
+    };
+    // One source: compiled and linked by one command; several: compiled in parallel, then linked
+    // (with the same flags: -m32, -fsanitize=… concern the link too).
     std::vector<std::vector<std::string>> compiles;
     std::vector<std::string> link;
     if (texts.size() == 1) {
-      compiles.push_back(base);
+      compiles.push_back(with_flags(command));
       compiles.back().insert(compiles.back().end(), {"-shared", "-o", temporary.string(), sources[0].string(), "-lm"});
     } else {
       for (std::size_t u = 0; u < texts.size(); ++u) {
-        compiles.push_back(base);
+        compiles.push_back(with_flags(command));
         compiles.back().insert(compiles.back().end(), {"-c", "-o", objects[u].string(), sources[u].string()});
       }
-      link = command;
+      link = with_flags(command);
       link.insert(link.end(), {"-shared", "-o", temporary.string()});
       for (const fs::path& o : objects) link.push_back(o.string());
       link.push_back("-lm");
     }
+    const std::size_t concurrent = std::min<std::size_t>(
+        compiles.size(), options.parallel > 0 ? static_cast<std::size_t>(options.parallel)
+                                              : std::max(1u, std::thread::hardware_concurrency()));
     long lines = 0;
     for (const std::string* text : texts) lines += std::count(text->begin(), text->end(), '\n');
     say("stride: JIT: compiling " + describe_functions(functions) + "; " + std::to_string(lines) + " lines of C" +
-        (texts.size() > 1 ? " in " + std::to_string(texts.size()) + " parallel units" : "") + ") with " + compiler +
-        " " + flags_text + " into " + dir.string() + " (cached for later runs)");
+        (texts.size() > 1 ? " in " + std::to_string(texts.size()) + " units, " + std::to_string(concurrent) + " at once"
+                          : "") +
+        ") with " + compiler + " " + flags_text + " into " + dir.string() + " (cached for later runs)");
     const auto start = std::chrono::steady_clock::now();
+    // Up to `concurrent` compilers at once, each thread taking the next unit; a thread's
+    // exception is kept for after the join.
     std::vector<platform::ProcessResult> compiled(compiles.size());
-    std::vector<std::string> errors(compiles.size());
+    std::vector<std::exception_ptr> errors(compiles.size());
     {
-      std::vector<std::thread> threads;
-      for (std::size_t u = 0; u < compiles.size(); ++u)
-        threads.emplace_back([&, u] {
-          try {
+      std::atomic<std::size_t> next{0};
+      const auto work = [&] {
+        for (std::size_t u; (u = next++) < compiles.size();) try {
             compiled[u] = platform::run_process(compiles[u]);
-          } catch (const std::runtime_error& e) {
-            errors[u] = e.what();
+          } catch (...) {
+            errors[u] = std::current_exception();
           }
-        });
-      for (std::thread& t : threads) t.join();
+      };
+      std::vector<std::jthread> threads;  // joined when the block ends, also if a thread cannot start
+      for (std::size_t t = 1; t < concurrent; ++t) threads.emplace_back(work);
+      work();
     }
-    const auto fail = [&](const std::vector<std::string>& argv, const platform::ProcessResult& r) {
-      remove_files();
-      fs::remove(temporary, ec);
+    const auto check = [&](const char* what, const std::vector<std::string>& argv, const platform::ProcessResult& r,
+                           const std::exception_ptr& error) {
+      if (error) try {
+          std::rethrow_exception(error);
+        } catch (const std::runtime_error& e) {
+          throw std::runtime_error(std::string("codegen JIT: ") + what + " failed: " + e.what() +
+                                   " (set STRIDE_JIT_CC to a C compiler)");
+        }
+      if (r.succeeded()) return;
       const std::string how = r.signal ? "killed by signal " + std::to_string(r.signal) : "exit " + std::to_string(r.exit_status);
-      throw std::runtime_error("codegen JIT: compilation failed (" + how + "): " + platform::command_line(argv) + "\n" +
-                               r.output);
+      throw std::runtime_error(std::string("codegen JIT: ") + what + " failed (" + how + "): " +
+                               platform::command_line(argv) + "\n" + r.output);
     };
-    for (std::size_t u = 0; u < compiles.size(); ++u) {
-      if (!errors[u].empty()) {
-        remove_files();
-        throw std::runtime_error("codegen JIT: compilation failed: " + errors[u] + " (set STRIDE_JIT_CC to a C compiler)");
-      }
-      if (!compiled[u].succeeded()) fail(compiles[u], compiled[u]);
-    }
+    for (std::size_t u = 0; u < compiles.size(); ++u) check("compilation", compiles[u], compiled[u], errors[u]);
     if (!link.empty()) {
       platform::ProcessResult linked;
+      std::exception_ptr error;
       try {
         linked = platform::run_process(link);
-      } catch (const std::runtime_error& e) {
-        remove_files();
-        throw std::runtime_error(std::string("codegen JIT: linking failed: ") + e.what());
+      } catch (...) {
+        error = std::current_exception();
       }
-      if (!linked.succeeded()) fail(link, linked);
+      check("linking", link, linked, error);
     }
     result.compile_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    remove_files();
     fs::rename(temporary, library);  // atomic: concurrent compilers of the same key agree
     char seconds[32];
     std::snprintf(seconds, sizeof seconds, "%.1f", result.compile_ms / 1000);

@@ -4,7 +4,7 @@
 // graph compiled once is loaded, not recompiled, by later runs.
 //
 // A compile says what it does: before it, "stride: JIT: compiling F functions (first, …; L lines
-// of C[ in U parallel units]) with CC -O2 -march=native into DIR (cached for later runs)", after
+// of C[ in U units, P at once]) with CC -O2 -march=native into DIR (cached for later runs)", after
 // it "stride: JIT: compiled LIB in S s" — on standard error, or wherever set_jit_messages sends
 // them. The compiler runs without a shell (platform/process.hpp). jit_compile runs in a
 // platform::CompileScope, so that solvers leave its time out of their timings
@@ -30,8 +30,9 @@ struct JitOptions {
   /// instructions (AVX2, AVX-512 …). The cache key then also holds the CPU's model and flags,
   /// so that a cache folder shared between machines never hands one CPU another's code.
   bool native = true;
-  /// Bodies longer than 4000 statements are split into parts, spread over this many
-  /// translation units compiled at once (then linked); 0: one per hardware thread.
+  /// Bodies longer than 4000 statements are split into parts, spread over up to 8 more
+  /// translation units (the same on every machine) that are compiled this many at a time, then
+  /// linked; 0: one per hardware thread.
   int parallel = 0;
   /// Cache folder; empty: $STRIDE_JIT_CACHE, else $XDG_CACHE_HOME/stride/jit, else
   /// ~/.cache/stride/jit.

@@ -247,10 +247,29 @@ TEST(Condensing, MatricesEqualAPlainReferenceCondensing) {
     EXPECT_LT(relative_difference(condenser.full_hessian(), ref.H), 1e-12) << "trial " << trial;
     EXPECT_LT(relative_difference(qp.H, ref.H), 1e-12) << "trial " << trial;
     EXPECT_LT(relative_difference(qp.g, ref.g), 1e-12) << "trial " << trial;
-    if (ref.A.rows() == 0) continue;
-    EXPECT_LT(relative_difference(qp.A, ref.A), 1e-12) << "trial " << trial;
-    EXPECT_LT(bounds_difference(qp.lbA, ref.lbA), 1e-12) << "trial " << trial;
-    EXPECT_LT(bounds_difference(qp.ubA, ref.ubA), 1e-12) << "trial " << trial;
+    if (ref.A.rows() > 0) {
+      EXPECT_LT(relative_difference(qp.A, ref.A), 1e-12) << "trial " << trial;
+      EXPECT_LT(bounds_difference(qp.lbA, ref.lbA), 1e-12) << "trial " << trial;
+      EXPECT_LT(bounds_difference(qp.ubA, ref.ubA), 1e-12) << "trial " << trial;
+    }
+    // The same matrices with other b, q, r: the condenser reuses its matrices and recomputes
+    // only the vectors (the LTI path), which must match the reference as well.
+    ocp::OcpQp moved = r.qp;
+    for (int k = 0; k <= N; ++k) {
+      moved[k].q *= -0.5;
+      if (k == N) break;
+      moved[k].b.array() += 0.3;
+      moved[k].r *= 2.0;
+    }
+    const ReferenceCondensing moved_ref = reference_condensing(moved, r.dx0);
+    condenser.condense(moved);
+    EXPECT_TRUE(condenser.reused_matrices()) << "trial " << trial;
+    condenser.embed(r.dx0);
+    EXPECT_LT(relative_difference(condenser.qp().g, moved_ref.g), 1e-12) << "trial " << trial;
+    if (moved_ref.A.rows() > 0) {
+      EXPECT_LT(bounds_difference(condenser.qp().lbA, moved_ref.lbA), 1e-12) << "trial " << trial;
+      EXPECT_LT(bounds_difference(condenser.qp().ubA, moved_ref.ubA), 1e-12) << "trial " << trial;
+    }
   }
 }
 

@@ -120,9 +120,10 @@ TEST(Jit, NativeAndPortableCodeAreCachedApart) {
   std::filesystem::remove_all(options.cache_dir);
 }
 
-// A body of many parts compiled as several translation units in parallel, then linked, computes
-// what the single-unit build computes, bit for bit.
-TEST(Jit, ParallelUnitsComputeWhatOneUnitComputes) {
+// A body of many parts is compiled as several translation units (one compiler or three at a
+// time: the same library), linked, and computes what the interpreter computes, bit for bit; only
+// the library stays in the cache folder.
+TEST(Jit, UnitsCompiledInParallelComputeWhatTheInterpreterComputes) {
   CapturedJitMessages messages;
   codegen::Tracer t;
   const auto x = t.input("x", 2);
@@ -130,21 +131,32 @@ TEST(Jit, ParallelUnitsComputeWhatOneUnitComputes) {
   for (int i = 0; i < 5000; ++i) y = sin(y) * x[1] + 0.001 * i;  // 10000 statements: 3 parts
   const Function long_body = t.function("long_body", {{"y", {y}}});
   codegen::JitOptions options;
-  options.cache_dir = fresh_cache("units");
   options.parallel = 1;
+  options.cache_dir = fresh_cache("units-1");
   const auto one = codegen::jit_compile({long_body}, options);
   options.parallel = 3;
+  options.cache_dir = fresh_cache("units-3");
   const auto three = codegen::jit_compile({long_body}, options);
-  EXPECT_NE(one.library, three.library);
+  EXPECT_FALSE(three.from_cache);
+  EXPECT_EQ(one.library.filename(), three.library.filename());
   ASSERT_EQ(messages.lines.size(), 4u);
-  EXPECT_EQ(messages.lines[0].find("parallel units"), std::string::npos) << messages.lines[0];
-  // The main unit and one per part.
-  EXPECT_NE(messages.lines[2].find("in 4 parallel units"), std::string::npos) << messages.lines[2];
-  for (const std::vector<double>& point : {std::vector<double>{0.3, 0.9}, std::vector<double>{-1.2, 0.5}})
-    EXPECT_EQ(one.functions[0]({point}), three.functions[0]({point}));
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(options.cache_dir), {}), 2)
-      << "only the two libraries stay: no sources, objects or temporaries";
-  std::filesystem::remove_all(options.cache_dir);
+  EXPECT_NE(messages.lines[0].find("in 4 units, 1 at once"), std::string::npos) << messages.lines[0];
+  EXPECT_NE(messages.lines[2].find("in 4 units, 3 at once"), std::string::npos) << messages.lines[2];
+  const codegen::Evaluator interpreted{codegen::Tape(long_body)};
+  for (const std::vector<double>& point : {std::vector<double>{0.3, 0.9}, std::vector<double>{-1.2, 0.5}}) {
+    const std::vector<std::vector<double>> value = one.functions[0]({point});
+    EXPECT_EQ(three.functions[0]({point}), value);
+    double out = 0.0;
+    std::vector<double> work(static_cast<std::size_t>(interpreted.work_size()));
+    const double* args[] = {point.data()};
+    double* results[] = {&out};
+    interpreted.eval(args, results, work.data());
+    EXPECT_EQ(value[0][0], out);
+  }
+  for (const auto& dir : {one.library.parent_path(), three.library.parent_path()}) {
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1) << dir;
+    std::filesystem::remove_all(dir);
+  }
 }
 
 // The compiler runs without a shell: a cache folder a shell would misread is just a folder.

@@ -243,7 +243,7 @@ void Condenser::condense_matrices(const ocp::OcpQp& qp, bool forward) {
   // Control block i: T_i = F_i M_{i+1} + S_i M_i with F_i = B_iᵀ P_{i+1}, on the columns
   // [Φ, γ, G_{·,0..i}]: its Φ columns are ∂g_i/∂Δx_0 = S_i Φ_i + F_i Φ_{i+1}, its G columns
   //   H_{il} = F_i G_{i+1,l} + [l < i] S_i G_{i,l} + [l = i] R_i   (G_{i+1,i} = B_i);
-  // the gradient g_i from condense_vectors (its γ column is not the gradient's).
+  // the gradient g_i from condense_gradient (T's γ column is not the gradient's).
   for (int i = 0; i < N_; ++i) {
     const ocp::OcpQpStage& s = qp[i];
     const int rn = (i + 1) * nx_;

@@ -11,7 +11,7 @@
 //   P_N = Q_N,  P_k = Q_k + A_kᵀ P_{k+1} A_k
 //   H_{ij} = δ_ij R_i + [i > j] S_i G_{i,j} + B_iᵀ P_{i+1} G_{i+1,j}      (i ≥ j)
 //
-// O(N² nx² nu / 2 + N nx³) for the predictions and O(N nx³) for P.
+// O(N² nx² nu / 2 + N nx³) for the predictions, O(N nx³) for P, O(N² nu² nx / 2) for H.
 // The measured-state step Δx_0 = x̄0 − x_0 enters only the gradient and the constraint bounds,
 // linearly: `condense` (the preparation phase) does everything that does not depend on it,
 // `embed` (the feedback phase) adds it in O(N·nu·nx + m·nx). Controls with equal bounds are

@@ -107,7 +107,8 @@ NlpResult SqpSolver::solve(const NlpWarmStart* warm) {
       // Within the feasibility tolerance ρ‖c‖₁ is rounding noise times ρ, and can hide the
       // objective's decrease from the merit test (a linearly converging Gauss–Newton SQP gets
       // there before its stationarity does): a step that stays that feasible passes on the
-      // objective's own Armijo test (the switching condition of filter line searches).
+      // objective's own Armijo test (the switching condition of filter line searches). ‖c‖₁ sums
+      // every row and bound, so this is stricter than the max-norm feasibility tolerance.
       const double feasible = options_.tolerance;
       const bool f_step = violation <= feasible && objective_slope < 0;
       for (;;) {

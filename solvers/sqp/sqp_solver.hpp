@@ -2,8 +2,9 @@
 // SQP to convergence on the multiple-shooting NLP: Gauss-Newton (least-squares costs) or
 // exact, regularised Hessian; each QP condensed and solved by the dense QP solver, warm-started
 // from the previous iteration's working set; ℓ1-merit backtracking line search (Armijo on the
-// merit's directional derivative ∇fᵀΔw − ρ‖c‖₁, ρ ≥ 1.1 ‖(λ⁺, ν⁺)‖∞); stops when feasibility,
-// and stationarity and complementarity relative to 1 + ‖∇f‖∞, are below the tolerance.
+// merit's directional derivative ∇fᵀΔw − ρ‖c‖₁, ρ ≥ 1.1 ‖(λ⁺, ν⁺)‖∞; while ‖c‖₁ ≤ tolerance at
+// the point and the trial, Armijo on f alone passes too); stops when feasibility, and
+// stationarity and complementarity relative to 1 + ‖∇f‖∞, are below the tolerance.
 #include <stride/solvers/nlp_result.hpp>
 #include <stride/solvers/sqp/sqp_step.hpp>
 

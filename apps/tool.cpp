@@ -1,6 +1,6 @@
 // The stride command-line tool, as a library (apps/tool.hpp); stride.cpp is its main.
 //   stride codegen --list
-//   stride codegen --model NAME [--model NAME...] --out DIR
+//   stride codegen --model NAME [--model NAME...] --out DIR [--erk TABLE] [--substeps M]
 //   stride codegen --all --out DIR
 //   stride qp solve FILE... [--warm-sequence] [--out DIR]
 //   stride solve --list | PROBLEM [--solver ipopt|sqp|rti|nlopt] [--integrator erk|cvodes] [...]
@@ -31,7 +31,8 @@
 
 namespace {
 
-int run_codegen(bool list, bool all, const std::vector<std::string>& names, const std::string& out) {
+int run_codegen(bool list, bool all, const std::vector<std::string>& names, const std::string& out,
+                const stride::catalogue::ErkCode* erk) {
   using namespace stride::catalogue;
   if (list) {
     for (const ModelEntry* m : all_models())
@@ -45,8 +46,12 @@ int run_codegen(bool list, bool all, const std::vector<std::string>& names, cons
   if (selected.empty()) throw CLI::ValidationError("codegen", "give --list, --all or --model NAME");
   if (out.empty()) throw CLI::ValidationError("codegen", "--out DIR is required to write code");
   for (const ModelEntry* m : selected) {
-    write_generated_code(*m, out);
-    std::cout << "wrote " << out << "/" << m->name << ".c and .h\n";
+    write_generated_code(*m, out, false, erk);
+    std::cout << "wrote " << out << "/" << m->name << ".c and .h"
+              << (erk ? " (with erk_step, erk_step_jacobian, erk_step_adjoint: " + erk->table + " × " +
+                            std::to_string(erk->substeps) + ")"
+                      : "")
+              << "\n";
   }
   return 0;
 }
@@ -73,6 +78,13 @@ int run_tool(int argc, char** argv) {
   codegen->add_flag("--all", all, "generate every model");
   codegen->add_option("--model", models, "model to generate (repeatable)");
   codegen->add_option("--out", out, "output folder (created if missing)");
+  stride::catalogue::ErkCode erk;
+  auto* erk_table = codegen->add_option("--erk", erk.table,
+                                        "also emit the ERK integrator's step map, its Jacobian and its adjoint "
+                                        "(erk_step, erk_step_jacobian, erk_step_adjoint) for this Butcher table")
+                        ->check(CLI::IsMember({"euler", "midpoint", "heun", "rk4"}));
+  auto* erk_substeps = codegen->add_option("--substeps", erk.substeps, "substeps M of the ERK map (default 1; implies --erk rk4)")
+                           ->check(CLI::PositiveNumber);
 
   auto* qp = app.add_subcommand("qp", "dense QPs in stride's exchange format (solvers/qp/qp_file.hpp)");
   qp->require_subcommand(1);
@@ -218,7 +230,7 @@ int run_tool(int argc, char** argv) {
     return usage_error(e);
   }
   try {
-    if (*codegen) return run_codegen(list, all, models, out);
+    if (*codegen) return run_codegen(list, all, models, out, *erk_table || *erk_substeps ? &erk : nullptr);
     if (*reachable) return stride::apps::run_reachable_set(rs);
     if (*identify) return stride::apps::run_identify(ic);
     if (*tune) {

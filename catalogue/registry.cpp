@@ -79,11 +79,21 @@ std::string generated_symbol(std::string_view model, std::string_view function) 
   return "stride_" + std::string(model) + "_" + std::string(function);
 }
 
-void write_generated_code(const ModelEntry& model, const std::filesystem::path& dir, bool with_table) {
+void write_generated_code(const ModelEntry& model, const std::filesystem::path& dir, bool with_table,
+                          const ErkCode* erk) {
   codegen::CEmitOptions options;
   if (with_table) options.table_symbol = generated_symbol(model.name, "functions");
   options.table_prefix = model.name + "/";
-  const codegen::CSource code = codegen::emit_c(model.functions(), generated_symbol(model.name, ""), model.name, options);
+  std::vector<codegen::Function> functions = model.functions();
+  if (erk) {
+    if (!model.integrator_functions)
+      throw std::invalid_argument("model '" + model.name + "' has no integrator functions (make its entry with model_entry<M>)");
+    if (erk->substeps < 1)
+      throw std::invalid_argument("ERK substeps = " + std::to_string(erk->substeps) + ", needs >= 1");
+    for (codegen::Function& f : model.integrator_functions(integrators::ButcherTable::by_name(erk->table), erk->substeps))
+      functions.push_back(std::move(f));
+  }
+  const codegen::CSource code = codegen::emit_c(functions, generated_symbol(model.name, ""), model.name, options);
   codegen::write_c_files(code, dir, model.name);
 }
 

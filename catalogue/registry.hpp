@@ -37,6 +37,9 @@ struct ModelEntry {
   int nx, nu, np, nr, nr_terminal, nh;
   /// ocp::model_functions plus rk4_step and rk4_step_jacobian, traced with default constants.
   std::function<std::vector<codegen::Function>()> functions;
+  /// integrator_code_functions for a Butcher table and a number of substeps; empty: the model
+  /// has none (an entry not made by model_entry).
+  std::function<std::vector<codegen::Function>(const integrators::ButcherTable&, int)> integrator_functions = {};
 };
 
 /// The functions stride generates for a model: ocp::model_functions and one RK4 step
@@ -50,11 +53,26 @@ std::vector<codegen::Function> model_code_functions(const M& model = M{}) {
   return fs;
 }
 
+/// What the ERK integrator evaluates (integrators/erk.hpp), for users' own C code: the map
+/// F(x, u, p; h) of `substeps` steps of `table` (erk_step), its Jacobian w.r.t. (x, u, p)
+/// (erk_step_jacobian) and its adjoint (erk_step_adjoint: inputs x, u, p, h and a seed μ [nx],
+/// outputs x_next and (∂F/∂(x, u, p))ᵀ μ, the vector–Jacobian product of a backward sweep).
+template <class M>
+std::vector<codegen::Function> integrator_code_functions(const integrators::ButcherTable& table, int substeps,
+                                                         const M& model = M{}) {
+  const codegen::Function step = integrators::erk_map(model, table, substeps, "erk_step");
+  return {step, codegen::jacobian(step, 0, {0, 1, 2}, "erk_step_jacobian"),
+          codegen::adjoint(step, 0, {0, 1, 2}, "erk_step_adjoint")};
+}
+
 /// The catalogue entry of model type M (named M::name, traced with its default constants).
 template <class M>
 ModelEntry model_entry(std::string description) {
   return {std::string(M::name), std::move(description), M::nx, M::nu, M::np, M::nr,
-          M::nr_terminal, M::nh, [] { return model_code_functions<M>(); }};
+          M::nr_terminal, M::nh, [] { return model_code_functions<M>(); },
+          [](const integrators::ButcherTable& table, int substeps) {
+            return integrator_code_functions<M>(table, substeps);
+          }};
 }
 
 /// The models stride ships, in a fixed order.
@@ -70,10 +88,19 @@ const ModelEntry& find_model(std::string_view name);
 /// The C symbol of a model's generated function: stride_<model>_<function>.
 std::string generated_symbol(std::string_view model, std::string_view function);
 
-/// Emits the C of every function of `model` into DIR/<model>.c and DIR/<model>.h. With
-/// `with_table`, the files also define stride_<model>_functions[] and
-/// stride_<model>_functions_count (codegen/c_abi.h), for codegen::compiled_functions.
-void write_generated_code(const ModelEntry& model, const std::filesystem::path& dir, bool with_table = false);
+/// An ERK scheme whose integrator_code_functions `stride codegen` adds to a model's code.
+struct ErkCode {
+  std::string table = "rk4";  // ButcherTable::by_name
+  int substeps = 1;
+};
+
+/// Emits the C of every function of `model` into DIR/<model>.c and DIR/<model>.h, with `erk`
+/// also its integrator_code_functions. With `with_table`, the files also define
+/// stride_<model>_functions[] and stride_<model>_functions_count (codegen/c_abi.h), for
+/// codegen::compiled_functions. Throws std::invalid_argument for an unknown table, substeps < 1
+/// or a model without integrator functions.
+void write_generated_code(const ModelEntry& model, const std::filesystem::path& dir, bool with_table = false,
+                          const ErkCode* erk = nullptr);
 
 /// The documented C++ call behind stride_add_model_codegen (cmake/strideCodegen.cmake):
 /// writes DIR/STEM.c and DIR/STEM.h for model type M, with the function table, every symbol

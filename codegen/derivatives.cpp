@@ -230,6 +230,24 @@ Function jacobian(const Function& f, int output, const std::vector<int>& wrt,
                   {out, sparse_output("jacobian", out.sparsity.rows, static_cast<int>(vars.size()), entries)});
 }
 
+Function adjoint(const Function& f, int output, const std::vector<int>& wrt, const std::string& name) {
+  const Function::Output& out = column_output(f, output);
+  Graph& g = f.graph();
+  std::vector<Function::Input> inputs = f.inputs();
+  const int seed = static_cast<int>(inputs.size());
+  inputs.push_back({"seed", out.sparsity.rows});
+  std::vector<std::pair<NodeId, NodeId>> seeds;
+  for (std::size_t k = 0; k < out.nonzeros.size(); ++k)
+    seeds.emplace_back(out.nonzeros[k], g.input(seed, out.sparsity.rowind[k]));
+  const std::vector<NodeId> vars = input_nodes(f, wrt);
+  const std::vector<NodeId> adjoints = reverse_adjoints(g, seeds, vars);
+  std::vector<Entry> entries;
+  for (std::size_t j = 0; j < adjoints.size(); ++j)
+    if (adjoints[j] >= 0) entries.push_back({static_cast<int>(j), 0, adjoints[j]});
+  return Function(name, f.shared_graph(), std::move(inputs),
+                  {out, sparse_output("adjoint", static_cast<int>(vars.size()), 1, entries)});
+}
+
 Function lagrangian_hessian(const Function& f, int objective, int constraints,
                             const std::vector<int>& wrt, const std::string& name) {
   Graph& g = f.graph();

@@ -29,6 +29,11 @@ std::vector<NodeId> input_nodes(const Function& f, const std::vector<int>& wrt);
 Function jacobian(const Function& f, int output, const std::vector<int>& wrt,
                   const std::string& name, AdMode mode = AdMode::Automatic);
 
+/// Reverse mode as a function: f's inputs and a "seed" [rows of output `output`]; outputs that
+/// output's value and "adjoint" = (∂output/∂wrt)ᵀ seed, a column over the concatenation of the
+/// inputs `wrt` (the vector–Jacobian product an adjoint sensitivity or a gradient needs).
+Function adjoint(const Function& f, int output, const std::vector<int>& wrt, const std::string& name);
+
 /// Hessian of the Lagrangian σ f + λᵀ c with respect to the concatenation of the inputs `wrt`,
 /// lower triangle, sparse. f = scalar output `objective` (or -1 for none), c = output
 /// `constraints` (or -1). Inputs: f's inputs, then "sigma" (if objective) and "lambda"

@@ -67,6 +67,15 @@ add_test(NAME cli.codegen_writes_model
 add_test(NAME cli.codegen_output_compiles
   COMMAND ${CMAKE_C_COMPILER} -std=c99 -Wall -Wextra -Werror -c ${cli_out}/point_mass_3d.c -o ${cli_out}/point_mass_3d.o)
 set_tests_properties(cli.codegen_output_compiles PROPERTIES DEPENDS cli.codegen_writes_model)
+# --erk/--substeps add the integrator's step map, Jacobian and adjoint; the C compiles alone.
+add_test(NAME cli.codegen_erk
+  COMMAND ${expect} 0 "wrote .*/cart_pole.c and .h \\(with erk_step, erk_step_jacobian, erk_step_adjoint: heun × 3\\)"
+          $<TARGET_FILE:stride> codegen --model cart_pole --erk heun --substeps 3 --out ${cli_out}/erk)
+add_test(NAME cli.codegen_erk_compiles
+  COMMAND ${CMAKE_C_COMPILER} -std=c99 -Wall -Wextra -Werror -c ${cli_out}/erk/cart_pole.c -o ${cli_out}/erk/cart_pole.o)
+set_tests_properties(cli.codegen_erk_compiles PROPERTIES DEPENDS cli.codegen_erk)
+add_test(NAME cli.codegen_erk_unknown_table
+  COMMAND ${expect} 2 "--erk: .*rk5.* not in" $<TARGET_FILE:stride> codegen --model cart_pole --erk rk5 --out ${cli_out}/erk)
 
 # stride qp solve: one CSV row per QP, statuses in the rows, malformed files are errors.
 set(qp_data ${CMAKE_CURRENT_SOURCE_DIR}/data/qp)

@@ -67,6 +67,32 @@ TEST(Derivatives, ForwardAndReverseJacobiansMatchDualAndFiniteDifferences) {
   }
 }
 
+// The adjoint function is (∂y/∂v)ᵀ seed: against dual numbers, every operation, random seeds.
+TEST(Derivatives, AdjointIsTheTransposedJacobianTimesTheSeed) {
+  const Function f = trace_every_operation();
+  const Function a = adjoint(f, 0, {0}, "adjoint_of_every_operation");
+  ASSERT_EQ(a.n_in(), 2);
+  EXPECT_EQ(a.input(1).name, "seed");
+  EXPECT_EQ(a.output(1).name, "adjoint");
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  for (const auto& p : kPoints) {
+    Dual<3> v[3] = {Dual<3>::variable(p[0], 0), Dual<3>::variable(p[1], 1), Dual<3>::variable(p[2], 2)};
+    const auto yd = every_operation(v);
+    std::vector<double> seed(yd.size());
+    for (double& s : seed) s = normal(rng);
+    const auto out = a({{p[0], p[1], p[2]}, seed});
+    const auto value = dense(a.output(0).sparsity, out[0]);
+    const auto product = dense(a.output(1).sparsity, out[1]);
+    for (int j = 0; j < 3; ++j) {
+      double expected = 0.0;
+      for (std::size_t i = 0; i < yd.size(); ++i) expected += seed[i] * yd[i].d[static_cast<std::size_t>(j)];
+      EXPECT_NEAR(product[static_cast<std::size_t>(j)][0], expected, 1e-12 * (1 + std::fabs(expected))) << "col " << j;
+    }
+    for (std::size_t i = 0; i < yd.size(); ++i) EXPECT_EQ(value[i][0], yd[i].v) << "row " << i;
+  }
+}
+
 TEST(Derivatives, JacobianSparsityIsStructural) {
   Tracer t;
   const auto x = t.input("x", 4);

@@ -132,10 +132,11 @@ JitResult jit_compile(const std::vector<Function>& functions, const JitOptions& 
   emit.units = kJitUnits;
   const CSource code = emit_c(functions, prefix, "jit", emit);
   const std::string flags_text = options.flags + (options.native ? " -march=native" : "");
+  static const std::string this_cpu = cpu_identity();  // read once per process
   std::string all_code = code.source;
   for (const std::string& unit : code.units) all_code += '\n' + unit;
   const std::string key =
-      hex_hash(all_code + '\n' + compiler + ' ' + flags_text + (options.native ? '\n' + cpu_identity() : ""));
+      hex_hash(all_code + '\n' + compiler + ' ' + flags_text + (options.native ? '\n' + this_cpu : ""));
   const fs::path library = dir / ("stride_" + key + ".so");
 
   JitResult result;

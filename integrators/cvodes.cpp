@@ -104,10 +104,16 @@ struct Cvodes::Solver {
 
   ContinuousDynamics dynamics;
   CvodesOptions options;
-  int nx, ns;                                 // ns = nx + nu + np sensitivity directions
+  int nx, nq;                                 // nq = nx + nu + np: every direction q = (x0, u, p)
   const double* u = nullptr;                  // u[nu] of the current stage
   const double* p = nullptr;                  // p[np] of the current stage
-  std::vector<double> jacobian;               // jacobian[nx × ns] = [∂f/∂x ∂f/∂u ∂f/∂p]
+  std::vector<double> jacobian;               // jacobian[nx × nq] = [∂f/∂x ∂f/∂u ∂f/∂p]
+  // The directions integrated: only those of the blocks the caller wants (A: x0, B: u, P: p),
+  // so that a caller of A and B alone (every OCP) does not pay for np more vectors.
+  int ns = 0;                                 // how many, <= nq
+  unsigned blocks = 0;                        // which, a Block mask; 0: sensitivities not set up
+  std::vector<int> column;                    // direction j's column of jacobian [nq]
+  std::vector<double> absolute_tolerances;    // CVodeSensSStolerances' per-direction values [nq]
   double earliest_non_finite = 0;             // earliest t of the stage with f or ∂f non-finite
   std::string cvodes_message;                 // CVODES' last error message
 
@@ -150,19 +156,21 @@ struct Cvodes::Solver {
     return 0;
   }
 
-  // Ṡ_j = ∂f/∂x S_j + ∂f/∂q_j for all j (CVSensRhsFn); ∂f/∂q_j = jacobian column j for j >= nx.
+  // Ṡ_j = ∂f/∂x S_j + ∂f/∂q_j for all j (CVSensRhsFn); ∂f/∂q_j is the jacobian's column
+  // column[j] for a u or p direction (column[j] >= nx), 0 for an x0 direction.
   static int sens_rhs(int ns, sunrealtype t, N_Vector x, N_Vector, N_Vector* S, N_Vector* Sdot, void* self,
                       N_Vector, N_Vector) {
     auto& s = *static_cast<Solver*>(self);
     const int nx = s.nx;
     double* J = s.jacobian.data();
     s.dynamics.jacobian(N_VGetArrayPointer(x), s.u, s.p, J);
-    if (!all_finite(J, nx * ns)) return s.non_finite_at(t);
+    if (!all_finite(J, nx * s.nq)) return s.non_finite_at(t);
     for (int j = 0; j < ns; ++j) {
       const double* sj = N_VGetArrayPointer(S[j]);
       double* out = N_VGetArrayPointer(Sdot[j]);
-      if (j < nx) std::fill_n(out, nx, 0.0);
-      else std::copy_n(J + j * nx, nx, out);
+      const int c = s.column[static_cast<std::size_t>(j)];
+      if (c < nx) std::fill_n(out, nx, 0.0);
+      else std::copy_n(J + c * nx, nx, out);
       for (int k = 0; k < nx; ++k)  // out += J_x[:, k] S_j[k]
         for (int i = 0; i < nx; ++i) out[i] += J[k * nx + i] * sj[k];
     }
@@ -175,14 +183,56 @@ struct Cvodes::Solver {
   }
 
   std::string cvodes_says() const { return cvodes_message.empty() ? "" : "; CVODES: " + cvodes_message; }
+
+  enum Block : unsigned { X0 = 1, U = 2, P = 4 };
+  // Sets up the sensitivities of `wanted` (a Block mask), S(0) = [I 0 0] restricted to them. A
+  // new mask reallocates CVODES' sensitivity memory (once per mask change: callers ask for
+  // the same blocks stage after stage); the same mask only re-initialises it.
+  template <class Check>
+  void start_sensitivities(unsigned wanted, const Check& check) {
+    void* m = memory.get();
+    const bool same = wanted == blocks;
+    if (!same) {
+      if (blocks != 0) CVodeSensFree(m);
+      blocks = 0;
+      ns = 0;
+      const int nu = dynamics.nu(), np = dynamics.np();
+      const struct {
+        Block block;
+        int first, count;
+      } all[] = {{X0, 0, nx}, {U, nx, nu}, {P, nx + nu, np}};
+      for (const auto& b : all)
+        if (wanted & b.block)
+          for (int i = 0; i < b.count; ++i) column[static_cast<std::size_t>(ns++)] = b.first + i;
+    }
+    for (int j = 0; j < ns; ++j) {  // S(0) = [I 0 0]
+      double* sj = N_VGetArrayPointer(sensitivity[j]);
+      std::fill_n(sj, nx, 0.0);
+      if (const int c = column[static_cast<std::size_t>(j)]; c < nx) sj[c] = 1.0;
+    }
+    if (same) {
+      check(CVodeSensReInit(m, CV_STAGGERED, sensitivity.get()), "CVodeSensReInit");
+      return;
+    }
+    check(CVodeSensInit(m, ns, CV_STAGGERED, sens_rhs, sensitivity.get()), "CVodeSensInit");
+    blocks = wanted;
+    if (options.sensitivity_relative_tolerance)
+      check(CVodeSensSStolerances(m, *options.sensitivity_relative_tolerance, absolute_tolerances.data()),
+            "CVodeSensSStolerances");
+    else
+      check(CVodeSensEEtolerances(m), "CVodeSensEEtolerances");
+    check(CVodeSetSensErrCon(m, options.sensitivity_error_control), "CVodeSetSensErrCon");
+  }
 };
 
 Cvodes::Solver::Solver(ContinuousDynamics dynamics_in, const CvodesOptions& options_in)
     : dynamics(std::move(dynamics_in)),
       options(options_in),
       nx(dynamics.nx()),
-      ns(dynamics.nx() + dynamics.nu() + dynamics.np()),
-      jacobian(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ns)) {
+      nq(dynamics.nx() + dynamics.nu() + dynamics.np()),
+      jacobian(static_cast<std::size_t>(nx) * static_cast<std::size_t>(nq)),
+      column(static_cast<std::size_t>(nq)),
+      absolute_tolerances(static_cast<std::size_t>(nq), options.sensitivity_absolute_tolerance.value_or(0.0)) {
   const std::string who = "cvodes on " + dynamics.model_name() + ": ";
   auto created = [&](const void* object, const char* what) {
     if (!object) throw std::runtime_error(who + what + " failed (out of memory?)" + cvodes_says());
@@ -196,7 +246,10 @@ Cvodes::Solver::Solver(ContinuousDynamics dynamics_in, const CvodesOptions& opti
   context.reset(c);
   state.reset(N_VNew_Serial(nx, c));
   created(state.get(), "N_VNew_Serial");
-  sensitivity = VectorArrayPtr(N_VCloneVectorArray(ns, state.get()), FreeVectorArray{ns});
+  // The fused vector operations: CVODES then updates all sensitivity vectors in one call per
+  // operation instead of one call per vector (clones inherit them).
+  check(N_VEnableFusedOps_Serial(state.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
+  sensitivity = VectorArrayPtr(N_VCloneVectorArray(nq, state.get()), FreeVectorArray{nq});
   created(sensitivity.get(), "N_VCloneVectorArray");
   matrix.reset(SUNDenseMatrix(nx, nx, c));
   created(matrix.get(), "SUNDenseMatrix");
@@ -215,17 +268,8 @@ Cvodes::Solver::Solver(ContinuousDynamics dynamics_in, const CvodesOptions& opti
   if (options.max_order > 0) check(CVodeSetMaxOrd(m, options.max_order), "CVodeSetMaxOrd");
   check(CVodeSetLinearSolver(m, linear_solver.get(), matrix.get()), "CVodeSetLinearSolver", CVodeGetLinReturnFlagName);
   check(CVodeSetJacFn(m, jac), "CVodeSetJacFn", CVodeGetLinReturnFlagName);
-
-  for (int j = 0; j < ns; ++j) N_VConst(0.0, sensitivity[j]);
-  check(CVodeSensInit(m, ns, CV_STAGGERED, sens_rhs, sensitivity.get()), "CVodeSensInit");
-  if (options.sensitivity_relative_tolerance) {
-    std::vector<double> absolute(static_cast<std::size_t>(ns), *options.sensitivity_absolute_tolerance);  // [ns]
-    check(CVodeSensSStolerances(m, *options.sensitivity_relative_tolerance, absolute.data()), "CVodeSensSStolerances");
-  } else {
-    check(CVodeSensEEtolerances(m), "CVodeSensEEtolerances");
-  }
-  check(CVodeSetSensErrCon(m, options.sensitivity_error_control), "CVodeSetSensErrCon");
 }
+
 
 Cvodes::Cvodes(ContinuousDynamics dynamics, const CvodesOptions& options)
     : Integrator(dynamics.model_name(), dynamics.nx(), dynamics.nu(), dynamics.np()) {
@@ -242,7 +286,12 @@ void Cvodes::step(int stage, double h, const double* x, const double* u, const d
   Solver& s = *solver_;
   void* m = s.memory.get();
   const int n = nx();
-  const bool wanted = sensitivities && (sensitivities->A || sensitivities->B || sensitivities->P);
+  unsigned wanted = 0;  // a Solver::Block mask of the non-empty blocks asked for
+  if (sensitivities) {
+    if (sensitivities->A) wanted |= Solver::X0;
+    if (sensitivities->B && nu() > 0) wanted |= Solver::U;
+    if (sensitivities->P && np() > 0) wanted |= Solver::P;
+  }
   auto fail = [&](const std::string& what) {
     throw IntegrationError(stage, std::string(name()) + " on " + model_name() + ": " + what + s.cvodes_says());
   };
@@ -253,16 +302,10 @@ void Cvodes::step(int stage, double h, const double* x, const double* u, const d
   s.begin_stage(u, p);
   std::copy_n(x, n, N_VGetArrayPointer(s.state.get()));
   check(CVodeReInit(m, 0.0, s.state.get()), "CVodeReInit");  // t from 0: F is time-invariant
-  if (wanted) {
-    for (int j = 0; j < s.ns; ++j) {  // S(0) = [I 0 0]
-      double* sj = N_VGetArrayPointer(s.sensitivity[j]);
-      std::fill_n(sj, n, 0.0);
-      if (j < n) sj[j] = 1.0;
-    }
-    check(CVodeSensReInit(m, CV_STAGGERED, s.sensitivity.get()), "CVodeSensReInit");
-  } else {
+  if (wanted)
+    s.start_sensitivities(wanted, check);
+  else if (s.blocks != 0)
     check(CVodeSensToggleOff(m), "CVodeSensToggleOff");  // a plain simulation integrates x only
-  }
   check(CVodeSetStopTime(m, h), "CVodeSetStopTime");  // never step past h
 
   sunrealtype t = 0;
@@ -277,14 +320,13 @@ void Cvodes::step(int stage, double h, const double* x, const double* u, const d
   if (!wanted) return;
 
   check(CVodeGetSens(m, &t, s.sensitivity.get()), "CVodeGetSens");
-  // Direction j of S is column j of [A B P], each column-major [nx × ·].
-  const struct {
-    double* out;
-    int first, count;
-  } blocks[] = {{sensitivities->A, 0, n}, {sensitivities->B, n, nu()}, {sensitivities->P, n + nu(), np()}};
-  for (const auto& b : blocks)
-    if (b.out)
-      for (int j = 0; j < b.count; ++j) std::copy_n(N_VGetArrayPointer(s.sensitivity[b.first + j]), n, b.out + j * n);
+  // Direction j is column column[j] of [A B P], each column-major [nx × ·].
+  double* const out[] = {sensitivities->A, sensitivities->B, sensitivities->P};
+  for (int j = 0; j < s.ns; ++j) {
+    const int c = s.column[static_cast<std::size_t>(j)];
+    const int block = c < n ? 0 : c < n + nu() ? 1 : 2, first = block == 0 ? 0 : block == 1 ? n : n + nu();
+    std::copy_n(N_VGetArrayPointer(s.sensitivity[j]), n, out[block] + (c - first) * n);
+  }
 }
 
 }  // namespace stride::integrators

@@ -2,10 +2,14 @@
 // CVODES (SUNDIALS 6.4) behind the Integrator interface: variable-step, variable-order BDF or
 // Adams–Moulton on ẋ = f(x, u, p) over t ∈ [0, h], u held constant, with Newton iterations on
 // a dense linear solver fed by the model's generated Jacobian. Sensitivities are forward
-// sensitivities S = ∂x(t)/∂q for q = (x0, u, p), Ns = nx + nu + np directions:
+// sensitivities S = ∂x(t)/∂q for q = (x0, u, p), in the directions of the blocks asked for
+// (A: the nx of x0, B: the nu of u, P: the np of p), staggered corrector:
 //   Ṡ_j = ∂f/∂x S_j + ∂f/∂q_j,  S(0) = [I 0 0],
 // where ∂f/∂q_j is 0 for the x0 directions and the j-th column of [∂f/∂u ∂f/∂p] otherwise.
-// Every SUNDIALS object is created once in the constructor; each stage re-initialises them.
+// Every SUNDIALS object is created once in the constructor; each stage re-initialises them
+// (the sensitivity memory is rebuilt only when the blocks asked for change). With
+// sensitivity_error_control the step sequence, and so x⁺ in its last digits, depends on which
+// blocks are asked for.
 #include <memory>
 #include <optional>
 #include <string_view>

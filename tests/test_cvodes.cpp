@@ -307,5 +307,38 @@ TEST(Cvodes, RerunningAStageIsBitIdentical) {
   EXPECT_LT(relative_error(plain_first.data(), first.x.data(), 6), 1e-8);
 }
 
+// Only the blocks asked for are integrated: every subset of A, B, P gives each of its blocks
+// as the full set does (to the tolerance: the error test sees other directions), in the
+// right place, and switching back to the full set gives its first result bit for bit.
+TEST(Cvodes, EverySubsetOfTheSensitivitiesAgreesWithTheFullSet) {
+  const models::PointMass3d model;
+  Cvodes cvodes = make_cvodes(model);
+  std::mt19937 rng(5);
+  const auto a = models::random_point(model, rng);
+  const double h = 0.1;
+  const Stage full = run(cvodes, h, a.x.data(), a.u.data(), a.p.data());
+  for (int mask = 1; mask < 8; ++mask) {
+    SCOPED_TRACE("blocks A" + std::string(mask & 1 ? "+" : "-") + " B" + (mask & 2 ? "+" : "-") + " P" +
+                 (mask & 4 ? "+" : "-"));
+    Stage part{Vector(6), Vector(36, -1.0), Vector(24, -1.0), Vector(48, -1.0)};
+    const Sensitivities s{mask & 1 ? part.A.data() : nullptr, mask & 2 ? part.B.data() : nullptr,
+                          mask & 4 ? part.P.data() : nullptr};
+    cvodes.integrate(0, h, a.x.data(), a.u.data(), a.p.data(), part.x.data(), &s);
+    EXPECT_LT(relative_error(part.x.data(), full.x.data(), 6), 1e-8);
+    if (mask & 1) { EXPECT_LT(relative_error(part.A.data(), full.A.data(), 36), 1e-7); }
+    if (mask & 2) { EXPECT_LT(relative_error(part.B.data(), full.B.data(), 24), 1e-7); }
+    if (mask & 4) { EXPECT_LT(relative_error(part.P.data(), full.P.data(), 48), 1e-7); }
+    // A block not asked for is not written.
+    if (!(mask & 1)) { EXPECT_EQ(part.A, Vector(36, -1.0)); }
+    if (!(mask & 2)) { EXPECT_EQ(part.B, Vector(24, -1.0)); }
+    if (!(mask & 4)) { EXPECT_EQ(part.P, Vector(48, -1.0)); }
+  }
+  const Stage again = run(cvodes, h, a.x.data(), a.u.data(), a.p.data());
+  EXPECT_EQ(full.x, again.x);
+  EXPECT_EQ(full.A, again.A);
+  EXPECT_EQ(full.B, again.B);
+  EXPECT_EQ(full.P, again.P);
+}
+
 }  // namespace
 }  // namespace stride::integrators

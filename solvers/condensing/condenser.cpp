@@ -161,7 +161,7 @@ void Condenser::condense(const ocp::OcpQp& qp) {
     const Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
     H_ = s.H;
     Gx0_ = s.Gx0;
-    hessian_of_saved_ = false;  // H_ no longer belongs to saved_
+    hessian_of_saved_ = s.borrowed_version == saved_version_;  // else H_ no longer belongs to saved_
     condense_vectors(qp);
     condense_row_vectors(qp);
     reused_ = true;
@@ -178,7 +178,7 @@ void Condenser::condense(const ocp::OcpQp& qp) {
     reused_ = false;
     if (!same_cost || !same_constraints) save_matrices(qp, !same_cost);
     hessian_of_saved_ = true;
-    take_snapshot(qp);
+    take_snapshot();
   }
 
   // Fixed-variable elimination: U = E z + u_fixed (column by column: the matrices are
@@ -376,12 +376,14 @@ bool Condenser::changed_rows(const ocp::OcpQp& qp, const ocp::OcpQp& saved, bool
 bool Condenser::snapshot_matches(const ocp::OcpQp& qp) {
   if (snapshots_.size() <= static_cast<std::size_t>(layout_id_)) return false;
   const Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
-  if (!s.valid || !same_matrices(qp, s.matrices, MatrixGroup::Dynamics) || !same_matrices(qp, s.matrices, MatrixGroup::Cost))
+  if (!s.valid) return false;
+  const ocp::OcpQp& matrices = s.borrowed_version == saved_version_ ? saved_ : s.matrices;
+  if (!same_matrices(qp, matrices, MatrixGroup::Dynamics) || !same_matrices(qp, matrices, MatrixGroup::Cost))
     return false;
   // Of C, D only the rows of this layout count: the others do not reach the dense QP.
   for (const Row& r : rows_) {
     if (!r.path) continue;
-    const ocp::OcpQpStage &a = qp[r.stage], &b = s.matrices[r.stage];
+    const ocp::OcpQpStage &a = qp[r.stage], &b = matrices[r.stage];
     for (int j = 0; j < nx_; ++j)
       if (std::memcmp(&a.C(r.index, j), &b.C(r.index, j), sizeof(double)) != 0) return false;
     for (int j = 0; j < nu_; ++j)
@@ -390,11 +392,11 @@ bool Condenser::snapshot_matches(const ocp::OcpQp& qp) {
   return true;
 }
 
-void Condenser::take_snapshot(const ocp::OcpQp& qp) {
+void Condenser::take_snapshot() {
   if (layout_id_ < 0) return;
   if (snapshots_.size() <= static_cast<std::size_t>(layout_id_)) snapshots_.resize(static_cast<std::size_t>(layout_id_) + 1);
   Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
-  copy_matrices(qp, s.matrices, true);
+  s.borrowed_version = saved_version_;  // saved_ holds qp's matrices: copied only when it changes
   s.H = H_;
   s.Gx0 = Gx0_;
   s.valid = true;
@@ -411,6 +413,12 @@ void Condenser::copy_matrices(const ocp::OcpQp& qp, ocp::OcpQp& to, bool dynamic
 }
 
 void Condenser::save_matrices(const ocp::OcpQp& qp, bool dynamics) {
+  for (Snapshot& s : snapshots_)  // the snapshots that borrow saved_ take their own copy first
+    if (s.valid && s.borrowed_version == saved_version_) {
+      copy_matrices(saved_, s.matrices, true);
+      s.borrowed_version = -1;
+    }
+  ++saved_version_;
   copy_matrices(qp, saved_, dynamics);
   matrices_valid_ = true;
 }

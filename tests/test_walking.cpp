@@ -310,5 +310,34 @@ TEST(Walking, APushAtTimeZeroActsOnTheInitialState) {
   EXPECT_EQ(r.samples[0].com(4), -0.1);
 }
 
+
+// controller.prepare_phases builds every gait phase's QP solver before the walk: none is built
+// by a sample then (none is prepared without it), and the walk is the one without preparation
+// up to rounding (a phase's first condense computes its rows' bounds by another path than the
+// later ones). Straight ahead, and turning (the rows then change with the yaws, the phases not).
+TEST(Walking, PreparedPhasesChangeNoSampleAndLeaveNoSolverToBuildInTheLoop) {
+  for (const char* name : {"herdt2010", "turning"}) {
+    SCOPED_TRACE(name);
+    Scenario s = shipped(name);
+    s.controller.prepare_phases = true;
+    const WalkResult prepared = simulate_walk(s);
+    s.controller.prepare_phases = false;
+    const WalkResult plain = simulate_walk(s);
+    EXPECT_GT(prepared.solvers_prepared, 2);
+    EXPECT_EQ(prepared.solvers_built_in_loop, 0);
+    EXPECT_EQ(plain.solvers_prepared, 0);
+    EXPECT_EQ(plain.solvers_built_in_loop, prepared.solvers_prepared);
+    ASSERT_EQ(prepared.samples.size(), plain.samples.size());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < plain.samples.size(); ++i) {
+      const WalkSample &a = prepared.samples[i], &b = plain.samples[i];
+      worst = std::max(worst, (a.com - b.com).lpNorm<Eigen::Infinity>());
+      EXPECT_EQ(a.qp_iterations, b.qp_iterations) << i;
+      EXPECT_EQ(a.qp_variables, b.qp_variables) << i;
+    }
+    EXPECT_LT(worst, 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace stride::walking

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include <stride/platform/stopwatch.hpp>
 #include <stride/walking/orientation.hpp>
 #include <stride/walking/percentile.hpp>
 #include <stride/walking/realisability.hpp>
@@ -136,6 +137,16 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
       in.com(1) += push.dvx;
       in.com(4) += push.dvy;
     }
+  if (scenario.controller.prepare_phases) {
+    std::vector<Eigen::Vector3d> references(static_cast<std::size_t>(samples));
+    for (int i = 0; i < samples; ++i) {
+      const ReferenceSegment& ref = scenario.reference_at(i * T);
+      references[static_cast<std::size_t>(i)] << ref.vx, ref.vy, ref.wz;
+    }
+    const double start = platform::thread_cpu_us();
+    result.solvers_prepared = mpc.prepare(gait, in, references);
+    result.prepare_ms = 1e-3 * (platform::thread_cpu_us() - start);
+  }
   for (int i = 0; i < samples; ++i) {
     const double t = i * T;
     const ReferenceSegment& ref = scenario.reference_at(t);
@@ -376,6 +387,7 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
     seg.error = seg.samples > 0 ? (seg.mean_velocity - reference_mean).norm() : std::nan("");
     m.segments.push_back(seg);
   }
+  result.solvers_built_in_loop = mpc.solvers_built_in_steps();
   return result;
 }
 

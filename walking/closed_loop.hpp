@@ -88,6 +88,10 @@ struct WalkResult {
   std::vector<WalkSample> samples;
   std::vector<FootPose> footprints;  // every landing, in order (the initial stance first)
   WalkMetrics metrics;
+  // controller.prepare_phases: the QP solvers built before the walk and its thread CPU time
+  // [ms]; the solvers samples had to build (phases the preparation did not foresee).
+  int solvers_prepared = 0, solvers_built_in_loop = 0;
+  double prepare_ms = 0.0;
 };
 
 /// Runs the scenario; `on_sample` (if set) sees each sample as it is recorded (to stream it to a

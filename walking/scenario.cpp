@@ -411,6 +411,7 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
                     }},
                    {"baseline_cop_weight", r.into(c.baseline_cop_weight)},
                    {"warm_start", r.into(c.warm_start)},
+                   {"prepare_phases", r.into(c.prepare_phases)},
                    {"soft_constraint_penalty", r.into(c.soft_constraint_penalty)},
                    {"max_qp_iterations", r.into(c.max_qp_iterations)},
                    {"capture_margin", r.into(c.capture_margin)}});

@@ -390,12 +390,7 @@ void WalkingMpc::set_com_rows(int k, Support rear, Support landing, bool touchdo
   }
 }
 
-const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasurement& measurement) {
-  namespace qp = solvers::qp;
-  const double start = platform::thread_cpu_us();  // thread CPU time: the sample's own cost
-  MpcSolution& out = solution_;
-  out.infeasible = out.used_previous_plan = out.inaccurate = false;
-
+WalkingMpc::SizedSolver& WalkingMpc::build_qp(const GaitSchedule& gait, const MpcMeasurement& measurement) {
   set_stage_data(gait, measurement);
   // The model is linear: its QP at w = 0 is the OCP itself, and one solve is exact.
   transcription_->linearize(w_, ocp::HessianKind::GaussNewton, nullptr, qp_);
@@ -414,9 +409,33 @@ const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasureme
                                        scenario_.weights.mean_velocity);
   }
   condenser_.embed(x0_);
+  return solver_for(condenser_.layout_id(), condenser_.qp().n(), condenser_.qp().m());
+}
+
+int WalkingMpc::prepare(GaitSchedule gait, MpcMeasurement measurement, std::span<const Eigen::Vector3d> references) {
+  const std::size_t before = solvers_.size();
+  for (std::size_t i = 0; i < references.size(); ++i) {
+    measurement.velocity_reference = references[i].head<2>();
+    measurement.yaw_rate_reference = references[i](2);
+    const std::size_t known = solvers_.size();
+    SizedSolver& solver = build_qp(gait, measurement);
+    if (solvers_.size() != known) solver.hard->prepare(condenser_.qp());  // a phase met first: H factorised
+    if (i + 1 < references.size()) gait.advance((references[i + 1].array() == 0.0).all());
+  }
+  return static_cast<int>(solvers_.size() - before);
+}
+
+const MpcSolution& WalkingMpc::step(const GaitSchedule& gait, const MpcMeasurement& measurement) {
+  namespace qp = solvers::qp;
+  const double start = platform::thread_cpu_us();  // thread CPU time: the sample's own cost
+  MpcSolution& out = solution_;
+  out.infeasible = out.used_previous_plan = out.inaccurate = false;
+
+  const std::size_t known = solvers_.size();
+  SizedSolver& solver = build_qp(gait, measurement);
+  solvers_built_in_steps_ += static_cast<int>(solvers_.size() - known);
   const qp::QpProblem& problem = condenser_.qp();
   const int n = problem.n(), m = problem.m();
-  SizedSolver& solver = solver_for(condenser_.layout_id(), n, m);
   out.qp_variables = n;
   out.qp_constraints = m;
   const double built = platform::thread_cpu_us();

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <optional>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -82,6 +83,17 @@ class WalkingMpc {
   /// One sample: the QP for the gait's preview and the measurement, solved.
   const MpcSolution& step(const GaitSchedule& gait, const MpcMeasurement& measurement);
 
+  /// Before a walk: builds what each gait phase's QP needs on first use — its condensed rows
+  /// and matrices, a QP solver with its workspace, H factorised — for the phases `gait` goes
+  /// through over references.size() samples with these references (vx, vy, ωz per sample, as
+  /// step() will see them) and the feet and yaws of `measurement`. Nothing is solved and the
+  /// plan and warm start are untouched: the walk's samples compute what they would without
+  /// it, but none pays for a phase's first use (allocations, page faults, the first
+  /// factorisation), as a real-time loop allocates before it starts. Returns the solvers built.
+  int prepare(GaitSchedule gait, MpcMeasurement measurement, std::span<const Eigen::Vector3d> references);
+  /// QP solvers step() had to build (phases prepare() did not foresee).
+  int solvers_built_in_steps() const { return solvers_built_in_steps_; }
+
   const models::LipmWalking& model() const { return model_; }
   int horizon() const { return N_; }
   /// The last QP (after step): the condensed problem and its structured source, for tests.
@@ -111,6 +123,10 @@ class WalkingMpc {
     std::unique_ptr<solvers::qp::SoftConstraintQpSolver> soft;
   };
   SizedSolver& solver_for(int layout, int n, int m);
+  // The sample's QP in condenser_.qp() (stage data, linearisation, condensing, the added terms),
+  // and its layout's solver.
+  SizedSolver& build_qp(const GaitSchedule& gait, const MpcMeasurement& measurement);
+  int solvers_built_in_steps_ = 0;
   solvers::qp::SoftConstraintQpSolver* soft_solver(SizedSolver& s);
   void set_stage_data(const GaitSchedule& gait, const MpcMeasurement& measurement);
   // λ, σ and the couplings of the three-mass CoP (3.34) per stage (three_mass_preview.hpp).

@@ -532,6 +532,31 @@ TEST(DenseQp, RepeatedSolvesReuseTheWorkspace) {
   }
 }
 
+TEST(DenseQp, TouchingTheWorkspaceChangesNoResult) {
+  // touch_workspace() maps pages and leaves every value: called on a fresh solver, between
+  // prepare() and a solve (the caches then hold H's factors and inner products) and between
+  // warm-started solves, each solve equals the untouched solver's bit for bit.
+  std::mt19937 rng(37);
+  DenseQpSolver touched(12, 25), plain(12, 25);
+  touched.touch_workspace();
+  for (int trial = 0; trial < 12; ++trial) {
+    const QpProblem p = random_qp(rng, 12, 25, {0.05, 0.2, trial % 2 ? 3 : 0});
+    ASSERT_TRUE(touched.prepare(p));
+    ASSERT_TRUE(plain.prepare(p));
+    touched.touch_workspace();
+    const QpResult a = touched.solve(p);
+    const QpResult b = plain.solve(p);
+    ASSERT_EQ(a.status, b.status);
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ((a.x - b.x).lpNorm<Eigen::Infinity>(), 0.0);
+    touched.touch_workspace();
+    const QpResult warm_a = touched.solve(p, &a.working_set);
+    const QpResult warm_b = plain.solve(p, &b.working_set);
+    EXPECT_EQ((warm_a.x - warm_b.x).lpNorm<Eigen::Infinity>(), 0.0);
+    EXPECT_EQ((warm_a.y_constraints - warm_b.y_constraints).lpNorm<Eigen::Infinity>(), 0.0);
+  }
+}
+
 TEST(DenseQp, CachesFollowChangesOfHAndA) {
   // One solver over problems that change only g and the bounds, only H, only A, or both (the
   // factorisation, the transformed normals and their inner products are cached per H and A),

@@ -419,7 +419,10 @@ int WalkingMpc::prepare(GaitSchedule gait, MpcMeasurement measurement, std::span
     measurement.yaw_rate_reference = references[i](2);
     const std::size_t known = solvers_.size();
     SizedSolver& solver = build_qp(gait, measurement);
-    if (solvers_.size() != known) solver.hard->prepare(condenser_.qp());  // a phase met first: H factorised
+    if (solvers_.size() != known) {  // a phase met first: H factorised, the workspace's pages mapped
+      solver.hard->prepare(condenser_.qp());
+      solver.hard->touch_workspace();
+    }
     if (i + 1 < references.size()) gait.advance((references[i + 1].array() == 0.0).all());
   }
   return static_cast<int>(solvers_.size() - before);

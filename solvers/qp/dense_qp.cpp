@@ -117,6 +117,23 @@ DenseQpSolver::DenseQpSolver(int n, int m, QpSettings settings)
   result_.message.reserve(256);
 }
 
+void DenseQpSolver::touch_workspace() {
+  // Through volatile bytes: the compiler keeps every read and write, and reading a byte whose
+  // value was never set is defined for unsigned char.
+  const auto touch = [](void* data, std::size_t bytes) {
+    auto* b = static_cast<volatile unsigned char*>(data);
+    constexpr std::size_t kPage = 4096;  // the smallest page size Linux uses
+    for (std::size_t i = 0; i < bytes; i += kPage) b[i] = b[i];
+    if (bytes > 0) b[bytes - 1] = b[bytes - 1];
+  };
+  const auto matrix = [&](Eigen::MatrixXd& M) { touch(M.data(), sizeof(double) * static_cast<std::size_t>(M.size())); };
+  for (Eigen::MatrixXd* M : {&L_inverse_, &factored_H_, &cached_A_, &At_, &normals_, &B_, &R_, &Rt_, &block_}) matrix(*M);
+  if (gram_size_ > 0) {
+    touch(gram_.get(), sizeof(double) * gram_size_);
+    touch(gram_epoch_.get(), sizeof(std::uint32_t) * gram_size_);
+  }
+}
+
 void DenseQpSolver::reserve_active(int capacity) {
   const auto size = static_cast<std::size_t>(capacity);
   capacity_ = capacity;

@@ -123,6 +123,12 @@ class DenseQpSolver {
   /// or not positive definite — the solve reports why.
   bool prepare(const QpProblem& problem);
 
+  /// Writes every memory page of the workspace once, leaving every value as it is, so that no
+  /// later solve takes a page fault on its first touch of a buffer (a fresh solver's pages are
+  /// mapped lazily, and a fault costs microseconds in a virtual machine). For a real-time loop,
+  /// before it starts; a solver built for one cold solve has no use for it.
+  void touch_workspace();
+
   int n() const { return n_; }
   int m() const { return m_; }
   const QpSettings& settings() const { return settings_; }

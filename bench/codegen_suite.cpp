@@ -1,5 +1,6 @@
 // The codegen suite: "dynamics + Jacobian" of shipped models at their sample points
-// (sample_point.hpp), five ways:
+// (sample_point.hpp), five ways (and, variant "hessian", the Hessian ∇²_(x,u) λᵀf of the
+// dynamics the first three ways):
 //   generated           the C stride generated at build time (catalogue/generated.hpp);
 //   jit                 the same C emitted and compiled at run time (its compile: compile_ms);
 //   interpreter         the expression graph evaluated by the tape interpreter;
@@ -25,27 +26,31 @@ namespace stride::bench {
 namespace {
 
 template <class M>
-codegen::Function dynamics_jacobian() {
+codegen::Function model_function(const std::string& name) {
   for (auto& f : ocp::model_functions(M{}))
-    if (f.name() == "dynamics_jacobian") return f;
-  throw std::logic_error(std::string(M::name) + " has no dynamics_jacobian");
+    if (f.name() == name) return f;
+  throw std::logic_error(std::string(M::name) + " has no " + name);
 }
 
+// `name`: dynamics_jacobian (x, u, p → f, ∂f/∂(x, u)) or dynamics_hessian (x, u, p, λ → H).
 template <class M>
-void measure_evaluator(Cell& cell, const std::string& how, int batches, int per_batch) {
+void measure_evaluator(Cell& cell, const std::string& how, const std::string& name, int batches, int per_batch) {
   const SamplePoint<M> pt;
   const platform::Stopwatch setup;
   const codegen::Evaluator f =
-      how == "generated" ? codegen::Evaluator(catalogue::generated_function(M::name, "dynamics_jacobian"))
-      : how == "jit"     ? codegen::Evaluator::make({dynamics_jacobian<M>()}, codegen::Backend::Jit).front()
-                         : codegen::Evaluator(codegen::Tape(dynamics_jacobian<M>()));
+      how == "generated" ? codegen::Evaluator(catalogue::generated_function(M::name, name))
+      : how == "jit"     ? codegen::Evaluator::make({model_function<M>(name)}, codegen::Backend::Jit).front()
+                         : codegen::Evaluator(codegen::Tape(model_function<M>(name)));
   cell.setup_ms = setup.elapsed_ms();
   cell.compile_ms = setup.compile_ms();
-  std::vector<double> xdot(M::nx), jac(static_cast<std::size_t>(f.output_sparsity()[1].nnz()));
-  std::vector<double> work(static_cast<std::size_t>(f.work_size()));
-  const double* arg[] = {pt.x.data(), pt.u.data(), pt.p.data()};
-  double* res[] = {xdot.data(), jac.data()};
-  time_batches(cell, batches, per_batch, jac, "Jacobian", [&] { f.eval(arg, res, work.data()); });
+  std::vector<std::vector<double>> outputs;
+  for (const auto& sparsity : f.output_sparsity()) outputs.emplace_back(static_cast<std::size_t>(sparsity.nnz()));
+  std::vector<double> work(static_cast<std::size_t>(f.work_size())), lambda(M::nx, 0.5);
+  const double* arg[] = {pt.x.data(), pt.u.data(), pt.p.data(), lambda.data()};
+  std::vector<double*> res;
+  for (auto& out : outputs) res.push_back(out.data());
+  time_batches(cell, batches, per_batch, outputs.back(), name == "dynamics_hessian" ? "Hessian" : "Jacobian",
+               [&] { f.eval(arg, res.data(), work.data()); });
 }
 
 template <class M>
@@ -100,8 +105,11 @@ void add(std::vector<CellPlan>& plans, const SuiteOptions& o) {
     plans.push_back({c, [=](Cell& cell) {
                        if (how == "dual") measure_dual<M>(cell, batches, per_batch);
                        else if (how == "finite_differences") measure_finite_differences<M>(cell, batches, per_batch);
-                       else measure_evaluator<M>(cell, how, batches, per_batch);
+                       else measure_evaluator<M>(cell, how, "dynamics_jacobian", batches, per_batch);
                      }});
+    if (how == "dual" || how == "finite_differences") continue;
+    c.variant = "hessian";
+    plans.push_back({c, [=](Cell& cell) { measure_evaluator<M>(cell, how, "dynamics_hessian", batches, per_batch); }});
   }
 }
 

@@ -1,7 +1,8 @@
 /* The C calling convention of every generated stride function (build-time and JIT):
  *   void NAME(const double* const* arg, double* const* res, double* w);
  * arg[i]: input i, dense; res[j]: the nonzeros of output j in compressed-column order, or
- * NULL to skip it; w: NAME_work_size() doubles of scratch. Sparsity arrays are
+ * NULL to skip it, not overlapping any input (an output is stored as soon as it is computed);
+ * w: NAME_work_size() doubles of scratch. Sparsity arrays are
  * {rows, cols, colptr[cols + 1], rowind[nnz]}. */
 #ifndef STRIDE_CODEGEN_C_ABI_H
 #define STRIDE_CODEGEN_C_ABI_H

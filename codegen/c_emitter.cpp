@@ -38,13 +38,59 @@ constexpr const char* kPartMacro =
 
 class FunctionWriter {
  public:
-  FunctionWriter(const Function& f, std::string symbol) : f_(f), tape_(f), symbol_(std::move(symbol)) {}
+  FunctionWriter(const Function& f, std::string symbol) : f_(f), tape_(f), symbol_(std::move(symbol)) {
+    // Temporaries live in C locals, which the compiler keeps in registers (no stores to w, no
+    // aliasing of w with arg and res to rule out); only a value that one part writes and
+    // another reads goes through w. Each output is stored right after the last write of its
+    // register, where its value is final.
+    const auto& code = tape_.instructions();
+    statements_ = code.size();
+    for (std::size_t i = 0; i < code.size(); ++i)
+      if (code[i].op == Op::Return) statements_ = std::min(statements_, i);
+    const std::size_t parts = std::max<std::size_t>(1, (statements_ + kStatementsPerPart - 1) / kStatementsPerPart);
+    const auto temporaries = static_cast<std::size_t>(work_size());
+    through_w_.assign(parts, std::vector<char>(temporaries, 0));
+    used_.assign(parts, std::vector<char>(temporaries, 0));
+    std::vector<std::size_t> written_in(temporaries, 0);  // the part of each register's last write
+    std::vector<std::int64_t> last_write(temporaries, -1);
+    const auto temporary = [&](std::int32_t r) { return r >= tape_.temporary_offset(); };
+    const auto index = [&](std::int32_t r) { return static_cast<std::size_t>(r - tape_.temporary_offset()); };
+    for (std::size_t i = 0; i < statements_; ++i) {
+      const Instruction& in = code[i];
+      const std::size_t part = i / kStatementsPerPart;
+      const std::int32_t reads[3] = {in.a, arity(in.op) >= 2 ? in.b : in.a, arity(in.op) >= 3 ? in.c : in.a};
+      for (const std::int32_t r : reads)
+        if (temporary(r)) {
+          used_[part][index(r)] = 1;
+          if (written_in[index(r)] != part) through_w_[part][index(r)] = through_w_[written_in[index(r)]][index(r)] = 1;
+        }
+      used_[part][index(in.dst)] = 1;
+      written_in[index(in.dst)] = part;
+      last_write[index(in.dst)] = static_cast<std::int64_t>(i);
+    }
+    stores_after_.assign(statements_, {});
+    for (int j = 0; j < f_.n_out(); ++j) {
+      const auto& regs = tape_.output_registers()[static_cast<std::size_t>(j)];
+      for (std::size_t k = 0; k < regs.size(); ++k) {
+        const std::int64_t at = temporary(regs[k]) ? last_write[index(regs[k])] : -1;
+        if (at >= 0)
+          stores_after_[static_cast<std::size_t>(at)].push_back({j, static_cast<int>(k)});
+        else
+          final_stores_.push_back({j, static_cast<int>(k)});  // an input or a constant
+      }
+    }
+  }
 
   int work_size() const { return tape_.work_size() - tape_.temporary_offset(); }
 
-  std::string operand(std::int32_t r) const {
-    if (r >= tape_.temporary_offset()) return "w[" + std::to_string(r - tape_.temporary_offset()) + "]";
-    if (r >= tape_.constant_offset())
+  // Register r as C, in part `part` of the body.
+  std::string operand(std::int32_t r, std::size_t part) const {
+    if (r >= tape_.temporary_offset()) {
+      const auto t = static_cast<std::size_t>(r - tape_.temporary_offset());
+      std::string name = std::to_string(t);
+      return through_w_[part][t] ? "w[" + name + "]" : name.insert(0, 1, 'w');
+    }
+  if (r >= tape_.constant_offset())
       return c_literal(tape_.constants()[static_cast<std::size_t>(r - tape_.constant_offset())]);
     const auto& offsets = tape_.input_offsets();
     for (std::size_t i = offsets.size(); i-- > 0;)
@@ -69,31 +115,33 @@ class FunctionWriter {
   }
 
   // Statements per C function: a long straight-line body is split into parts called in order
-  // (they share the work array w), since compilers optimise one huge function in superlinear
-  // time (the chain's RK4 × 2 Jacobian, 200 000 statements, took gcc -O2 minutes). The parts are
-  // static, or with CEmitOptions::units in other translation units (hidden from the library's
-  // exports).
+  // (sharing through w the values one part writes and a later one reads), since compilers
+  // optimise one huge function in superlinear time (the chain's RK4 × 2 Jacobian, 200 000
+  // statements, took gcc -O2 minutes). The parts are static, or with CEmitOptions::units in
+  // other translation units (hidden from the library's exports).
   static constexpr std::size_t kStatementsPerPart = 4000;
 
-  // The statements, kStatementsPerPart per part.
+  // The statements of each part, each followed by the stores of the outputs it completes, after
+  // the declarations of the part's locals.
   std::vector<std::string> parts() const {
-    std::vector<std::string> parts(1);
-    std::size_t in_part = 0;
-    for (const Instruction& in : tape_.instructions()) {
-      if (in.op == Op::Return) break;
-      if (in_part == kStatementsPerPart) parts.emplace_back(), in_part = 0;
-      parts.back() += statement(in);
-      ++in_part;
+    std::vector<std::string> parts(through_w_.size());
+    for (std::size_t k = 0; k < parts.size(); ++k) parts[k] = locals(k);
+    const auto& code = tape_.instructions();
+    for (std::size_t i = 0; i < statements_; ++i) {
+      const std::size_t k = i / kStatementsPerPart;
+      parts[k] += statement(code[i], k);
+      for (const OutputEntry& e : stores_after_[i]) parts[k] += store(e, k);
     }
     return parts;
   }
 
   static std::string part_declaration(const std::string& name, bool external) {
-    return std::string(external ? "STRIDE_PART " : "static ") + "void " + name + "(const double* const* arg, double* w)";
+    return std::string(external ? "STRIDE_PART " : "static ") + "void " + name +
+           "(const double* const* arg, double* const* res, double* w)";
   }
   static std::string part_definition(const std::string& name, bool external, const std::string& body) {
     return (external ? part_declaration(name, true) + ";\n" : "") + part_declaration(name, external) +
-           " {\n  (void)arg;\n  (void)w;\n" + body + "}\n\n";
+           " {\n  (void)arg;\n  (void)res;\n  (void)w;\n" + body + "}\n\n";
   }
   std::string part_name(std::size_t k) const { return symbol_ + "_part" + std::to_string(k); }
 
@@ -118,23 +166,17 @@ class FunctionWriter {
     os << "void " << symbol_ << "(const double* const* arg, double* const* res, double* w) {\n";
     os << "  (void)arg;\n  (void)res;\n  (void)w;\n";
     if (split)
-      for (std::size_t k = 0; k < body.size(); ++k) os << "  " << part_name(k) << "(arg, w);\n";
+      for (std::size_t k = 0; k < body.size(); ++k) os << "  " << part_name(k) << "(arg, res, w);\n";
     else
       os << body.front();
-    for (int j = 0; j < f_.n_out(); ++j) {
-      const auto& regs = tape_.output_registers()[static_cast<std::size_t>(j)];
-      if (regs.empty()) continue;
-      os << "  if (res[" << j << "]) {\n";
-      for (std::size_t k = 0; k < regs.size(); ++k)
-        os << "    res[" << j << "][" << k << "] = " << operand(regs[k]) << ";\n";
-      os << "  }\n";
-    }
+    for (const OutputEntry& e : final_stores_) os << store(e, 0);
     os << "}\n\n";
   }
 
-  // One instruction as a C statement (with its indentation and newline).
-  std::string statement(const Instruction& in) const {
+  // One instruction of part `part` as a C statement (with its indentation and newline).
+  std::string statement(const Instruction& in, std::size_t part) const {
     std::ostringstream os;
+    const auto operand = [&](std::int32_t r) { return this->operand(r, part); };
     const std::string d = operand(in.dst), a = operand(in.a);
     const std::string b = arity(in.op) >= 2 ? operand(in.b) : "";
     os << "  " << d << " = ";
@@ -188,6 +230,28 @@ class FunctionWriter {
   }
 
  private:
+  struct OutputEntry {
+    int output, index;  // res[output][index]
+  };
+  // "  if (res[j]) res[j][k] = w12;", in part `part`.
+  std::string store(const OutputEntry& e, std::size_t part) const {
+    const std::string j = std::to_string(e.output);
+    const auto reg = tape_.output_registers()[static_cast<std::size_t>(e.output)][static_cast<std::size_t>(e.index)];
+    return "  if (res[" + j + "]) res[" + j + "][" + std::to_string(e.index) + "] = " + operand(reg, part) + ";\n";
+  }
+  // "  double w0, w3, …;": the locals of part `part`, sixteen to a line.
+  std::string locals(std::size_t part) const {
+    std::string s;
+    int on_line = 0;
+    for (std::size_t t = 0; t < used_[part].size(); ++t) {
+      if (!used_[part][t] || through_w_[part][t]) continue;
+      s += on_line == 0 ? "  double w" : ", w";
+      s += std::to_string(t);
+      if (++on_line == 16) s += ";\n", on_line = 0;
+    }
+    return on_line ? s + ";\n" : s;
+  }
+
   static void write_int_array(std::ostream& os, const std::string& name, const std::vector<int>& v) {
     os << "static const int " << name << "[" << v.size() << "] = {";
     for (std::size_t k = 0; k < v.size(); ++k) os << (k ? ", " : "") << v[k];
@@ -203,6 +267,11 @@ class FunctionWriter {
   const Function& f_;
   Tape tape_;
   std::string symbol_;
+  std::size_t statements_ = 0;                        // instructions before the Return
+  // Per part and temporary: used there at all; exchanged with another part through w.
+  std::vector<std::vector<char>> used_, through_w_;
+  std::vector<std::vector<OutputEntry>> stores_after_;  // per statement: the outputs it completes
+  std::vector<OutputEntry> final_stores_;            // outputs that are inputs or constants
 };
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include <stride/codegen/compiled_function.hpp>
 
+#include <functional>
 #include <stdexcept>
+#include <string>
 
 namespace stride::codegen {
 
@@ -30,6 +32,21 @@ std::vector<CompiledFunction> compiled_functions(const stride_function_symbols* 
   functions.reserve(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) functions.emplace_back(table[i]);
   return functions;
+}
+
+void CompiledFunction::check_no_overlap(const double* const* arg, double* const* res) const {
+  const std::less<const double*> before;  // a total order on pointers into different arrays
+  for (std::size_t j = 0; j < output_sparsity_.size(); ++j) {
+    const double* out = res[j];
+    if (!out || output_sparsity_[j].nnz() == 0) continue;
+    const double* out_end = out + output_sparsity_[j].nnz();
+    for (std::size_t i = 0; i < input_sizes_.size(); ++i) {
+      const double* in = arg[i];
+      if (input_sizes_[i] > 0 && before(in, out_end) && before(out, in + input_sizes_[i]))
+        throw std::logic_error(name_ + ": res[" + std::to_string(j) + "] overlaps arg[" + std::to_string(i) +
+                               "]; generated code needs outputs apart from inputs");
+    }
+  }
 }
 
 }  // namespace stride::codegen

@@ -17,7 +17,12 @@ class CompiledFunction {
   explicit CompiledFunction(const stride_function_symbols& symbols,
                             std::shared_ptr<void> library = nullptr);
 
+  /// res[j] must not overlap any arg[i] (c_abi.h): generated code stores an output as soon as
+  /// it is computed. Builds without NDEBUG check it and throw std::logic_error.
   void eval(const double* const* arg, double* const* res, double* w) const {
+#ifndef NDEBUG
+    check_no_overlap(arg, res);
+#endif
     eval_(arg, res, w);
   }
   const std::string& name() const { return name_; }
@@ -31,6 +36,8 @@ class CompiledFunction {
   std::vector<std::vector<double>> operator()(const std::vector<std::vector<double>>& args) const;
 
  private:
+  void check_no_overlap(const double* const* arg, double* const* res) const;
+
   std::string name_;
   stride_eval_fn eval_;
   int work_size_;

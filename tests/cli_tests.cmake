@@ -41,7 +41,7 @@ foreach(model IN LISTS STRIDE_SHIPPED_MODELS)
 endforeach()
 # A long body is split into parts (compile time); CodegenModel/hanging_chain_8 checks their values.
 add_test(NAME generated_c_split_into_parts
-  COMMAND grep -q "stride_hanging_chain_8_rk4_step_jacobian_part1(arg, w);" ${STRIDE_GENERATED_DIR}/hanging_chain_8.c)
+  COMMAND grep -q "stride_hanging_chain_8_rk4_step_jacobian_part1(arg, res, w);" ${STRIDE_GENERATED_DIR}/hanging_chain_8.c)
 
 # The model concept's compile-time messages name what is missing.
 get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)

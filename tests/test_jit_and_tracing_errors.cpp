@@ -159,6 +159,69 @@ TEST(Jit, UnitsCompiledInParallelComputeWhatTheInterpreterComputes) {
   }
 }
 
+// The emitter keeps temporaries in C locals, passes between parts only what crosses them, and
+// stores each output after the last write of its register: outputs from every part, an input
+// and a constant as outputs, one value in two places, a skipped output — all bit for bit the
+// interpreter's.
+TEST(Jit, OutputsStoredWhereComputedAcrossPartsEqualTheInterpreter) {
+  codegen::Tracer t;
+  const auto x = t.input("x", 3);
+  std::vector<codegen::Sym> values;
+  auto a = x[0], b = x[2];
+  for (int i = 0; i < 4500; ++i) {  // 9000 statements: 3 parts
+    a = sin(a) * x[1] + b;
+    b = b * 0.999 - 0.001 * i;
+    values.push_back(a);
+  }
+  const Function f = t.function(
+      "spread", {{"y", {values[10], values[2500], values[4499], x[1], codegen::Sym(2.5), values[10], b}},
+                 {"z", {values[0] * x[2], values[3000] + values[4000]}}});
+  codegen::JitOptions options;
+  options.cache_dir = fresh_cache("spread");
+  const auto compiled = codegen::jit_compile({f}, options);
+  const codegen::Evaluator interpreted{codegen::Tape(f)};
+  const std::vector<double> point{0.4, 0.7, -0.2};
+  std::vector<double> work(static_cast<std::size_t>(std::max(interpreted.work_size(), compiled.functions[0].work_size())));
+  for (const bool with_z : {true, false}) {
+    std::vector<double> y_jit(7, -1.0), z_jit(2, -1.0), y(7), z(2);
+    const double* args[] = {point.data()};
+    double* jit_results[] = {y_jit.data(), with_z ? z_jit.data() : nullptr};
+    compiled.functions[0].eval(args, jit_results, work.data());
+    double* results[] = {y.data(), z.data()};
+    interpreted.eval(args, results, work.data());
+    EXPECT_EQ(y_jit, y);
+    if (with_z)
+      EXPECT_EQ(z_jit, z);
+    else
+      EXPECT_EQ(z_jit, std::vector<double>(2, -1.0));  // skipped: not written
+  }
+  std::filesystem::remove_all(compiled.library.parent_path());
+}
+
+TEST(Jit, AnOutputOverlappingAnInputIsRefusedInDebugBuilds) {
+#ifdef NDEBUG
+  GTEST_SKIP() << "checked in builds without NDEBUG (the sanitizer suite)";
+#else
+  codegen::JitOptions options;
+  options.cache_dir = fresh_cache("overlap");
+  const auto compiled = codegen::jit_compile({small_function(0.5)}, options);
+  std::vector<double> buffer{0.3, 0.9, 0.0};
+  std::vector<double> work(static_cast<std::size_t>(compiled.functions[0].work_size()) + 1);
+  const double* args[] = {buffer.data()};
+  double* in_place[] = {buffer.data() + 1};  // y[0..1] over x[1] and one past
+  try {
+    compiled.functions[0].eval(args, in_place, work.data());
+    ADD_FAILURE() << "no error";
+  } catch (const std::logic_error& e) {
+    EXPECT_EQ(std::string(e.what()), "f: res[0] overlaps arg[0]; generated code needs outputs apart from inputs");
+  }
+  std::vector<double> apart(2);
+  double* separate[] = {apart.data()};
+  EXPECT_NO_THROW(compiled.functions[0].eval(args, separate, work.data()));
+  std::filesystem::remove_all(compiled.library.parent_path());
+#endif
+}
+
 // The compiler runs without a shell: a cache folder a shell would misread is just a folder.
 TEST(Jit, CacheFolderNamesReachNoShell) {
   const CapturedJitMessages quiet;

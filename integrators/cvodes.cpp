@@ -111,7 +111,8 @@ struct Cvodes::Solver {
   // The directions integrated: only those of the blocks the caller wants (A: x0, B: u, P: p),
   // so that a caller of A and B alone (every OCP) does not pay for np more vectors.
   int ns = 0;                                 // how many, <= nq
-  unsigned blocks = 0;                        // which, a Block mask; 0: sensitivities not set up
+  unsigned blocks = 0;                        // which, a Block mask; 0: not set up (completely)
+  bool sensitivity_memory = false;            // CVodeSensInit ran (and CVodeSensFree has not)
   std::vector<int> column;                    // direction j's column of jacobian [nq]
   std::vector<double> absolute_tolerances;    // CVodeSensSStolerances' per-direction values [nq]
   double earliest_non_finite = 0;             // earliest t of the stage with f or ∂f non-finite
@@ -193,7 +194,8 @@ struct Cvodes::Solver {
     void* m = memory.get();
     const bool same = wanted == blocks;
     if (!same) {
-      if (blocks != 0) CVodeSensFree(m);
+      if (sensitivity_memory) CVodeSensFree(m);
+      sensitivity_memory = false;
       blocks = 0;
       ns = 0;
       const int nu = dynamics.nu(), np = dynamics.np();
@@ -215,13 +217,14 @@ struct Cvodes::Solver {
       return;
     }
     check(CVodeSensInit(m, ns, CV_STAGGERED, sens_rhs, sensitivity.get()), "CVodeSensInit");
-    blocks = wanted;
+    sensitivity_memory = true;
     if (options.sensitivity_relative_tolerance)
       check(CVodeSensSStolerances(m, *options.sensitivity_relative_tolerance, absolute_tolerances.data()),
             "CVodeSensSStolerances");
     else
       check(CVodeSensEEtolerances(m), "CVodeSensEEtolerances");
     check(CVodeSetSensErrCon(m, options.sensitivity_error_control), "CVodeSetSensErrCon");
+    blocks = wanted;  // only once all of it is set: after a failure the next stage starts over
   }
 };
 
@@ -304,7 +307,7 @@ void Cvodes::step(int stage, double h, const double* x, const double* u, const d
   check(CVodeReInit(m, 0.0, s.state.get()), "CVodeReInit");  // t from 0: F is time-invariant
   if (wanted)
     s.start_sensitivities(wanted, check);
-  else if (s.blocks != 0)
+  else if (s.sensitivity_memory)
     check(CVodeSensToggleOff(m), "CVodeSensToggleOff");  // a plain simulation integrates x only
   check(CVodeSetStopTime(m, h), "CVodeSetStopTime");  // never step past h
 

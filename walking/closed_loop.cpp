@@ -138,10 +138,12 @@ WalkResult simulate_walk(const Scenario& scenario, const std::function<void(cons
       in.com(4) += push.dvy;
     }
   if (scenario.controller.prepare_phases) {
-    std::vector<Eigen::Vector3d> references(static_cast<std::size_t>(samples));
+    // The references as the loop below reads them: at t = i·T, and at t + T for the gait.
+    std::vector<WalkingMpc::SampleAhead> references(static_cast<std::size_t>(samples));
     for (int i = 0; i < samples; ++i) {
-      const ReferenceSegment& ref = scenario.reference_at(i * T);
-      references[static_cast<std::size_t>(i)] << ref.vx, ref.vy, ref.wz;
+      const double t = i * T;
+      const ReferenceSegment& ref = scenario.reference_at(t);
+      references[static_cast<std::size_t>(i)] = {{ref.vx, ref.vy, ref.wz}, scenario.reference_at(t + T).is_zero()};
     }
     const double start = platform::thread_cpu_us();
     result.solvers_prepared = mpc.prepare(gait, in, references);

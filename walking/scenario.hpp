@@ -90,7 +90,7 @@ struct ControllerOptions {
   double baseline_cop_weight = 1e3;  // β of the FootCentres baseline (≫ the velocity weight)
   bool warm_start = true;            // the previous sample's working set, shifted (§2.5.2)
   // Before the walk, build each gait phase's QP structures and solver (WalkingMpc::prepare), so
-  // that no sample pays for a phase's first use; the trajectory is the same either way.
+  // that no sample pays for a phase's first use; the trajectory is the same up to rounding.
   bool prepare_phases = true;
   // ℓ1 penalty of softened constraints when a sample is infeasible (0: hard constraints; the
   // previous plan, shifted, is applied instead and the sample counted as infeasible).

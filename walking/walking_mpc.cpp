@@ -412,18 +412,23 @@ WalkingMpc::SizedSolver& WalkingMpc::build_qp(const GaitSchedule& gait, const Mp
   return solver_for(condenser_.layout_id(), condenser_.qp().n(), condenser_.qp().m());
 }
 
-int WalkingMpc::prepare(GaitSchedule gait, MpcMeasurement measurement, std::span<const Eigen::Vector3d> references) {
+int WalkingMpc::prepare(GaitSchedule gait, MpcMeasurement measurement, std::span<const SampleAhead> samples) {
+  have_working_set_ = false;  // the condenser's last layout is no longer the last step's
   const std::size_t before = solvers_.size();
-  for (std::size_t i = 0; i < references.size(); ++i) {
-    measurement.velocity_reference = references[i].head<2>();
-    measurement.yaw_rate_reference = references[i](2);
+  for (const SampleAhead& sample : samples) {
+    measurement.velocity_reference = sample.reference.head<2>();
+    measurement.yaw_rate_reference = sample.reference(2);
     const std::size_t known = solvers_.size();
-    SizedSolver& solver = build_qp(gait, measurement);
-    if (solvers_.size() != known) {  // a phase met first: H factorised, the workspace's pages mapped
-      solver.hard->prepare(condenser_.qp());
-      solver.hard->touch_workspace();
+    try {
+      SizedSolver& solver = build_qp(gait, measurement);
+      if (solvers_.size() != known) {  // a phase met first: H factorised, the workspace's pages mapped
+        solver.hard->prepare(condenser_.qp());
+        solver.hard->touch_workspace();
+      }
+    } catch (const std::exception&) {
+      break;  // the same sample throws again in the walk, with the walk's context
     }
-    if (i + 1 < references.size()) gait.advance((references[i + 1].array() == 0.0).all());
+    gait.advance(sample.next_reference_is_zero);
   }
   return static_cast<int>(solvers_.size() - before);
 }

@@ -83,14 +83,23 @@ class WalkingMpc {
   /// One sample: the QP for the gait's preview and the measurement, solved.
   const MpcSolution& step(const GaitSchedule& gait, const MpcMeasurement& measurement);
 
+  /// What prepare() needs of each sample ahead: its reference (vx, vy, ωz, as step() will see
+  /// it) and whether the next sample's reference is zero (what the gait advances with).
+  struct SampleAhead {
+    Eigen::Vector3d reference = Eigen::Vector3d::Zero();
+    bool next_reference_is_zero = true;
+  };
   /// Before a walk: builds what each gait phase's QP needs on first use — its condensed rows
   /// and matrices, a QP solver with its workspace, H factorised — for the phases `gait` goes
-  /// through over references.size() samples with these references (vx, vy, ωz per sample, as
-  /// step() will see them) and the feet and yaws of `measurement`. Nothing is solved and the
-  /// plan and warm start are untouched: the walk's samples compute what they would without
-  /// it, but none pays for a phase's first use (allocations, page faults, the first
-  /// factorisation), as a real-time loop allocates before it starts. Returns the solvers built.
-  int prepare(GaitSchedule gait, MpcMeasurement measurement, std::span<const Eigen::Vector3d> references);
+  /// through over `samples` with the feet and yaws of `measurement`. Nothing is solved, and
+  /// the plan is untouched; the warm start is dropped (the next step starts cold, as the first
+  /// does). The walk then computes what it would without preparation, up to rounding (a
+  /// layout's first condense computes its bounds by another path than later ones), but no
+  /// sample pays for a phase's first use (allocations, page faults, the first factorisation),
+  /// as a real-time loop allocates before it starts. The softened solver, which only an
+  /// infeasible sample needs, is still built on first use. A sample whose QP cannot be built
+  /// ends the preparation (the walk reports it when it gets there). Returns the solvers built.
+  int prepare(GaitSchedule gait, MpcMeasurement measurement, std::span<const SampleAhead> samples);
   /// QP solvers step() had to build (phases prepare() did not foresee).
   int solvers_built_in_steps() const { return solvers_built_in_steps_; }
 

@@ -161,7 +161,7 @@ void Condenser::condense(const ocp::OcpQp& qp) {
     const Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
     H_ = s.H;
     Gx0_ = s.Gx0;
-    hessian_of_saved_ = s.borrowed_version == saved_version_;  // else H_ no longer belongs to saved_
+    hessian_of_saved_ = borrows_saved(s);  // else H_ no longer belongs to saved_
     condense_vectors(qp);
     condense_row_vectors(qp);
     reused_ = true;
@@ -377,7 +377,7 @@ bool Condenser::snapshot_matches(const ocp::OcpQp& qp) {
   if (snapshots_.size() <= static_cast<std::size_t>(layout_id_)) return false;
   const Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
   if (!s.valid) return false;
-  const ocp::OcpQp& matrices = s.borrowed_version == saved_version_ ? saved_ : s.matrices;
+  const ocp::OcpQp& matrices = borrows_saved(s) ? saved_ : s.matrices;
   if (!same_matrices(qp, matrices, MatrixGroup::Dynamics) || !same_matrices(qp, matrices, MatrixGroup::Cost))
     return false;
   // Of C, D only the rows of this layout count: the others do not reach the dense QP.
@@ -396,7 +396,8 @@ void Condenser::take_snapshot() {
   if (layout_id_ < 0) return;
   if (snapshots_.size() <= static_cast<std::size_t>(layout_id_)) snapshots_.resize(static_cast<std::size_t>(layout_id_) + 1);
   Snapshot& s = snapshots_[static_cast<std::size_t>(layout_id_)];
-  s.borrowed_version = saved_version_;  // saved_ holds qp's matrices: copied only when it changes
+  s.borrowed = true;  // saved_ holds qp's matrices: copied only when it changes
+  s.borrowed_version = saved_version_;
   s.H = H_;
   s.Gx0 = Gx0_;
   s.valid = true;
@@ -414,9 +415,9 @@ void Condenser::copy_matrices(const ocp::OcpQp& qp, ocp::OcpQp& to, bool dynamic
 
 void Condenser::save_matrices(const ocp::OcpQp& qp, bool dynamics) {
   for (Snapshot& s : snapshots_)  // the snapshots that borrow saved_ take their own copy first
-    if (s.valid && s.borrowed_version == saved_version_) {
+    if (s.valid && borrows_saved(s)) {
       copy_matrices(saved_, s.matrices, true);
-      s.borrowed_version = -1;
+      s.borrowed = false;
     }
   ++saved_version_;
   copy_matrices(qp, saved_, dynamics);

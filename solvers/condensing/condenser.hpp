@@ -20,6 +20,7 @@
 //
 // Rows of the dense QP: per stage k = 0..N, the state bounds of stage k (k ≥ 1) with a finite
 // side, then the path constraints of stage k with a finite side.
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -167,7 +168,7 @@ class Condenser {
   void copy_matrices(const ocp::OcpQp& qp, ocp::OcpQp& to, bool dynamics) const;
   void save_matrices(const ocp::OcpQp& qp, bool dynamics);
   ocp::OcpQp saved_;  // the matrices of the last full condense
-  int saved_version_ = 0;  // counts the changes of saved_
+  std::uint64_t saved_version_ = 0;  // counts the changes of saved_
   bool matrices_valid_ = false, reused_ = false;
   bool hessian_of_saved_ = true;  // H_, Gx0_ are those of saved_ (not of a snapshot)
   // Per layout, the matrices of its last full condense and the H, ∂g/∂Δx_0 they gave (its rows
@@ -176,13 +177,15 @@ class Condenser {
   // right after saved_ got the same matrices borrows saved_'s instead of copying them, and is
   // given its own copy only when saved_ changes (never, for an LTI model and a fixed cost).
   struct Snapshot {
-    ocp::OcpQp matrices;      // valid unless borrowed
-    int borrowed_version = -1;  // its matrices are saved_'s while saved_version_ equals this
+    ocp::OcpQp matrices;            // valid unless it borrows saved_'s
+    bool borrowed = false;          // its matrices are saved_'s while saved_version_ equals:
+    std::uint64_t borrowed_version = 0;
     Eigen::MatrixXd H, Gx0;
     bool valid = false;
   };
   std::vector<Snapshot> snapshots_;
   bool snapshot_matches(const ocp::OcpQp& qp);
+  bool borrows_saved(const Snapshot& s) const { return s.borrowed && s.borrowed_version == saved_version_; }
   void take_snapshot();  // of this layout: saved_ (borrowed), H_, Gx0_
   // Row block k: M_k = [Φ_k γ_k G_{k,0} … G_{k,N−1}] [(N+1)nx × (nx + 1 + N·nu)] (only the
   // first nx + 1 + k·nu columns are used).
